@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "surfel_nav/map/surfel.hpp"
+#include "surfel_nav/map/surfel_map_params.hpp"
+
+namespace surfel_nav {
+
+/// @brief The paper's four cost critics (Sec. III-A) and their weighted, range-normalised sum J_s (eq. 6).
+/// Stateless apart from its parameters: every method is const and safe to call from many threads.
+class CostCritics {
+public:
+  /// @throws ParameterError for a range with min > max, a non-finite bound, a negative weight, all weights
+  /// zero, or max_cost <= 0.
+  explicit CostCritics(const CriticParams& params = {});
+
+  /// @brief Measures the critics of the points `pts[0..n)` against the plane n.x + d = 0 (unit n, n_z >= 0).
+  /// Points and plane must be in the same frame; a frame local to the points keeps float precision.
+  static CriticValues measure(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f* pts, std::size_t n);
+
+  /// @brief Tilt of a unit normal, max(|atan2(n_x, n_z)|, |atan2(n_y, n_z)|) in degrees (eq. 2).
+  static double tiltDeg(const Eigen::Vector3f& normal);
+
+  /// @brief CriticFlag bits of the critics outside their ranges (0: traversable).
+  std::uint8_t failedCritics(const CriticValues& c) const;
+
+  /// @brief J_s = M * (w_t t + w_pd pd + w_hd hd + w_gc gc) / (w_t + w_pd + w_hd + w_gc), each critic
+  /// normalised to [0, 1] by its range (eq. 6); M for a surfel with any failed critic.
+  double cost(const CriticValues& c) const;
+
+  const CriticParams& params() const { return params_; }
+
+  /// @brief Names the failed critics of `flags`, e.g. "tilt, clearance"; empty for 0.
+  static std::string describe(std::uint8_t flags);
+
+private:
+  CriticParams params_;
+};
+
+}  // namespace surfel_nav

@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "surfel_nav/map/surfel.hpp"
+#include "surfel_nav/map/surfel_map_params.hpp"
+
+namespace surfel_nav {
+
+/// @brief What a build saw and produced.
+struct MapStats {
+  std::size_t points_in = 0;        ///< Points handed to the build.
+  std::size_t points_used = 0;      ///< After removing non-finite points and the optional preprocessing.
+  std::size_t surfels = 0;
+  std::size_t traversable = 0;
+  std::size_t too_few_points = 0;   ///< Surfels with fewer than `min_neighbors` neighbours.
+  std::size_t max_layers = 0;       ///< Most separate surfaces found above one d_s x d_s column.
+  double build_seconds = 0.0;
+};
+
+/// @brief Where a query met the elevated surfel layer.
+struct SurfacePoint {
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::uint32_t surfel = kNone;            ///< Index into SurfelMap::surfels().
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< On the surfel's elevated plane, at the query x, y.
+  double lateral_m = 0.0;                  ///< Horizontal distance of the query from the elevated centre.
+  double offset_m = 0.0;                   ///< Query z minus `position.z()` (signed, vertical).
+  explicit operator bool() const { return surfel != kNone; }
+};
+
+/// @brief How the occupancy volume of a surfel is tested along its normal (paper Fig. "waffle").
+enum class VolumeModel : std::uint8_t {
+  Waffle,    ///< Stacked discs every s_size; each disc stands for a slab s_size thick.
+  Cylinder,  ///< The exact limit of the waffle as s_size -> 0: |offset| <= thickness / 2.
+};
+
+/// @brief A surfel map of a point cloud: surfels with critics and costs, their elevated layer and occupancy
+/// volume, and multi-layer spatial queries (paper Sec. III-A).
+///
+/// Coordinates in and out are world coordinates [m]; internally points are stored relative to `origin()`
+/// (the floor of the cloud's minimum corner) in single precision, so maps in UTM coordinates keep
+/// centimetre precision. A built map is immutable: every const method is safe to call from many threads at
+/// once, and copies share the immutable data. The same cloud and parameters give the same map, bit for bit,
+/// whatever the thread count.
+class SurfelMap {
+public:
+  /// An empty map (no surfel); build(), fromFile() or load() make a real one.
+  SurfelMap();
+
+  /// @brief Builds the map of `points` (world frame, z up).
+  /// @throws ParameterError for invalid parameters; CloudError for an empty cloud, no finite point, fewer
+  /// than 3 points, collinear or identical points, or a cloud beyond `memory_limit_bytes`.
+  static SurfelMap build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params = {});
+
+  /// @brief Reads a PCD or PLY cloud (by extension; fields x, y, z as float or double) and builds its map.
+  /// @throws IoError for a missing, unreadable or malformed file, plus everything build() throws.
+  static SurfelMap fromFile(const std::string& cloud_path, const SurfelMapParams& params = {});
+
+  /// @brief Loads a map written by save(). @throws IoError for a missing, truncated or foreign file.
+  static SurfelMap load(const std::string& path);
+
+  /// @brief Writes the map (binary, versioned); writes a temporary file and renames it, so a failure never
+  /// damages an existing file. @throws IoError.
+  void save(const std::string& path) const;
+
+  /// @brief Writes the cost-coloured surfel cloud (paper Fig. "cost values encoded with RGB"): `.pcd`
+  /// (PointXYZRGBNormal, binary) or `.ply` (x, y, z double, rgb, normal, cost, critics). Traversable surfels
+  /// go from green (cost 0) through yellow to orange (cost M); non-traversable ones are red. @throws IoError.
+  void exportCostCloud(const std::string& path) const;
+
+  /// @brief RGB of a surfel in the exported cloud.
+  static Eigen::Matrix<std::uint8_t, 3, 1> costColor(const Surfel& s, double max_cost);
+
+  bool empty() const;
+  std::size_t size() const;
+  const std::vector<Surfel>& surfels() const;
+  const Surfel& surfel(std::size_t i) const;
+  /// Indices of the traversable surfels, in map order.
+  const std::vector<std::uint32_t>& traversableIndices() const;
+  const SurfelMapParams& params() const;
+  const MapStats& stats() const;
+  /// Local frame origin (world coordinates of local (0, 0, 0)).
+  const Eigen::Vector3d& origin() const;
+  /// Axis-aligned bounds of the elevated surfels, world frame.
+  Eigen::AlignedBox3d bounds() const;
+
+  /// @brief v_s + d_e n_s (eq. 7), world frame.
+  Eigen::Vector3d elevatedPosition(std::size_t i) const;
+
+  /// @brief The elevated surfel layer near `p`: among surfels whose elevated centre is within surfaceReach()
+  /// of p horizontally, the one whose elevated plane passes closest to p vertically, if within
+  /// `max_vertical_m`. Two surfaces over the same x, y (a deck and the road below) are never mixed: the one
+  /// nearer p.z wins.
+  SurfacePoint surfaceNear(const Eigen::Vector3d& p, double max_vertical_m) const;
+
+  /// @brief Every separate surface layer over (x, y), sorted by height (one SurfacePoint per layer).
+  std::vector<SurfacePoint> layersAt(double x, double y) const;
+
+  /// @brief Snaps `p` to the nearest point of the elevated layer within `tolerance_m` (3-D distance),
+  /// optionally only on traversable surfels. Empty result when nothing is that close.
+  SurfacePoint snap(const Eigen::Vector3d& p, double tolerance_m, bool traversable_only = true) const;
+
+  /// @brief Up to k surfels whose elevated centre is nearest to p within `max_radius_m`, nearest first.
+  std::vector<std::uint32_t> nearestSurfels(const Eigen::Vector3d& p, std::size_t k, double max_radius_m) const;
+
+  /// @brief The surfel whose occupancy volume holds p: horizontally within surfaceReach() of its elevated
+  /// centre (the nearest such centre wins) and along its normal inside the waffle or cylinder.
+  SurfacePoint occupant(const Eigen::Vector3d& p, VolumeModel model = VolumeModel::Cylinder) const;
+
+  /// @brief Per-surfel volume tests: offset of p along the normal from the elevated surfel, and p's distance
+  /// from the normal axis within surfaceReach().
+  bool inCylinder(std::size_t i, const Eigen::Vector3d& p) const;
+  bool inWaffle(std::size_t i, const Eigen::Vector3d& p) const;
+
+  /// @brief Cost of the surfel whose volume holds p; M (max_cost) outside the volume.
+  double costAt(const Eigen::Vector3d& p) const;
+  bool traversableAt(const Eigen::Vector3d& p) const;
+
+  /// @brief Number of original (preprocessed) cloud points the map keeps for body checks.
+  std::size_t pointCount() const;
+  /// @brief Whether any original cloud point lies inside the box of half extents `half` placed at `pose`
+  /// (box frame -> world).
+  bool anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const;
+
+  struct Impl;
+  /// Internal; used by the library's own translation units.
+  const Impl& impl() const { return *impl_; }
+  explicit SurfelMap(std::shared_ptr<const Impl> impl);
+
+private:
+  std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace surfel_nav

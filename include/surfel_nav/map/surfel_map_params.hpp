@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace surfel_nav {
+
+/// @brief Allowed interval of one cost critic; a surfel whose critic leaves it is non-traversable.
+struct CriticRange {
+  double min = 0.0;
+  double max = 1.0;
+};
+
+/// @brief How each surfel's plane is fitted to its neighbourhood.
+enum class PlaneFit : std::uint8_t {
+  Ransac,  ///< RANSAC (the paper's choice), then least-squares refinement on the inliers.
+  Pca,     ///< Least squares (PCA) on all neighbours.
+};
+
+/// @brief Optional clean-up of the raw cloud before the surfels are built.
+struct PreprocessParams {
+  /// Drop points with a NaN or Inf coordinate. Always on: a map cannot use them.
+  bool remove_non_finite = true;
+  /// Voxel down-sampling leaf [m]; 0 disables it. Keeps the centroid of each voxel.
+  double voxel_leaf_m = 0.0;
+  /// Statistical outlier removal: drop points whose mean distance to their `sor_k` neighbours is more than
+  /// `sor_stddev` standard deviations above the cloud's mean. `sor_k = 0` disables it.
+  int sor_k = 0;
+  double sor_stddev = 2.0;
+};
+
+/// @brief Cost critic ranges and weights (paper Sec. III-A, eqs. 2-6). Units: tilt in degrees, lengths in m.
+struct CriticParams {
+  CriticRange tilt_deg{0.0, 20.0};     ///< t_s, max of roll and pitch of the surfel normal (eq. 2).
+  CriticRange roughness_m{0.0, 0.08};  ///< pd_s, mean point distance to the surfel plane (eq. 3).
+  CriticRange height_diff_m{0.0, 0.5}; ///< hd_s, max minus min point height in the neighbourhood (eq. 4).
+  CriticRange clearance_m{0.0, 0.2};   ///< gc_s, farthest point above the plane along the normal (eq. 5).
+  double w_tilt = 0.25;       ///< w_t of eq. 6.
+  double w_roughness = 0.25;  ///< w_pd of eq. 6.
+  double w_height_diff = 0.25;///< w_hd of eq. 6.
+  double w_clearance = 0.25;  ///< w_gc of eq. 6.
+  /// M: costs are scaled to [0, M]; a non-traversable surfel gets M.
+  double max_cost = 255.0;
+};
+
+/// @brief Every parameter of the map build, each with a unit and a default. Call `validate()` (the builder
+/// does) to get a ParameterError naming the first bad value.
+struct SurfelMapParams {
+  PreprocessParams preprocess;
+  /// d_s: voxel size of the uniform sampling that gives the surfel centres [m].
+  double sampling_voxel_m = 0.2;
+  /// r_s (neighbourhood): radius around each centre whose original points fit the surfel's plane [m].
+  /// Default 0.6 m for d_s = 0.2 m, the published implementation's configuration.
+  double neighbor_radius_m = 0.6;
+  /// Surfel disc radius [m]; <= 0 means d_s / 2, the paper's choice.
+  double disc_radius_m = 0.0;
+  /// Fewer neighbours than this and the surfel is marked TooFewPoints (non-traversable, cost M).
+  int min_neighbors = 8;
+  PlaneFit plane_fit = PlaneFit::Ransac;
+  /// RANSAC inlier threshold: point-to-plane distance [m].
+  double ransac_threshold_m = 0.05;
+  /// RANSAC upper bound on iterations; it stops earlier once `ransac_confidence` is reached.
+  int ransac_max_iterations = 64;
+  double ransac_confidence = 0.999;
+  CriticParams critics;
+  /// d_e: elevation of the surfel layer above the surface along the normal (paper eq. 7) [m].
+  double elevation_m = 0.2;
+  /// s_size: step between stacked surfels of the "waffle" occupancy volume [m].
+  double waffle_step_m = 0.05;
+  /// Thickness of the occupancy volume along the normal, centred on the elevated surfel [m].
+  double volume_thickness_m = 0.4;
+  /// Lateral reach of a surfel's occupancy volume when asking "which surfel is this point on" [m]; <= 0 means
+  /// d_s. Surfels are about d_s apart, so discs of radius d_s/2 leave gaps at the corners of the sampling
+  /// grid; the surface of the map is the union of the surfels' nearest-surfel cells within this reach.
+  double surface_reach_m = 0.0;
+  /// Worker threads for the build; 0 means all cores (OpenMP). The result does not depend on it.
+  int num_threads = 0;
+  /// Refuse, before allocating, a build whose estimated memory exceeds this [bytes]; 0 means no limit.
+  std::size_t memory_limit_bytes = 0;
+
+  double discRadius() const { return disc_radius_m > 0.0 ? disc_radius_m : 0.5 * sampling_voxel_m; }
+  double surfaceReach() const { return surface_reach_m > 0.0 ? surface_reach_m : sampling_voxel_m; }
+
+  /// Throws ParameterError naming the offending parameter and value.
+  void validate() const;
+};
+
+}  // namespace surfel_nav

@@ -1,0 +1,14 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+/// @file Umbrella header: the whole public API of surfel_nav.
+
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/io/cloud_io.hpp"
+#include "surfel_nav/map/cost_critics.hpp"
+#include "surfel_nav/map/surfel.hpp"
+#include "surfel_nav/map/surfel_map.hpp"
+#include "surfel_nav/map/surfel_map_params.hpp"
+#include "surfel_nav/pcl/from_pcl.hpp"
+#include "surfel_nav/scenes/scenes.hpp"
+#include "surfel_nav/version.hpp"

@@ -1,0 +1,128 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include "surfel_nav/map/cost_critics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "surfel_nav/errors.hpp"
+
+namespace surfel_nav {
+namespace {
+
+constexpr double kRadToDeg = 57.29577951308232;
+
+void checkRange(const char* name, const CriticRange& r) {
+  if (!std::isfinite(r.min) || !std::isfinite(r.max)) {
+    std::ostringstream m;
+    m << "critic range '" << name << "' must be finite, got [" << r.min << ", " << r.max << "]";
+    throw ParameterError(m.str());
+  }
+  if (r.min > r.max) {
+    std::ostringstream m;
+    m << "critic range '" << name << "' has min " << r.min << " > max " << r.max;
+    throw ParameterError(m.str());
+  }
+}
+
+void checkWeight(const char* name, double w) {
+  if (!std::isfinite(w) || w < 0.0) {
+    std::ostringstream m;
+    m << "critic weight '" << name << "' must be finite and >= 0, got " << w;
+    throw ParameterError(m.str());
+  }
+}
+
+/// Critic normalised by its range to [0, 1].
+double normalised(double v, const CriticRange& r) {
+  const double width = r.max - r.min;
+  if (!(width > 0.0)) return 0.0;
+  return std::clamp((v - r.min) / width, 0.0, 1.0);
+}
+
+bool outside(double v, const CriticRange& r) { return !(v >= r.min && v <= r.max); }
+
+}  // namespace
+
+CostCritics::CostCritics(const CriticParams& p) : params_(p) {
+  checkRange("tilt_deg", p.tilt_deg);
+  checkRange("roughness_m", p.roughness_m);
+  checkRange("height_diff_m", p.height_diff_m);
+  checkRange("clearance_m", p.clearance_m);
+  checkWeight("w_tilt", p.w_tilt);
+  checkWeight("w_roughness", p.w_roughness);
+  checkWeight("w_height_diff", p.w_height_diff);
+  checkWeight("w_clearance", p.w_clearance);
+  if (p.w_tilt + p.w_roughness + p.w_height_diff + p.w_clearance <= 0.0)
+    throw ParameterError("critic weights are all zero: at least one of w_tilt, w_roughness, w_height_diff, "
+                         "w_clearance must be > 0");
+  if (!std::isfinite(p.max_cost) || p.max_cost <= 0.0) {
+    std::ostringstream m;
+    m << "max_cost (M) must be finite and > 0, got " << p.max_cost;
+    throw ParameterError(m.str());
+  }
+}
+
+double CostCritics::tiltDeg(const Eigen::Vector3f& n) {
+  // eq. 2: t_s = max(|atan2(n_x, n_z)|, |atan2(n_y, n_z)|), roll and pitch of the surfel.
+  return kRadToDeg * std::max(std::abs(std::atan2(static_cast<double>(n.x()), static_cast<double>(n.z()))),
+                              std::abs(std::atan2(static_cast<double>(n.y()), static_cast<double>(n.z()))));
+}
+
+CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f* pts, std::size_t n) {
+  CriticValues c;
+  c.tilt_deg = tiltDeg(normal);
+  if (n == 0) return c;
+  const Eigen::Vector3d nd = normal.cast<double>();
+  const double inv_len = 1.0 / nd.norm();  // eq. 3/5 divide by sqrt(A^2 + B^2 + C^2)
+  double sum_abs = 0.0, max_above = -std::numeric_limits<double>::infinity();
+  float zmin = pts[0].z(), zmax = pts[0].z();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dist = (nd.dot(pts[i].cast<double>()) + d) * inv_len;
+    sum_abs += std::abs(dist);
+    max_above = std::max(max_above, dist);
+    zmin = std::min(zmin, pts[i].z());
+    zmax = std::max(zmax, pts[i].z());
+  }
+  c.roughness_m = sum_abs / static_cast<double>(n);  // eq. 3: mean |point-to-plane distance|
+  c.height_diff_m = static_cast<double>(zmax) - zmin; // eq. 4: max z - min z
+  c.clearance_m = std::max(0.0, max_above);           // eq. 5: farthest point above the plane
+  return c;
+}
+
+std::uint8_t CostCritics::failedCritics(const CriticValues& c) const {
+  std::uint8_t f = 0;
+  if (outside(c.tilt_deg, params_.tilt_deg)) f |= kTiltFailed;
+  if (outside(c.roughness_m, params_.roughness_m)) f |= kRoughnessFailed;
+  if (outside(c.height_diff_m, params_.height_diff_m)) f |= kHeightDiffFailed;
+  if (outside(c.clearance_m, params_.clearance_m)) f |= kClearanceFailed;
+  return f;
+}
+
+double CostCritics::cost(const CriticValues& c) const {
+  const CriticParams& p = params_;
+  if (failedCritics(c) != 0) return p.max_cost;
+  // eq. 6 on range-normalised critics, scaled to [0, M].
+  const double wsum = p.w_tilt + p.w_roughness + p.w_height_diff + p.w_clearance;
+  const double j = p.w_tilt * normalised(c.tilt_deg, p.tilt_deg) + p.w_roughness * normalised(c.roughness_m, p.roughness_m) +
+                   p.w_height_diff * normalised(c.height_diff_m, p.height_diff_m) +
+                   p.w_clearance * normalised(c.clearance_m, p.clearance_m);
+  return p.max_cost * j / wsum;
+}
+
+std::string CostCritics::describe(std::uint8_t flags) {
+  std::string s;
+  auto add = [&](std::uint8_t bit, const char* name) {
+    if (flags & bit) s += (s.empty() ? "" : ", ") + std::string(name);
+  };
+  add(kTiltFailed, "tilt");
+  add(kRoughnessFailed, "roughness");
+  add(kHeightDiffFailed, "height difference");
+  add(kClearanceFailed, "ground clearance");
+  add(kTooFewPoints, "too few points");
+  return s;
+}
+
+}  // namespace surfel_nav

@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include <algorithm>
+#include <cmath>
+#include <nanoflann.hpp>
+#include <numeric>
+
+#include "map/surfel_map_impl.hpp"
+
+namespace surfel_nav::detail {
+namespace {
+
+/// Centroid of the points in each voxel of side `leaf`, in voxel-key order (deterministic).
+std::vector<Eigen::Vector3d> voxelDownsample(const std::vector<Eigen::Vector3d>& in, double leaf) {
+  if (in.empty()) return {};
+  Eigen::Vector3d lo = in.front();
+  for (const auto& p : in) lo = lo.cwiseMin(p);
+  struct Key {
+    std::int64_t x, y, z;
+    bool operator<(const Key& o) const { return x < o.x || (x == o.x && (y < o.y || (y == o.y && z < o.z))); }
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  std::vector<Key> keys(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    const Eigen::Vector3d q = ((in[i] - lo) / leaf).array().floor();
+    keys[i] = {static_cast<std::int64_t>(q.x()), static_cast<std::int64_t>(q.y()), static_cast<std::int64_t>(q.z())};
+  }
+  std::vector<std::uint32_t> order(in.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+  std::vector<Eigen::Vector3d> out;
+  for (std::size_t s = 0; s < order.size();) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    std::size_t e = s;
+    for (; e < order.size() && keys[order[e]] == keys[order[s]]; ++e) sum += in[order[e]] - lo;
+    out.push_back(lo + sum / static_cast<double>(e - s));
+    s = e;
+  }
+  return out;
+}
+
+struct CloudAdaptor {
+  const std::vector<Eigen::Vector3d>& pts;
+  std::size_t kdtree_get_point_count() const { return pts.size(); }
+  double kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const { return false; }
+};
+
+/// PCL-style statistical outlier removal: mean distance to k neighbours against mean + stddev * sigma.
+std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& in, int k, double stddev) {
+  if (in.size() <= static_cast<std::size_t>(k)) return in;
+  CloudAdaptor adaptor{in};
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3, std::size_t>;
+  Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  tree.buildIndex();
+  std::vector<double> mean_d(in.size());
+#pragma omp parallel
+  {
+    std::vector<std::size_t> idx(k + 1);
+    std::vector<double> d2(k + 1);
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(in.size()); ++i) {
+      const std::size_t found = tree.knnSearch(in[i].data(), k + 1, idx.data(), d2.data());
+      double s = 0.0;
+      for (std::size_t j = 1; j < found; ++j) s += std::sqrt(d2[j]);  // j = 0 is the point itself
+      mean_d[i] = found > 1 ? s / static_cast<double>(found - 1) : 0.0;
+    }
+  }
+  const double mu = std::accumulate(mean_d.begin(), mean_d.end(), 0.0) / static_cast<double>(in.size());
+  double var = 0.0;
+  for (double v : mean_d) var += (v - mu) * (v - mu);
+  const double sigma = std::sqrt(var / static_cast<double>(in.size() > 1 ? in.size() - 1 : 1));
+  const double limit = mu + stddev * sigma;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (mean_d[i] <= limit) out.push_back(in[i]);
+  return out;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> preprocess(const std::vector<Eigen::Vector3d>& in, const PreprocessParams& p,
+                                        std::size_t* finite_count) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(in.size());
+  for (const auto& q : in)
+    if (q.allFinite()) out.push_back(q);
+  if (finite_count) *finite_count = out.size();
+  if (p.voxel_leaf_m > 0.0) out = voxelDownsample(out, p.voxel_leaf_m);
+  if (p.sor_k > 0) out = removeOutliers(out, p.sor_k, p.sor_stddev);
+  return out;
+}
+
+}  // namespace surfel_nav::detail

@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include <omp.h>
+
+#include <Eigen/Eigenvalues>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "map/plane_fit.hpp"
+#include "map/surfel_map_impl.hpp"
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/map/cost_critics.hpp"
+
+namespace surfel_nav {
+namespace {
+
+void requirePositive(const char* name, double v) {
+  if (!std::isfinite(v) || v <= 0.0) {
+    std::ostringstream m;
+    m << "parameter '" << name << "' must be finite and > 0, got " << v;
+    throw ParameterError(m.str());
+  }
+}
+
+void requireNonNegative(const char* name, double v) {
+  if (!std::isfinite(v) || v < 0.0) {
+    std::ostringstream m;
+    m << "parameter '" << name << "' must be finite and >= 0, got " << v;
+    throw ParameterError(m.str());
+  }
+}
+
+/// Sets the OpenMP team size of this thread's parallel regions for the lifetime of the scope.
+class ThreadScope {
+public:
+  explicit ThreadScope(int n) : saved_(omp_get_max_threads()) {
+    if (n > 0) omp_set_num_threads(n);
+  }
+  ~ThreadScope() { omp_set_num_threads(saved_); }
+
+private:
+  int saved_;
+};
+
+/// Rough peak memory of a build of n points, for the up-front limit check.
+std::size_t estimateBuildBytes(std::size_t n, const Eigen::Vector3d& extent, const SurfelMapParams& p) {
+  const double cols = (extent.x() / p.neighbor_radius_m + 2) * (extent.y() / p.neighbor_radius_m + 2) +
+                      (extent.x() / p.sampling_voxel_m + 2) * (extent.y() / p.sampling_voxel_m + 2);
+  return n * 140 + static_cast<std::size_t>(cols * 4.0);
+}
+
+/// Refuses identical or collinear clouds: no surfel plane could be fitted anywhere.
+void checkNotDegenerate(const std::vector<Eigen::Vector3f>& local) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : local) mean += p.cast<double>();
+  mean /= static_cast<double>(local.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : local) {
+    const Eigen::Vector3d q = p.cast<double>() - mean;
+    cov.noalias() += q * q.transpose();
+  }
+  cov /= static_cast<double>(local.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d ev = eig.eigenvalues();
+  constexpr double kTiny = 1e-5 * 1e-5;  // (10 micrometres)^2
+  if (ev(2) <= kTiny) throw CloudError("all points of the cloud are identical: no surface to build a map of");
+  if (ev(1) <= kTiny)
+    throw CloudError("all points of the cloud are collinear: no plane can be fitted to a line of points");
+}
+
+}  // namespace
+
+void SurfelMapParams::validate() const {
+  requirePositive("sampling_voxel_m (d_s)", sampling_voxel_m);
+  requirePositive("neighbor_radius_m (r_s)", neighbor_radius_m);
+  if (!std::isfinite(disc_radius_m)) throw ParameterError("parameter 'disc_radius_m' must be finite");
+  if (!std::isfinite(surface_reach_m)) throw ParameterError("parameter 'surface_reach_m' must be finite");
+  requireNonNegative("elevation_m (d_e)", elevation_m);
+  requirePositive("waffle_step_m (s_size)", waffle_step_m);
+  requirePositive("volume_thickness_m", volume_thickness_m);
+  requirePositive("ransac_threshold_m", ransac_threshold_m);
+  if (ransac_max_iterations < 1)
+    throw ParameterError("parameter 'ransac_max_iterations' must be >= 1, got " + std::to_string(ransac_max_iterations));
+  if (!(ransac_confidence > 0.0 && ransac_confidence < 1.0))
+    throw ParameterError("parameter 'ransac_confidence' must be in (0, 1), got " + std::to_string(ransac_confidence));
+  if (min_neighbors < 3)
+    throw ParameterError("parameter 'min_neighbors' must be >= 3 (a plane needs 3 points), got " +
+                         std::to_string(min_neighbors));
+  if (num_threads < 0) throw ParameterError("parameter 'num_threads' must be >= 0, got " + std::to_string(num_threads));
+  requireNonNegative("preprocess.voxel_leaf_m", preprocess.voxel_leaf_m);
+  if (preprocess.sor_k < 0) throw ParameterError("parameter 'preprocess.sor_k' must be >= 0");
+  if (preprocess.sor_k > 0) requirePositive("preprocess.sor_stddev", preprocess.sor_stddev);
+  CostCritics{critics};  // validates ranges and weights
+}
+
+SurfelMap::SurfelMap() : impl_(std::make_shared<Impl>()) {}
+SurfelMap::SurfelMap(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params) {
+  const auto t0 = std::chrono::steady_clock::now();
+  params.validate();
+  const CostCritics critics(params.critics);
+  if (points.empty()) throw CloudError("the cloud is empty: no point to build a map from");
+  const ThreadScope threads(params.num_threads);
+
+  std::size_t finite = 0;
+  std::vector<Eigen::Vector3d> pts = detail::preprocess(points, params.preprocess, &finite);
+  if (finite == 0)
+    throw CloudError("all " + std::to_string(points.size()) + " points of the cloud are NaN or Inf");
+  if (pts.size() < 3)
+    throw CloudError("the cloud has " + std::to_string(pts.size()) +
+                     " finite point(s) after preprocessing; a plane needs at least 3");
+
+  Eigen::Vector3d lo = pts.front(), hi = pts.front();
+  for (const auto& p : pts) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (params.memory_limit_bytes > 0) {
+    const std::size_t need = estimateBuildBytes(pts.size(), hi - lo, params);
+    if (need > params.memory_limit_bytes) {
+      std::ostringstream m;
+      m << "building a map of " << pts.size() << " points would need about " << (need >> 20) << " MiB, over the limit of "
+        << (params.memory_limit_bytes >> 20) << " MiB (memory_limit_bytes)";
+      throw CloudError(m.str());
+    }
+  }
+
+  auto impl = std::make_shared<Impl>();
+  impl->params = params;
+  impl->origin = lo.array().floor().matrix();
+  std::vector<Eigen::Vector3f> local(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) local[i] = (pts[i] - impl->origin).cast<float>();
+  std::vector<Eigen::Vector3d>().swap(pts);
+  checkNotDegenerate(local);
+
+  const float ds = static_cast<float>(params.sampling_voxel_m);
+  const float rs = static_cast<float>(params.neighbor_radius_m);
+  impl->points.build(local, rs, detail::kMaxColumns);
+
+  // Uniform sampling (d_s voxels): in each voxel the point nearest the voxel centre is a surfel centre.
+  std::vector<Eigen::Vector3f> centres;
+  {
+    detail::ColumnGrid sampling;
+    sampling.build(local, ds, detail::kMaxColumns);
+    for (std::size_t c = 0; c < sampling.columns(); ++c) {
+      const float cx = (static_cast<float>(c % sampling.nx()) + 0.5f) * ds;
+      const float cy = (static_cast<float>(c / sampling.nx()) + 0.5f) * ds;
+      std::uint32_t s = sampling.columnBegin(c);
+      const std::uint32_t e = sampling.columnEnd(c);
+      while (s < e) {
+        const int iz = static_cast<int>(std::floor(sampling.point(s).z() / ds));
+        const float cz = (static_cast<float>(iz) + 0.5f) * ds;
+        std::uint32_t best = s;
+        float best_d = std::numeric_limits<float>::infinity();
+        for (; s < e && static_cast<int>(std::floor(sampling.point(s).z() / ds)) == iz; ++s) {
+          const float d = (sampling.point(s) - Eigen::Vector3f(cx, cy, cz)).squaredNorm();
+          if (d < best_d) {  // slots are in (z, index) order: ties keep the first, deterministically
+            best_d = d;
+            best = s;
+          }
+        }
+        centres.push_back(sampling.point(best));
+      }
+    }
+  }
+
+  // Surfels: plane fit on the r_s-neighbourhood from the original cloud, then the critics (eqs. 1-6).
+  impl->surfels.resize(centres.size());
+  const float r2 = rs * rs;
+  const std::int64_t m = static_cast<std::int64_t>(centres.size());
+#pragma omp parallel
+  {
+    std::vector<Eigen::Vector3f> nbrs;
+    std::vector<std::uint8_t> scratch;
+#pragma omp for schedule(dynamic, 512)
+    for (std::int64_t i = 0; i < m; ++i) {
+      const Eigen::Vector3f& c = centres[i];
+      nbrs.clear();
+      impl->points.forEachInBox(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t slot) {
+        const Eigen::Vector3f q = impl->points.point(slot) - c;  // surfel-local: keeps float precision
+        if (q.squaredNorm() <= r2) nbrs.push_back(q);
+      });
+      Surfel& s = impl->surfels[i];
+      s.center = c.cast<double>() + impl->origin;
+      s.num_neighbors = static_cast<std::uint32_t>(nbrs.size());
+      detail::Plane plane;
+      if (nbrs.size() >= static_cast<std::size_t>(params.min_neighbors)) {
+        plane = params.plane_fit == PlaneFit::Ransac
+                    ? detail::fitPlaneRansac(nbrs.data(), nbrs.size(), params, static_cast<std::uint64_t>(i), scratch)
+                    : detail::fitPlanePca(nbrs.data(), nbrs.size());
+      }
+      if (!plane.ok) {
+        s.failed = kTooFewPoints;
+        s.cost = static_cast<float>(params.critics.max_cost);
+        continue;
+      }
+      const CriticValues v = CostCritics::measure(plane.normal, plane.d, nbrs.data(), nbrs.size());
+      s.normal = plane.normal;
+      s.tilt_deg = static_cast<float>(v.tilt_deg);
+      s.roughness_m = static_cast<float>(v.roughness_m);
+      s.height_diff_m = static_cast<float>(v.height_diff_m);
+      s.clearance_m = static_cast<float>(v.clearance_m);
+      s.failed = critics.failedCritics(v);
+      s.cost = static_cast<float>(critics.cost(v));
+    }
+  }
+
+  impl->stats.points_in = points.size();
+  impl->stats.points_used = local.size();
+  detail::finalize(*impl);
+  impl->stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return SurfelMap(std::move(impl));
+}
+
+namespace detail {
+
+void finalize(SurfelMap::Impl& impl) {
+  const SurfelMapParams& p = impl.params;
+  impl.reach = static_cast<float>(p.surfaceReach());
+  impl.half_thickness = static_cast<float>(0.5 * p.volume_thickness_m);
+  impl.waffle_half =
+      static_cast<float>((std::floor(0.5 * p.volume_thickness_m / p.waffle_step_m) + 0.5) * p.waffle_step_m);
+  impl.layer_gap = static_cast<float>(p.neighbor_radius_m);
+  const std::size_t n = impl.surfels.size();
+  impl.elevated.resize(n);
+  impl.traversable.clear();
+  MapStats& st = impl.stats;
+  st.surfels = n;
+  st.traversable = 0;
+  st.too_few_points = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Surfel& s = impl.surfels[i];
+    impl.elevated[i] = impl.toLocal(s.center) + static_cast<float>(p.elevation_m) * s.normal;  // eq. 7
+    if (s.traversable()) impl.traversable.push_back(static_cast<std::uint32_t>(i));
+    if (s.failed & kTooFewPoints) ++st.too_few_points;
+  }
+  st.traversable = impl.traversable.size();
+  impl.surfel_grid.build(impl.elevated, impl.reach, kMaxColumns);
+  std::size_t layers_max = n > 0 ? 1 : 0;
+  const detail::ColumnGrid& g = impl.surfel_grid;
+  for (std::size_t c = 0; c < g.columns(); ++c) {
+    std::size_t layers = 0;
+    float last = -std::numeric_limits<float>::infinity();
+    for (std::uint32_t s = g.columnBegin(c); s < g.columnEnd(c); ++s) {
+      if (g.point(s).z() - last > impl.layer_gap) ++layers;
+      last = g.point(s).z();
+    }
+    layers_max = std::max(layers_max, layers);
+  }
+  st.max_layers = layers_max;
+}
+
+}  // namespace detail
+
+bool SurfelMap::empty() const { return impl_->surfels.empty(); }
+std::size_t SurfelMap::size() const { return impl_->surfels.size(); }
+const std::vector<Surfel>& SurfelMap::surfels() const { return impl_->surfels; }
+const Surfel& SurfelMap::surfel(std::size_t i) const { return impl_->surfels.at(i); }
+const std::vector<std::uint32_t>& SurfelMap::traversableIndices() const { return impl_->traversable; }
+const SurfelMapParams& SurfelMap::params() const { return impl_->params; }
+const MapStats& SurfelMap::stats() const { return impl_->stats; }
+const Eigen::Vector3d& SurfelMap::origin() const { return impl_->origin; }
+std::size_t SurfelMap::pointCount() const { return impl_->points.size(); }
+
+Eigen::Vector3d SurfelMap::elevatedPosition(std::size_t i) const { return impl_->toWorld(impl_->elevated.at(i)); }
+
+Eigen::AlignedBox3d SurfelMap::bounds() const {
+  Eigen::AlignedBox3d box;
+  for (const auto& e : impl_->elevated) box.extend(impl_->toWorld(e));
+  return box;
+}
+
+}  // namespace surfel_nav

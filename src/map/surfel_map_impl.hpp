@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <vector>
+
+#include "map/column_grid.hpp"
+#include "surfel_nav/map/surfel_map.hpp"
+
+namespace surfel_nav {
+
+/// Immutable state of a SurfelMap. Everything but `surfels`, `params`, `origin`, `stats` and the points is
+/// derived by finalize().
+struct SurfelMap::Impl {
+  SurfelMapParams params;
+  MapStats stats;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  std::vector<Surfel> surfels;
+  detail::ColumnGrid points;  ///< original (preprocessed) points, local frame, columns of r_s
+
+  // Derived.
+  std::vector<std::uint32_t> traversable;
+  std::vector<Eigen::Vector3f> elevated;  ///< local frame, eq. 7
+  detail::ColumnGrid surfel_grid;         ///< elevated centres, columns of surfaceReach()
+  float reach = 0.f;
+  float half_thickness = 0.f;             ///< cylinder half height along the normal
+  float waffle_half = 0.f;                ///< waffle half height: (floor(t / 2s) + 1/2) s
+  float layer_gap = 0.f;                  ///< surfaces closer than this vertically are one layer
+
+  Eigen::Vector3f toLocal(const Eigen::Vector3d& p) const { return (p - origin).cast<float>(); }
+  Eigen::Vector3d toWorld(const Eigen::Vector3f& p) const { return p.cast<double>() + origin; }
+
+  /// Height of surfel i's elevated plane at local (x, y); its elevated centre's height for steep surfels.
+  float layerZ(std::uint32_t i, float x, float y) const {
+    const Eigen::Vector3f& e = elevated[i];
+    const Eigen::Vector3f& n = surfels[i].normal;
+    if (n.z() < 0.2f) return e.z();
+    return e.z() - (n.x() * (x - e.x()) + n.y() * (y - e.y())) / n.z();
+  }
+};
+
+namespace detail {
+/// Derives the query structures of `impl` from its surfels and points (used by build and load).
+void finalize(SurfelMap::Impl& impl);
+/// Upper bound on dense grid columns any map may allocate.
+constexpr std::size_t kMaxColumns = std::size_t{1} << 28;
+/// Removes non-finite points, applies voxel down-sampling and statistical outlier removal (params).
+std::vector<Eigen::Vector3d> preprocess(const std::vector<Eigen::Vector3d>& in, const PreprocessParams& p,
+                                        std::size_t* finite_count);
+}  // namespace detail
+
+}  // namespace surfel_nav

@@ -1,0 +1,324 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// Saved-map format (little endian): "SNAVMAP1", u32 version, params, origin, stats, surfels, points, and an
+// FNV-1a 64 checksum of everything before it, so that truncated or corrupted files are refused.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+#include <unistd.h>
+
+#include "io/atomic_file.hpp"
+#include "map/surfel_map_impl.hpp"
+#include "surfel_nav/errors.hpp"
+
+namespace surfel_nav {
+namespace detail {
+
+std::string extensionOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
+  std::string ext = path.substr(dot + 1);
+  for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return ext;
+}
+
+void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write, bool binary) {
+  if (path.empty()) throw IoError("cannot write: empty file name");
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
+    if (!out) throw IoError("cannot write '" + path + "': " + std::strerror(errno));
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw IoError("cannot write '" + path + "': write failed (disk full?)");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw IoError("cannot write '" + path + "': " + why);
+  }
+}
+
+}  // namespace detail
+
+namespace {
+
+constexpr char kMagic[8] = {'S', 'N', 'A', 'V', 'M', 'A', 'P', '1'};
+constexpr std::uint32_t kVersion = 1;
+
+std::uint64_t fnv1a(const char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
+  return h;
+}
+
+class Writer {
+public:
+  template <class T>
+  void put(const T& v) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    buf.insert(buf.end(), p, p + sizeof(T));
+  }
+  std::string buf;
+};
+
+class Reader {
+public:
+  Reader(const std::string& b, const std::string& path) : buf_(b), path_(path) {}
+  template <class T>
+  T get() {
+    if (pos_ + sizeof(T) > end_) fail("truncated");
+    T v;
+    std::memcpy(&v, buf_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  void setEnd(std::size_t e) { end_ = e; }
+  std::size_t remaining() const { return end_ - pos_; }
+  [[noreturn]] void fail(const std::string& why) const {
+    throw IoError("cannot load map '" + path_ + "': " + why);
+  }
+
+private:
+  const std::string& buf_;
+  std::string path_;
+  std::size_t pos_ = 0, end_ = 0;
+};
+
+void putRange(Writer& w, const CriticRange& r) {
+  w.put(r.min);
+  w.put(r.max);
+}
+CriticRange getRange(Reader& r) {
+  CriticRange c;
+  c.min = r.get<double>();
+  c.max = r.get<double>();
+  return c;
+}
+
+void putParams(Writer& w, const SurfelMapParams& p) {
+  w.put(p.preprocess.voxel_leaf_m);
+  w.put(static_cast<std::int32_t>(p.preprocess.sor_k));
+  w.put(p.preprocess.sor_stddev);
+  w.put(p.sampling_voxel_m);
+  w.put(p.neighbor_radius_m);
+  w.put(p.disc_radius_m);
+  w.put(static_cast<std::int32_t>(p.min_neighbors));
+  w.put(static_cast<std::uint8_t>(p.plane_fit));
+  w.put(p.ransac_threshold_m);
+  w.put(static_cast<std::int32_t>(p.ransac_max_iterations));
+  w.put(p.ransac_confidence);
+  putRange(w, p.critics.tilt_deg);
+  putRange(w, p.critics.roughness_m);
+  putRange(w, p.critics.height_diff_m);
+  putRange(w, p.critics.clearance_m);
+  w.put(p.critics.w_tilt);
+  w.put(p.critics.w_roughness);
+  w.put(p.critics.w_height_diff);
+  w.put(p.critics.w_clearance);
+  w.put(p.critics.max_cost);
+  w.put(p.elevation_m);
+  w.put(p.waffle_step_m);
+  w.put(p.volume_thickness_m);
+  w.put(p.surface_reach_m);
+}
+
+SurfelMapParams getParams(Reader& r) {
+  SurfelMapParams p;
+  p.preprocess.voxel_leaf_m = r.get<double>();
+  p.preprocess.sor_k = r.get<std::int32_t>();
+  p.preprocess.sor_stddev = r.get<double>();
+  p.sampling_voxel_m = r.get<double>();
+  p.neighbor_radius_m = r.get<double>();
+  p.disc_radius_m = r.get<double>();
+  p.min_neighbors = r.get<std::int32_t>();
+  const auto fit = r.get<std::uint8_t>();
+  if (fit > 1) r.fail("unknown plane fit method " + std::to_string(fit));
+  p.plane_fit = static_cast<PlaneFit>(fit);
+  p.ransac_threshold_m = r.get<double>();
+  p.ransac_max_iterations = r.get<std::int32_t>();
+  p.ransac_confidence = r.get<double>();
+  p.critics.tilt_deg = getRange(r);
+  p.critics.roughness_m = getRange(r);
+  p.critics.height_diff_m = getRange(r);
+  p.critics.clearance_m = getRange(r);
+  p.critics.w_tilt = r.get<double>();
+  p.critics.w_roughness = r.get<double>();
+  p.critics.w_height_diff = r.get<double>();
+  p.critics.w_clearance = r.get<double>();
+  p.critics.max_cost = r.get<double>();
+  p.elevation_m = r.get<double>();
+  p.waffle_step_m = r.get<double>();
+  p.volume_thickness_m = r.get<double>();
+  p.surface_reach_m = r.get<double>();
+  return p;
+}
+
+}  // namespace
+
+void SurfelMap::save(const std::string& path) const {
+  const Impl& m = *impl_;
+  Writer w;
+  w.buf.append(kMagic, sizeof(kMagic));
+  w.put(kVersion);
+  putParams(w, m.params);
+  for (int k = 0; k < 3; ++k) w.put(m.origin[k]);
+  w.put(static_cast<std::uint64_t>(m.stats.points_in));
+  w.put(static_cast<std::uint64_t>(m.stats.points_used));
+  w.put(m.stats.build_seconds);
+  w.put(static_cast<std::uint64_t>(m.surfels.size()));
+  for (const Surfel& s : m.surfels) {
+    for (int k = 0; k < 3; ++k) w.put(s.center[k]);
+    for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
+    w.put(s.tilt_deg);
+    w.put(s.roughness_m);
+    w.put(s.height_diff_m);
+    w.put(s.clearance_m);
+    w.put(s.cost);
+    w.put(s.num_neighbors);
+    w.put(s.failed);
+  }
+  w.put(static_cast<std::uint64_t>(m.points.size()));
+  for (std::uint32_t s = 0; s < m.points.size(); ++s)
+    for (int k = 0; k < 3; ++k) w.put(m.points.point(s)[k]);
+  w.put(fnv1a(w.buf.data(), w.buf.size()));
+  detail::writeFileAtomically(path, [&](std::ostream& out) { out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size())); });
+}
+
+SurfelMap SurfelMap::load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError("cannot load map '" + path + "': " + std::strerror(errno));
+  std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw IoError("cannot load map '" + path + "': read error");
+  Reader r(buf, path);
+  if (buf.size() < sizeof(kMagic) + 12 || std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0)
+    r.fail("not a surfel_nav map file (bad magic)");
+  std::uint64_t stored;
+  std::memcpy(&stored, buf.data() + buf.size() - 8, 8);
+  if (stored != fnv1a(buf.data(), buf.size() - 8)) r.fail("checksum mismatch (truncated or corrupted file)");
+  r.setEnd(buf.size() - 8);
+  for (std::size_t k = 0; k < sizeof(kMagic); ++k) r.get<char>();
+  const auto version = r.get<std::uint32_t>();
+  if (version != kVersion) r.fail("unsupported format version " + std::to_string(version));
+  auto impl = std::make_shared<Impl>();
+  impl->params = getParams(r);
+  try {
+    impl->params.validate();
+  } catch (const ParameterError& e) {
+    r.fail(std::string("invalid parameters: ") + e.what());
+  }
+  for (int k = 0; k < 3; ++k) impl->origin[k] = r.get<double>();
+  if (!impl->origin.allFinite()) r.fail("non-finite origin");
+  impl->stats.points_in = r.get<std::uint64_t>();
+  impl->stats.points_used = r.get<std::uint64_t>();
+  impl->stats.build_seconds = r.get<double>();
+  const auto ns = r.get<std::uint64_t>();
+  constexpr std::size_t kSurfelBytes = 3 * 8 + 3 * 4 + 5 * 4 + 4 + 1;
+  if (ns > r.remaining() / kSurfelBytes) r.fail("surfel count exceeds the file size");
+  impl->surfels.resize(ns);
+  for (Surfel& s : impl->surfels) {
+    for (int k = 0; k < 3; ++k) s.center[k] = r.get<double>();
+    for (int k = 0; k < 3; ++k) s.normal[k] = r.get<float>();
+    s.tilt_deg = r.get<float>();
+    s.roughness_m = r.get<float>();
+    s.height_diff_m = r.get<float>();
+    s.clearance_m = r.get<float>();
+    s.cost = r.get<float>();
+    s.num_neighbors = r.get<std::uint32_t>();
+    s.failed = r.get<std::uint8_t>();
+    if (!s.center.allFinite() || !s.normal.allFinite() || !std::isfinite(s.cost)) r.fail("non-finite surfel");
+  }
+  const auto np = r.get<std::uint64_t>();
+  if (np > r.remaining() / 12) r.fail("point count exceeds the file size");
+  std::vector<Eigen::Vector3f> pts(np);
+  for (auto& p : pts) {
+    for (int k = 0; k < 3; ++k) p[k] = r.get<float>();
+    if (!p.allFinite()) r.fail("non-finite point");
+  }
+  if (r.remaining() != 0) r.fail("trailing bytes after the points");
+  try {
+    impl->points.build(pts, static_cast<float>(impl->params.neighbor_radius_m), detail::kMaxColumns);
+    detail::finalize(*impl);
+  } catch (const CloudError& e) {
+    r.fail(e.what());
+  }
+  return SurfelMap(std::move(impl));
+}
+
+Eigen::Matrix<std::uint8_t, 3, 1> SurfelMap::costColor(const Surfel& s, double max_cost) {
+  if (!s.traversable()) return {255, 0, 0};
+  // Traversable: green (cost 0) -> yellow (M/2) -> orange (M); red is reserved for non-traversable.
+  const double u = std::clamp(static_cast<double>(s.cost) / max_cost, 0.0, 1.0);
+  const double r = u < 0.5 ? 510.0 * u : 255.0;
+  const double g = u < 0.5 ? 200.0 + 110.0 * u : 255.0 - 230.0 * (u - 0.5);
+  return {static_cast<std::uint8_t>(std::lround(r)), static_cast<std::uint8_t>(std::lround(g)), 0};
+}
+
+void SurfelMap::exportCostCloud(const std::string& path) const {
+  const std::string ext = detail::extensionOf(path);
+  const Impl& m = *impl_;
+  if (ext == "pcd") {
+    // PCD v0.7 as PCL writes it; rgb is the packed 0x00RRGGBB word PCL's PointXYZRGB uses. float precision.
+    detail::writeFileAtomically(path, [&](std::ostream& out) {
+      out << "# .PCD v0.7 - surfel_nav cost-coloured surfels\nVERSION 0.7\n"
+          << "FIELDS x y z rgb normal_x normal_y normal_z cost\nSIZE 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F\n"
+          << "COUNT 1 1 1 1 1 1 1 1\nWIDTH " << m.surfels.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
+          << m.surfels.size() << "\nDATA binary\n";
+      Writer w;
+      for (const Surfel& s : m.surfels) {
+        for (int k = 0; k < 3; ++k) w.put(static_cast<float>(s.center[k]));
+        const auto c = costColor(s, m.params.critics.max_cost);
+        w.put(static_cast<std::uint32_t>((c[0] << 16) | (c[1] << 8) | c[2]));
+        for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
+        w.put(s.cost);
+      }
+      out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size()));
+    });
+    return;
+  }
+  if (ext != "ply") throw IoError("cannot export '" + path + "': the extension must be .pcd or .ply");
+  detail::writeFileAtomically(path, [&](std::ostream& out) {
+    out << "ply\nformat binary_little_endian 1.0\n"
+        << "comment surfel_nav cost-coloured surfels; cost in [0, " << m.params.critics.max_cost
+        << "], traversable 0/1\n"
+        << "element vertex " << m.surfels.size() << "\n"
+        << "property double x\nproperty double y\nproperty double z\n"
+        << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        << "property float nx\nproperty float ny\nproperty float nz\n"
+        << "property float cost\nproperty float tilt_deg\nproperty float roughness_m\n"
+        << "property float height_diff_m\nproperty float clearance_m\nproperty uchar traversable\n"
+        << "end_header\n";
+    Writer w;
+    for (const Surfel& s : m.surfels) {
+      for (int k = 0; k < 3; ++k) w.put(s.center[k]);
+      const auto rgb = costColor(s, m.params.critics.max_cost);
+      for (int k = 0; k < 3; ++k) w.put(rgb[k]);
+      for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
+      w.put(s.cost);
+      w.put(s.tilt_deg);
+      w.put(s.roughness_m);
+      w.put(s.height_diff_m);
+      w.put(s.clearance_m);
+      w.put(static_cast<std::uint8_t>(s.traversable()));
+    }
+    out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size()));
+  });
+}
+
+}  // namespace surfel_nav

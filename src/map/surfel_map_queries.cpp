@@ -1,0 +1,220 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// Multi-layer spatial queries of SurfelMap: every query reads the column grid of elevated surfels within a
+// z-window, so surfaces stacked over one x, y (a deck and the road under it) are found and kept apart.
+#include <algorithm>
+#include <cmath>
+
+#include "map/surfel_map_impl.hpp"
+
+namespace surfel_nav {
+namespace {
+
+/// Vertical extent a query must add to a z-window so that surfels up to ~63 deg tilt whose plane passes
+/// through the window are found within `reach` horizontally.
+float slopeMargin(float reach) { return 2.f * reach; }
+
+}  // namespace
+
+SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertical_m) const {
+  const Impl& m = *impl_;
+  SurfacePoint out;
+  if (m.surfels.empty() || !pw.allFinite() || !(max_vertical_m >= 0.0)) return out;
+  const Eigen::Vector3f p = m.toLocal(pw);
+  const float mv = static_cast<float>(max_vertical_m), win = mv + slopeMargin(m.reach), r2 = m.reach * m.reach;
+  // Pass 1: the layer whose plane passes nearest to p vertically.
+  float best_dz = std::numeric_limits<float>::infinity();
+  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
+    const std::uint32_t i = m.surfel_grid.id(slot);
+    const Eigen::Vector3f& e = m.elevated[i];
+    if ((e.head<2>() - p.head<2>()).squaredNorm() > r2) return;
+    best_dz = std::min(best_dz, std::abs(m.layerZ(i, p.x(), p.y()) - p.z()));
+  });
+  if (!(best_dz <= mv)) return out;
+  // Pass 2: within that layer, the horizontally nearest surfel gives the plane.
+  float best_lat = std::numeric_limits<float>::infinity();
+  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
+    const std::uint32_t i = m.surfel_grid.id(slot);
+    const Eigen::Vector3f& e = m.elevated[i];
+    const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
+    if (lat2 > r2) return;
+    if (std::abs(m.layerZ(i, p.x(), p.y()) - p.z()) > best_dz + m.layer_gap) return;
+    if (lat2 < best_lat || (lat2 == best_lat && i < out.surfel)) {
+      best_lat = lat2;
+      out.surfel = i;
+    }
+  });
+  const float z = m.layerZ(out.surfel, p.x(), p.y());
+  out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), z));
+  out.position.head<2>() = pw.head<2>();
+  out.lateral_m = std::sqrt(best_lat);
+  out.offset_m = pw.z() - out.position.z();
+  return out;
+}
+
+std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
+  const Impl& m = *impl_;
+  std::vector<SurfacePoint> layers;
+  if (m.surfels.empty() || !std::isfinite(x) || !std::isfinite(y)) return layers;
+  const Eigen::Vector3f p = m.toLocal(Eigen::Vector3d(x, y, m.origin.z()));
+  struct Cand {
+    float z, lat2;
+    std::uint32_t i;
+  };
+  std::vector<Cand> c;
+  const float r2 = m.reach * m.reach, inf = std::numeric_limits<float>::infinity();
+  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, -inf, inf, [&](std::uint32_t slot) {
+    const std::uint32_t i = m.surfel_grid.id(slot);
+    const float lat2 = (m.elevated[i].head<2>() - p.head<2>()).squaredNorm();
+    if (lat2 <= r2) c.push_back({m.layerZ(i, p.x(), p.y()), lat2, i});
+  });
+  std::sort(c.begin(), c.end(), [](const Cand& a, const Cand& b) { return a.z < b.z || (a.z == b.z && a.i < b.i); });
+  for (std::size_t k = 0; k < c.size();) {
+    std::size_t best = k, j = k + 1;
+    while (j < c.size() && c[j].z - c[j - 1].z <= m.layer_gap) {
+      if (c[j].lat2 < c[best].lat2) best = j;
+      ++j;
+    }
+    SurfacePoint sp;
+    sp.surfel = c[best].i;
+    sp.position = Eigen::Vector3d(x, y, m.toWorld(Eigen::Vector3f(p.x(), p.y(), c[best].z)).z());
+    sp.lateral_m = std::sqrt(c[best].lat2);
+    sp.offset_m = 0.0;
+    layers.push_back(sp);
+    k = j;
+  }
+  return layers;
+}
+
+SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m, bool traversable_only) const {
+  const Impl& m = *impl_;
+  SurfacePoint out;
+  if (m.surfels.empty() || !pw.allFinite() || !(tolerance_m >= 0.0)) return out;
+  const Eigen::Vector3f p = m.toLocal(pw);
+  const float tol = static_cast<float>(tolerance_m), r = tol + m.reach, r2 = m.reach * m.reach;
+  float best = std::numeric_limits<float>::infinity();
+  Eigen::Vector3f best_q = Eigen::Vector3f::Zero();
+  float best_lat2 = 0.f;
+  m.surfel_grid.forEachInBox(p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach),
+                             [&](std::uint32_t slot) {
+                               const std::uint32_t i = m.surfel_grid.id(slot);
+                               if (traversable_only && !m.surfels[i].traversable()) return;
+                               const Eigen::Vector3f& e = m.elevated[i];
+                               const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
+                               const Eigen::Vector3f q =
+                                   lat2 <= r2 ? Eigen::Vector3f(p.x(), p.y(), m.layerZ(i, p.x(), p.y())) : e;
+                               const float d = (q - p).norm();
+                               if (d < best || (d == best && i < out.surfel)) {
+                                 best = d;
+                                 best_q = q;
+                                 best_lat2 = lat2;
+                                 out.surfel = i;
+                               }
+                             });
+  if (!(best <= tol)) return SurfacePoint{};
+  out.position = m.toWorld(best_q);
+  if (best_lat2 <= r2) out.position.head<2>() = pw.head<2>();
+  out.lateral_m = std::sqrt(best_lat2);
+  out.offset_m = pw.z() - out.position.z();
+  return out;
+}
+
+std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, std::size_t k, double max_radius_m) const {
+  const Impl& m = *impl_;
+  std::vector<std::pair<float, std::uint32_t>> c;
+  if (m.surfels.empty() || k == 0 || !pw.allFinite() || !(max_radius_m >= 0.0)) return {};
+  const Eigen::Vector3f p = m.toLocal(pw);
+  const float r = static_cast<float>(max_radius_m), r2 = r * r;
+  m.surfel_grid.forEachInBox(p.x(), p.y(), r, p.z() - r, p.z() + r, [&](std::uint32_t slot) {
+    const std::uint32_t i = m.surfel_grid.id(slot);
+    const float d2 = (m.elevated[i] - p).squaredNorm();
+    if (d2 <= r2) c.emplace_back(d2, i);
+  });
+  const std::size_t kk = std::min(k, c.size());
+  std::partial_sort(c.begin(), c.begin() + kk, c.end());
+  std::vector<std::uint32_t> out(kk);
+  for (std::size_t j = 0; j < kk; ++j) out[j] = c[j].second;
+  return out;
+}
+
+namespace {
+
+/// Offset along the normal and squared distance from the normal axis of p relative to elevated surfel i.
+inline void axial(const SurfelMap::Impl& m, std::uint32_t i, const Eigen::Vector3f& p, float& h, float& rho2) {
+  const Eigen::Vector3f q = p - m.elevated[i];
+  h = q.dot(m.surfels[i].normal);
+  rho2 = std::max(0.f, q.squaredNorm() - h * h);
+}
+
+}  // namespace
+
+bool SurfelMap::inCylinder(std::size_t i, const Eigen::Vector3d& pw) const {
+  const Impl& m = *impl_;
+  float h, rho2;
+  axial(m, static_cast<std::uint32_t>(i), m.toLocal(pw), h, rho2);
+  return rho2 <= m.reach * m.reach && std::abs(h) <= m.half_thickness;
+}
+
+bool SurfelMap::inWaffle(std::size_t i, const Eigen::Vector3d& pw) const {
+  const Impl& m = *impl_;
+  float h, rho2;
+  axial(m, static_cast<std::uint32_t>(i), m.toLocal(pw), h, rho2);
+  // Stacked discs at offsets k * s_size, |k| <= floor(t / 2s), each standing for a slab s_size thick.
+  return rho2 <= m.reach * m.reach && std::abs(h) <= m.waffle_half;
+}
+
+SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) const {
+  const Impl& m = *impl_;
+  SurfacePoint out;
+  if (m.surfels.empty() || !pw.allFinite()) return out;
+  const Eigen::Vector3f p = m.toLocal(pw);
+  const float half = model == VolumeModel::Cylinder ? m.half_thickness : m.waffle_half;
+  const float win = half + slopeMargin(m.reach), r2 = m.reach * m.reach;
+  float best_rho2 = std::numeric_limits<float>::infinity(), best_h = 0.f;
+  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
+    const std::uint32_t i = m.surfel_grid.id(slot);
+    float h, rho2;
+    axial(m, i, p, h, rho2);
+    if (rho2 > r2 || std::abs(h) > half) return;
+    if (rho2 < best_rho2 || (rho2 == best_rho2 && i < out.surfel)) {
+      best_rho2 = rho2;
+      best_h = h;
+      out.surfel = i;
+    }
+  });
+  if (out.surfel == SurfacePoint::kNone) return out;
+  out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), m.layerZ(out.surfel, p.x(), p.y())));
+  out.position.head<2>() = pw.head<2>();
+  out.lateral_m = std::sqrt(best_rho2);
+  out.offset_m = best_h;
+  return out;
+}
+
+double SurfelMap::costAt(const Eigen::Vector3d& p) const {
+  const SurfacePoint s = occupant(p);
+  return s ? impl_->surfels[s.surfel].cost : impl_->params.critics.max_cost;
+}
+
+bool SurfelMap::traversableAt(const Eigen::Vector3d& p) const {
+  const SurfacePoint s = occupant(p);
+  return s && impl_->surfels[s.surfel].traversable();
+}
+
+bool SurfelMap::anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const {
+  const Impl& m = *impl_;
+  if (m.points.size() == 0) return false;
+  const Eigen::Vector3f c = m.toLocal(pose.translation());
+  const Eigen::Matrix3f rt = pose.linear().transpose().cast<float>();
+  const Eigen::Vector3f hf = half.cast<float>();
+  const float r = hf.norm();
+  bool hit = false;
+  // A bounding sphere selects candidate columns; the exact test is in the box frame.
+  m.points.forEachInBox(c.x(), c.y(), r, c.z() - r, c.z() + r, [&](std::uint32_t slot) {
+    if (hit) return;
+    const Eigen::Vector3f q = rt * (m.points.point(slot) - c);
+    hit = std::abs(q.x()) <= hf.x() && std::abs(q.y()) <= hf.y() && std::abs(q.z()) <= hf.z();
+  });
+  return hit;
+}
+
+}  // namespace surfel_nav
