@@ -30,7 +30,7 @@ add_library(surfel_nav SHARED
   src/map/preprocess.cpp
   src/io/cloud_io.cpp
   src/pcl/from_pcl.cpp
-#SCENES
+  src/scenes/scenes.cpp
 )
 add_library(surfel_nav::surfel_nav ALIAS surfel_nav)
 target_compile_features(surfel_nav PUBLIC cxx_std_17)

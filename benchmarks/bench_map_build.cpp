@@ -1,0 +1,542 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+
+// bench_map_build: times SurfelMap::build() against a reference pipeline written with plain PCL calls the way
+// the paper's published implementation (vox_nav) builds its surfels (paper Sec. III-A), on the same synthetic
+// terrain, and compares their peak memory and the accuracy of their normals.
+//
+// Each pipeline runs in its own fork()ed child, so the peak RSS of one does not leak into the other; the
+// parent generates the cloud once before forking and reads each child's ru_maxrss with wait4().
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/filters/uniform_sampling.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/pcl_config.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <sys/resource.h>
+#include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "surfel_nav/map/cost_critics.hpp"
+#include "surfel_nav/map/surfel_map.hpp"
+#include "surfel_nav/version.hpp"
+#include "terrain.hpp"
+
+namespace {
+
+using surfel_nav::CriticValues;
+using surfel_nav::SurfelMap;
+using surfel_nav::SurfelMapParams;
+using Clock = std::chrono::steady_clock;
+
+constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kKiBPerMiB = 1024.0;
+
+// ----------------------------------------------------------------------------------------------------------
+// Parameters and results
+// ----------------------------------------------------------------------------------------------------------
+
+/// The map parameters both pipelines use: library defaults, d_s = 0.2 m, r_s = 0.6 m.
+SurfelMapParams benchParams(int threads) {
+  SurfelMapParams p;
+  p.sampling_voxel_m = 0.2;
+  p.neighbor_radius_m = 0.6;
+  p.num_threads = threads;
+  return p;
+}
+
+/// What a child reports back through its pipe (plain data: it is written as raw bytes).
+struct PipelineResult {
+  bool ok = false;
+  double seconds = 0.0;           ///< Wall time of the timed pipeline.
+  std::uint64_t surfels = 0;      ///< Surfels produced (the library counts TooFewPoints surfels too).
+  std::uint64_t fitted = 0;       ///< Surfels with a fitted plane, over which the normal error is averaged.
+  double normal_error_deg = 0.0;  ///< Mean angle between fitted and analytic normals, |dot| (orientation-free).
+  char error[256] = {};
+};
+
+/// A PipelineResult plus the child's peak resident set size, as the parent measured it.
+struct Measured {
+  PipelineResult result;
+  double peak_rss_mb = 0.0;
+};
+
+/// One line of the report.
+struct Row {
+  std::size_t points = 0;
+  double baseline_rss_mb = 0.0;  ///< Parent RSS before the cloud was generated (program and shared libraries).
+  double cloud_rss_mb = 0.0;     ///< Parent RSS right after the cloud was generated.
+  Measured library;
+  std::optional<Measured> reference;  ///< Empty when skipped.
+  std::string reference_note;         ///< Why the reference was skipped or failed.
+};
+
+/// Angle between a fitted normal and the analytic one, ignoring orientation [deg].
+double normalErrorDeg(const Eigen::Vector3d& fitted, const Eigen::Vector3d& center) {
+  const Eigen::Vector3d truth = surfel_nav::bench::terrainNormal(center.x(), center.y());
+  const double c = std::min(1.0, std::abs(fitted.normalized().dot(truth)));
+  return std::acos(c) * kRadToDeg;
+}
+
+// ----------------------------------------------------------------------------------------------------------
+// (a) The library
+// ----------------------------------------------------------------------------------------------------------
+
+PipelineResult runLibrary(const std::vector<Eigen::Vector3d>& points, int threads) {
+  PipelineResult r;
+  const auto t0 = Clock::now();
+  const SurfelMap map = SurfelMap::build(points, benchParams(threads));
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  double sum = 0.0;
+  for (const surfel_nav::Surfel& s : map.surfels()) {
+    if (s.failed & surfel_nav::kTooFewPoints) continue;  // no plane fitted: its normal is a placeholder
+    sum += normalErrorDeg(s.normal.cast<double>(), s.center);
+    ++r.fitted;
+  }
+  r.surfels = map.size();
+  r.normal_error_deg = r.fitted > 0 ? sum / static_cast<double>(r.fitted) : 0.0;
+  r.ok = true;
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------------------
+// (b) The reference: plain PCL, single-threaded, structured like vox_nav's surfel construction
+// ----------------------------------------------------------------------------------------------------------
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+/// One reference surfel: centre, plane, critics and cost.
+struct ReferenceSurfel {
+  Eigen::Vector3f center;
+  Eigen::Vector4f plane;  ///< (A, B, C, D), unit (A, B, C), C >= 0.
+  CriticValues critics;
+  double cost = 0.0;
+};
+
+Cloud::Ptr toPcl(const std::vector<Eigen::Vector3d>& points) {
+  Cloud::Ptr cloud(new Cloud);
+  cloud->reserve(points.size());
+  for (const auto& p : points)
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+  return cloud;
+}
+
+/// P_S: pcl::UniformSampling with leaf d_s keeps, in each voxel, the point nearest the voxel centre.
+Cloud::Ptr uniformSample(const Cloud::Ptr& cloud, double leaf) {
+  pcl::UniformSampling<pcl::PointXYZ> sampling;
+  sampling.setInputCloud(cloud);
+  sampling.setRadiusSearch(leaf);
+  Cloud::Ptr centres(new Cloud);
+  sampling.filter(*centres);
+  return centres;
+}
+
+/// RANSAC plane fit of one neighbourhood (eq. 1); a fresh SACSegmentation per surfel, as vox_nav does.
+/// Returns false when PCL finds no plane.
+bool fitPlane(const Cloud::Ptr& patch, const SurfelMapParams& p, Eigen::Vector4f* plane) {
+  pcl::SACSegmentation<pcl::PointXYZ> seg;
+  seg.setOptimizeCoefficients(true);  // least-squares refinement on the inliers, like the library's fit
+  seg.setModelType(pcl::SACMODEL_PLANE);
+  seg.setMethodType(pcl::SAC_RANSAC);
+  seg.setDistanceThreshold(p.ransac_threshold_m);
+  seg.setMaxIterations(p.ransac_max_iterations);
+  seg.setProbability(p.ransac_confidence);
+  seg.setInputCloud(patch);
+  pcl::ModelCoefficients coefficients;
+  pcl::PointIndices inliers;
+  seg.segment(inliers, coefficients);
+  if (coefficients.values.size() != 4 || inliers.indices.empty()) return false;
+  Eigen::Vector4f abcd(coefficients.values[0], coefficients.values[1], coefficients.values[2], coefficients.values[3]);
+  const float norm = abcd.head<3>().norm();
+  if (!(norm > 0.f)) return false;
+  abcd /= norm;
+  if (abcd.z() < 0.f) abcd = -abcd;  // orient the normal up, n_z >= 0
+  *plane = abcd;
+  return true;
+}
+
+/// The four critics of one patch against its plane, straight from the paper's equations.
+CriticValues referenceCritics(const Eigen::Vector4f& plane, const Cloud& patch) {
+  const Eigen::Vector3d n = plane.head<3>().cast<double>();  // unit, so the denominators of eqs. 3, 5 are 1
+  const double d = plane.w();
+  CriticValues c;
+  // eq. 2: t_s = max(|atan2(n_x, n_z)|, |atan2(n_y, n_z)|)
+  c.tilt_deg = std::max(std::abs(std::atan2(n.x(), n.z())), std::abs(std::atan2(n.y(), n.z()))) * kRadToDeg;
+  double sum_abs = 0.0;
+  double z_min = std::numeric_limits<double>::infinity();
+  double z_max = -std::numeric_limits<double>::infinity();
+  double above = -std::numeric_limits<double>::infinity();
+  for (const pcl::PointXYZ& q : patch) {
+    const double dist = n.x() * q.x + n.y() * q.y + n.z() * q.z + d;  // signed distance (A P + D) / |(A,B,C)|
+    sum_abs += std::abs(dist);                                      // eq. 3
+    z_min = std::min(z_min, static_cast<double>(q.z));              // eq. 4
+    z_max = std::max(z_max, static_cast<double>(q.z));
+    above = std::max(above, dist);                                  // eq. 5
+  }
+  c.roughness_m = sum_abs / static_cast<double>(patch.size());  // eq. 3: pd_s = 1/j sum |dist|
+  c.height_diff_m = z_max - z_min;                             // eq. 4: hd_s = max P_z - min P_z
+  c.clearance_m = above;                                       // eq. 5: gc_s = max signed dist
+  return c;
+}
+
+/// eq. 6: J_s = w_t t_s + w_pd pd_s + w_hd hd_s + w_gc gc_s.
+double referenceCost(const CriticValues& c, const surfel_nav::CriticParams& w) {
+  return w.w_tilt * c.tilt_deg + w.w_roughness * c.roughness_m + w.w_height_diff * c.height_diff_m +
+         w.w_clearance * c.clearance_m;
+}
+
+/// The whole reference pipeline on a PCL cloud: sampling, kd-tree, and per centre radius search, copy, RANSAC
+/// and critics.
+std::vector<ReferenceSurfel> referenceSurfels(const Cloud::Ptr& cloud, const SurfelMapParams& p) {
+  const Cloud::Ptr centres = uniformSample(cloud, p.sampling_voxel_m);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+
+  std::vector<ReferenceSurfel> surfels;
+  std::vector<int> indices;
+  std::vector<float> sq_dists;
+  for (const pcl::PointXYZ& c : *centres) {
+    if (tree.radiusSearch(c, p.neighbor_radius_m, indices, sq_dists) < p.min_neighbors) continue;
+    Cloud::Ptr patch(new Cloud);
+    patch->reserve(indices.size());
+    for (int i : indices) patch->push_back((*cloud)[i]);
+    ReferenceSurfel s;
+    if (!fitPlane(patch, p, &s.plane)) continue;
+    s.center = c.getVector3fMap();
+    s.critics = referenceCritics(s.plane, *patch);
+    s.cost = referenceCost(s.critics, p.critics);
+    surfels.push_back(s);
+  }
+  return surfels;
+}
+
+PipelineResult runReference(const std::vector<Eigen::Vector3d>& points) {
+  PipelineResult r;
+  const SurfelMapParams p = benchParams(1);
+  const Cloud::Ptr cloud = toPcl(points);  // not timed: vox_nav starts from a PCL cloud
+  const auto t0 = Clock::now();
+  const std::vector<ReferenceSurfel> surfels = referenceSurfels(cloud, p);
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+
+  double sum = 0.0;
+  for (const ReferenceSurfel& s : surfels) sum += normalErrorDeg(s.plane.head<3>().cast<double>(), s.center.cast<double>());
+  r.surfels = surfels.size();
+  r.fitted = surfels.size();
+  r.normal_error_deg = r.fitted > 0 ? sum / static_cast<double>(r.fitted) : 0.0;
+  r.ok = true;
+  return r;
+}
+
+// ----------------------------------------------------------------------------------------------------------
+// Processes and memory
+// ----------------------------------------------------------------------------------------------------------
+
+/// Resident set size of this process now [MiB] (/proc/self/statm).
+double currentRssMb() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages_total = 0, pages_resident = 0;
+  if (!(statm >> pages_total >> pages_resident)) return 0.0;
+  return static_cast<double>(pages_resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+PipelineResult failure(const std::string& what) {
+  PipelineResult r;
+  std::snprintf(r.error, sizeof(r.error), "%s", what.c_str());
+  return r;
+}
+
+/// Runs `job` in a fork()ed child and returns its result and its peak RSS (ru_maxrss from wait4). The child
+/// starts with the parent's pages (the cloud among them), so the cloud counts in every child's peak.
+Measured runInChild(const std::function<PipelineResult()>& job) {
+  Measured m;
+  int fds[2];
+  if (pipe(fds) != 0) {
+    m.result = failure(std::string("pipe() failed: ") + std::strerror(errno));
+    return m;
+  }
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    m.result = failure(std::string("fork() failed: ") + std::strerror(errno));
+    return m;
+  }
+  if (pid == 0) {  // child: run, report, leave without running the parent's atexit handlers
+    close(fds[0]);
+    PipelineResult r;
+    try {
+      r = job();
+    } catch (const std::exception& e) {
+      r = failure(e.what());
+    } catch (...) {
+      r = failure("unknown exception");
+    }
+    const char* bytes = reinterpret_cast<const char*>(&r);
+    std::size_t done = 0;
+    while (done < sizeof(r)) {
+      const ssize_t n = write(fds[1], bytes + done, sizeof(r) - done);
+      if (n <= 0) _exit(2);
+      done += static_cast<std::size_t>(n);
+    }
+    close(fds[1]);
+    _exit(0);
+  }
+
+  close(fds[1]);
+  PipelineResult r;
+  char* bytes = reinterpret_cast<char*>(&r);
+  std::size_t got = 0;
+  while (got < sizeof(r)) {
+    const ssize_t n = read(fds[0], bytes + got, sizeof(r) - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    got += static_cast<std::size_t>(n);
+  }
+  close(fds[0]);
+  int status = 0;
+  struct rusage usage {};
+  while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
+  }
+  m.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / kKiBPerMiB;  // Linux: KiB
+  if (got == sizeof(r)) {
+    m.result = r;
+  } else if (WIFSIGNALED(status)) {
+    m.result = failure(std::string("child killed by signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                       strsignal(WTERMSIG(status)) + ")");
+  } else {
+    m.result = failure("child exited with status " + std::to_string(WEXITSTATUS(status)) + " without a result");
+  }
+  return m;
+}
+
+// ----------------------------------------------------------------------------------------------------------
+// Machine description and output
+// ----------------------------------------------------------------------------------------------------------
+
+std::string compilerName() {
+#if defined(__clang__)
+  return std::string("Clang ") + __clang_version__;
+#elif defined(__GNUC__)
+  return std::string("GCC ") + __VERSION__;
+#else
+  return "unknown";
+#endif
+}
+
+std::string cpuModel() {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+nlohmann::json machineJson(int threads) {
+  struct utsname un {};
+  uname(&un);
+  nlohmann::json m;
+  m["cores"] = std::thread::hardware_concurrency();
+  m["cpu"] = cpuModel();
+  m["compiler"] = compilerName();
+#ifdef NDEBUG
+  m["build_type"] = "release (NDEBUG)";
+#else
+  m["build_type"] = "debug (assertions on)";
+#endif
+  m["os"] = std::string(un.sysname) + " " + un.release + " " + un.machine;
+  m["pcl"] = PCL_VERSION_PRETTY;
+  m["surfel_nav"] = SURFEL_NAV_VERSION_STRING;
+  m["library_threads"] = threads;  // 0 = all cores
+  m["reference_threads"] = 1;
+  return m;
+}
+
+/// A measured number, or null when the pipeline was skipped or failed.
+nlohmann::json orNull(const std::optional<Measured>& m, double (*get)(const Measured&)) {
+  if (!m || !m->result.ok) return nullptr;
+  return get(*m);
+}
+
+nlohmann::json rowJson(const Row& r) {
+  const std::optional<Measured> lib(r.library);
+  const double mpoints = static_cast<double>(r.points) / 1e6;
+  nlohmann::json j;
+  j["points"] = r.points;
+  j["surfels"] = r.library.result.ok ? nlohmann::json(r.library.result.surfels) : nlohmann::json(nullptr);
+  j["build_s"] = orNull(lib, [](const Measured& m) { return m.result.seconds; });
+  j["reference_s"] = orNull(r.reference, [](const Measured& m) { return m.result.seconds; });
+  j["speedup_vs_reference"] = (r.library.result.ok && r.reference && r.reference->result.ok)
+                                  ? nlohmann::json(r.reference->result.seconds / r.library.result.seconds)
+                                  : nlohmann::json(nullptr);
+  j["peak_rss_mb"] = orNull(lib, [](const Measured& m) { return m.peak_rss_mb; });
+  j["reference_peak_rss_mb"] = orNull(r.reference, [](const Measured& m) { return m.peak_rss_mb; });
+  j["normal_error_deg"] = orNull(lib, [](const Measured& m) { return m.result.normal_error_deg; });
+  j["reference_normal_error_deg"] = orNull(r.reference, [](const Measured& m) { return m.result.normal_error_deg; });
+  j["build_s_per_mpoint"] = r.library.result.ok ? nlohmann::json(r.library.result.seconds / mpoints) : nlohmann::json(nullptr);
+  j["cloud_rss_mb"] = r.cloud_rss_mb;
+  j["baseline_rss_mb"] = r.baseline_rss_mb;
+  j["reference_surfels"] = (r.reference && r.reference->result.ok) ? nlohmann::json(r.reference->result.surfels)
+                                                                   : nlohmann::json(nullptr);
+  if (!r.library.result.ok) j["error"] = r.library.result.error;
+  if (!r.reference_note.empty()) j["reference_note"] = r.reference_note;
+  return j;
+}
+
+/// "%*.*f" of a value, or "-" when it is absent.
+std::string cell(bool present, double v, int precision) {
+  if (!present) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", precision, v);
+  return buf;
+}
+
+void printHeader() {
+  std::printf("%9s %8s %8s %9s %9s %8s %8s %8s %8s %9s %9s\n", "points", "surfels", "build_s", "s/Mpoint", "ref_s",
+              "speedup", "rss_MB", "ref_MB", "cloud_MB", "nerr_deg", "ref_nerr");
+}
+
+void printRow(const Row& r) {
+  const bool lib = r.library.result.ok;
+  const bool ref = r.reference && r.reference->result.ok;
+  const PipelineResult& a = r.library.result;
+  const double mpoints = static_cast<double>(r.points) / 1e6;
+  std::printf("%9zu %8s %8s %9s %9s %8s %8s %8s %8.1f %9s %9s\n", r.points,
+              lib ? std::to_string(a.surfels).c_str() : "-", cell(lib, a.seconds, 3).c_str(),
+              cell(lib, a.seconds / mpoints, 3).c_str(), cell(ref, ref ? r.reference->result.seconds : 0.0, 2).c_str(),
+              cell(lib && ref, ref ? r.reference->result.seconds / a.seconds : 0.0, 1).c_str(),
+              cell(lib, r.library.peak_rss_mb, 1).c_str(), cell(ref, ref ? r.reference->peak_rss_mb : 0.0, 1).c_str(),
+              r.cloud_rss_mb, cell(lib, a.normal_error_deg, 3).c_str(),
+              cell(ref, ref ? r.reference->result.normal_error_deg : 0.0, 3).c_str());
+  std::fflush(stdout);
+}
+
+// ----------------------------------------------------------------------------------------------------------
+// One size
+// ----------------------------------------------------------------------------------------------------------
+
+struct Options {
+  std::vector<std::size_t> sizes{100000, 1000000, 4000000};
+  bool reference = true;
+  std::size_t reference_max_points = 1000000;
+  int threads = 0;
+  std::uint64_t seed = 20260101;
+  std::string json_path;
+};
+
+Row benchmarkSize(std::size_t n, const Options& opt) {
+  Row row;
+  row.points = n;
+  row.baseline_rss_mb = currentRssMb();
+  const std::vector<Eigen::Vector3d> cloud = surfel_nav::bench::makeTerrain(n, opt.seed);
+  row.cloud_rss_mb = currentRssMb();
+
+  row.library = runInChild([&] { return runLibrary(cloud, opt.threads); });
+  if (!row.library.result.ok) std::fprintf(stderr, "library build failed at %zu points: %s\n", n, row.library.result.error);
+
+  if (!opt.reference) {
+    row.reference_note = "skipped (--no-reference)";
+  } else if (n > opt.reference_max_points) {
+    row.reference_note = "skipped: " + std::to_string(n) + " points > --reference-max-points " +
+                         std::to_string(opt.reference_max_points);
+  } else {
+    row.reference = runInChild([&] { return runReference(cloud); });
+    if (!row.reference->result.ok) {
+      row.reference_note = std::string("failed: ") + row.reference->result.error;
+      std::fprintf(stderr, "reference failed at %zu points: %s\n", n, row.reference->result.error);
+    }
+  }
+  return row;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options opt;
+  std::size_t points = 0;
+  bool no_reference = false;
+
+  CLI::App app{"Times SurfelMap::build() (d_s 0.2 m, r_s 0.6 m) against a single-threaded plain-PCL reference "
+               "pipeline in the style of vox_nav, on a synthetic 0.1 m-grid terrain; reports time, speedup, "
+               "peak RSS of each (measured in separate child processes) and mean normal error against the "
+               "analytic terrain normals."};
+  app.add_option("--points", points, "Benchmark only this cloud size (default: 100000, 1000000 and 4000000)")
+      ->check(CLI::Range(std::size_t{3}, std::size_t{200000000}));
+  app.add_flag("--no-reference", no_reference, "Skip the (slow) PCL reference pipeline");
+  app.add_option("--reference-max-points", opt.reference_max_points,
+                 "Skip the reference above this many points (its fields become null)")
+      ->capture_default_str();
+  app.add_option("--threads", opt.threads, "Library worker threads, 0 = all cores")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--seed", opt.seed, "Seed of the terrain noise")->capture_default_str();
+  app.add_option("--json", opt.json_path, "Also write the results to this JSON file");
+  CLI11_PARSE(app, argc, argv);
+  if (points > 0) opt.sizes = {points};
+  opt.reference = !no_reference;
+
+  const nlohmann::json machine = machineJson(opt.threads);
+  std::printf("bench_map_build: surfel_nav %s, %s, %u cores, library threads %s, reference 1 thread\n",
+              SURFEL_NAV_VERSION_STRING, compilerName().c_str(), std::thread::hardware_concurrency(),
+              opt.threads == 0 ? "all" : std::to_string(opt.threads).c_str());
+  std::printf("d_s 0.2 m, r_s 0.6 m; MB = 2^20 bytes; rss_MB, ref_MB = peak RSS (ru_maxrss) of the pipeline's own\n"
+              "child process, which inherits the cloud; cloud_MB = parent RSS after generating the cloud, shared\n"
+              "library pages included (a child counts only the library pages it touches itself);\n"
+              "nerr = mean angle between fitted and analytic normals [deg]\n\n");
+  printHeader();
+
+  std::vector<Row> rows;
+  bool failed = false;
+  for (std::size_t n : opt.sizes) {
+    rows.push_back(benchmarkSize(n, opt));
+    printRow(rows.back());
+    failed = failed || !rows.back().library.result.ok || (rows.back().reference && !rows.back().reference->result.ok);
+  }
+  for (const Row& r : rows)
+    if (!r.reference_note.empty()) std::printf("note: %zu points: reference %s\n", r.points, r.reference_note.c_str());
+
+  if (!opt.json_path.empty()) {
+    nlohmann::json out;
+    out["machine"] = machine;
+    out["results"] = nlohmann::json::array();
+    for (const Row& r : rows) out["results"].push_back(rowJson(r));
+    std::ofstream f(opt.json_path);
+    f << out.dump(2) << "\n";
+    if (!f) {
+      std::fprintf(stderr, "cannot write %s\n", opt.json_path.c_str());
+      return 1;
+    }
+  }
+  return failed ? 1 : 0;
+}

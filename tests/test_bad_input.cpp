@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// Every bad input of the map build gives its documented exception with a specific message.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+#include <limits>
+
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/io/cloud_io.hpp"
+#include "surfel_nav/map/cost_critics.hpp"
+#include "test_util.hpp"
+
+namespace surfel_nav {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <class E, class F>
+void expectError(F&& f, const std::string& needle) {
+  try {
+    f();
+    FAIL() << "no exception; expected one mentioning '" << needle << "'";
+  } catch (const E& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  } catch (const std::exception& e) {
+    FAIL() << "wrong exception type: " << e.what();
+  }
+}
+
+std::string writeFile(const std::string& name, const std::string& content) {
+  const fs::path dir = fs::temp_directory_path() / ("surfel_nav_bad_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string path = (dir / name).string();
+  std::ofstream(path, std::ios::binary) << content;
+  return path;
+}
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+TEST(BadInput, EmptyCloud) { expectError<CloudError>([] { SurfelMap::build({}); }, "empty"); }
+
+TEST(BadInput, AllPointsNonFinite) {
+  expectError<CloudError>([] { SurfelMap::build({{kNaN, 0, 0}, {0, kInf, 0}, {1, 1, -kInf}}); }, "NaN or Inf");
+}
+
+TEST(BadInput, FewerPointsThanAPlaneNeeds) {
+  expectError<CloudError>([] { SurfelMap::build({{0, 0, 0}, {1, 0, 0}, {kNaN, 0, 0}}); }, "at least 3");
+}
+
+TEST(BadInput, CollinearOrIdenticalPoints) {
+  std::vector<Eigen::Vector3d> line, same(50, Eigen::Vector3d(3, 4, 5));
+  for (int i = 0; i < 100; ++i) line.emplace_back(0.1 * i, 0.05 * i, 0.02 * i);
+  expectError<CloudError>([&] { SurfelMap::build(line); }, "collinear");
+  expectError<CloudError>([&] { SurfelMap::build(same); }, "identical");
+}
+
+TEST(BadInput, NonPositiveLengths) {
+  const auto pts = test::flatPlane(1.0);
+  const std::vector<std::pair<std::string, std::function<void(SurfelMapParams&, double)>>> cases = {
+      {"sampling_voxel_m", [](SurfelMapParams& p, double v) { p.sampling_voxel_m = v; }},
+      {"neighbor_radius_m", [](SurfelMapParams& p, double v) { p.neighbor_radius_m = v; }},
+      {"waffle_step_m", [](SurfelMapParams& p, double v) { p.waffle_step_m = v; }},
+      {"volume_thickness_m", [](SurfelMapParams& p, double v) { p.volume_thickness_m = v; }},
+      {"ransac_threshold_m", [](SurfelMapParams& p, double v) { p.ransac_threshold_m = v; }},
+  };
+  for (const auto& [name, set] : cases)
+    for (const double v : {0.0, -0.2, kNaN}) {
+      SurfelMapParams p;
+      set(p, v);
+      expectError<ParameterError>([&] { SurfelMap::build(pts, p); }, name);
+    }
+  SurfelMapParams p;
+  p.elevation_m = -1.0;
+  expectError<ParameterError>([&] { SurfelMap::build(pts, p); }, "elevation_m");
+}
+
+TEST(BadInput, RangeWithMinAboveMax) {
+  SurfelMapParams p;
+  p.critics.roughness_m = {0.1, 0.05};
+  expectError<ParameterError>([&] { SurfelMap::build(test::flatPlane(1.0), p); }, "roughness_m");
+  p = {};
+  p.critics.tilt_deg = {30, 10};
+  expectError<ParameterError>([&] { p.validate(); }, "min 30 > max 10");
+}
+
+TEST(BadInput, WeightsAllZeroOrNegative) {
+  CriticParams c;
+  c.w_tilt = c.w_roughness = c.w_height_diff = c.w_clearance = 0.0;
+  expectError<ParameterError>([&] { CostCritics{c}; }, "all zero");
+  c = {};
+  c.w_clearance = -0.1;
+  expectError<ParameterError>([&] { CostCritics{c}; }, "w_clearance");
+  SurfelMapParams p;
+  p.critics = c;
+  expectError<ParameterError>([&] { SurfelMap::build(test::flatPlane(1.0), p); }, "w_clearance");
+}
+
+TEST(BadInput, MissingUnreadableOrMalformedCloudFiles) {
+  expectError<IoError>([] { loadCloud("/nonexistent/cloud.pcd"); }, "No such file");
+  expectError<IoError>([] { SurfelMap::fromFile("/nonexistent/cloud.ply"); }, "No such file");
+  expectError<IoError>([] { loadCloud(fs::temp_directory_path().string()); }, "directory");
+  expectError<IoError>([] { loadCloud(writeFile("cloud.xyz", "1 2 3\n")); }, "extension");
+  expectError<IoError>([] { loadCloud(writeFile("garbage.pcd", "this is not a point cloud\n\x01\x02")); }, "malformed");
+  expectError<IoError>([] { loadCloud(writeFile("garbage.ply", "ply\nformat nonsense\n")); }, "malformed");
+  const std::string header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000\nDATA binary\n";
+  expectError<IoError>([&] { loadCloud(writeFile("truncated.pcd", header + std::string(100, '\0'))); }, "");
+  const std::string no_xyz =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
+  expectError<IoError>([&] { loadCloud(writeFile("noxyz.pcd", no_xyz)); }, "no 'x' field");
+}
+
+TEST(BadInput, BadSavedMaps) {
+  expectError<IoError>([] { SurfelMap::load("/nonexistent/map.surfels"); }, "No such file");
+  expectError<IoError>([] { SurfelMap::load(writeFile("junk.surfels", "hello world, not a map at all")); }, "bad magic");
+  const SurfelMap map = SurfelMap::build(test::flatPlane(1.0));
+  const std::string path = writeFile("good.surfels", "");
+  map.save(path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  expectError<IoError>([&] { SurfelMap::load(writeFile("cut.surfels", bytes.substr(0, bytes.size() / 2))); },
+                       "checksum");
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x5a;
+  expectError<IoError>([&] { SurfelMap::load(writeFile("flip.surfels", flipped)); }, "checksum");
+}
+
+TEST(BadInput, MemoryLimitIsCheckedUpFront) {
+  SurfelMapParams p;
+  p.memory_limit_bytes = 1 << 20;  // 1 MiB
+  expectError<CloudError>([&] { SurfelMap::build(test::flatPlane(5.0), p); }, "would need about");
+}
+
+}  // namespace
+}  // namespace surfel_nav

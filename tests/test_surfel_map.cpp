@@ -1,0 +1,266 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// SurfelMap: layers, queries, occupancy volume, determinism, large coordinates, save/load and export.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <unistd.h>
+
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/io/cloud_io.hpp"
+#include "test_util.hpp"
+
+namespace surfel_nav {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// A road (z = 0, 30 m x 30 m) with a flat deck 5 m above it over x in [-6, 6], y in [-2, 2].
+std::vector<Eigen::Vector3d> roadUnderDeck() {
+  auto pts = test::heightField(-15, 15, -15, 15, 0.1, [](double, double) { return 0.0; }, 0.005, 3);
+  const auto deck = test::heightField(-6, 6, -2, 2, 0.1, [](double, double) { return 5.0; }, 0.005, 4);
+  pts.insert(pts.end(), deck.begin(), deck.end());
+  return pts;
+}
+
+std::vector<Eigen::Vector3d> hills(double half = 12.0) {
+  return test::heightField(-half, half, -half, half, 0.1,
+                           [](double x, double y) { return 1.5 * std::sin(x / 4.0) * std::cos(y / 5.0); }, 0.02);
+}
+
+std::string tmpPath(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("surfel_nav_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+TEST(SurfelMap, BridgeKeepsTwoLayers) {
+  const SurfelMap map = SurfelMap::build(roadUnderDeck());
+  EXPECT_EQ(map.stats().max_layers, 2u);
+  const double de = map.params().elevation_m;
+  const auto layers = map.layersAt(0.3, 0.4);
+  ASSERT_EQ(layers.size(), 2u);
+  EXPECT_NEAR(layers[0].position.z(), 0.0 + de, 0.02);
+  EXPECT_NEAR(layers[1].position.z(), 5.0 + de, 0.02);
+  for (const auto& l : layers) {
+    EXPECT_TRUE(map.surfel(l.surfel).traversable());
+    EXPECT_LT(map.surfel(l.surfel).cost, 20.0);
+  }
+  // Queries near each height find that layer and never the other one.
+  EXPECT_NEAR(map.surfaceNear({0.3, 0.4, 4.9}, 1.0).position.z(), 5.0 + de, 0.02);
+  EXPECT_NEAR(map.surfaceNear({0.3, 0.4, 0.5}, 1.0).position.z(), de, 0.02);
+  EXPECT_FALSE(map.surfaceNear({0.3, 0.4, 2.6}, 1.0));
+  EXPECT_NEAR(map.occupant({0.3, 0.4, 5.25}).position.z(), 5.0 + de, 0.02);
+  EXPECT_NEAR(map.occupant({0.3, 0.4, 0.15}).position.z(), de, 0.02);
+  EXPECT_FALSE(map.occupant({0.3, 0.4, 1.5}));
+  // Outside the deck there is one layer.
+  EXPECT_EQ(map.layersAt(10.0, 10.0).size(), 1u);
+}
+
+TEST(SurfelMap, SnapPrefersTheNearestLayer) {
+  const SurfelMap map = SurfelMap::build(roadUnderDeck());
+  const double de = map.params().elevation_m;
+  // (0, 0, 3.0): the deck's elevated layer is 2.2 m above, the road's 2.8 m below.
+  EXPECT_NEAR(map.snap({0.0, 0.0, 3.0}, 3.0).position.z(), 5.0 + de, 0.02);
+  EXPECT_NEAR(map.snap({0.0, 0.0, 2.0}, 3.0).position.z(), de, 0.02);
+  EXPECT_FALSE(map.snap({0.0, 0.0, 2.0}, 1.0));
+  // Beside the map the nearest surfel's elevated centre is returned.
+  const auto edge = map.snap({15.4, 0.0, 0.2}, 1.0);
+  ASSERT_TRUE(edge);
+  EXPECT_LE(edge.position.x(), 15.05);
+}
+
+TEST(SurfelMap, OccupancyVolumeWaffleConvergesToCylinder) {
+  const auto pts = test::flatPlane(3.0, 0.05);
+  for (const double step : {0.05, 0.03, 0.001}) {
+    SurfelMapParams params;
+    params.waffle_step_m = step;
+    params.volume_thickness_m = 0.4;
+    const SurfelMap map = SurfelMap::build(pts, params);
+    const auto sp = map.surfaceNear({0.0, 0.0, 0.2}, 0.5);
+    ASSERT_TRUE(sp);
+    const std::size_t i = sp.surfel;
+    const Eigen::Vector3d e = map.elevatedPosition(i);
+    // Half height of the waffle: (floor(t / 2s) + 1/2) s, within s/2 of the cylinder's t/2.
+    const double waffle_half = (std::floor(0.2 / step + 1e-9) + 0.5) * step;
+    EXPECT_LE(std::abs(waffle_half - 0.2), step / 2 + 1e-9);
+    EXPECT_TRUE(map.inCylinder(i, e + Eigen::Vector3d(0, 0, 0.199)));
+    EXPECT_FALSE(map.inCylinder(i, e + Eigen::Vector3d(0, 0, 0.201)));
+    EXPECT_TRUE(map.inWaffle(i, e + Eigen::Vector3d(0, 0, waffle_half - 1e-4)));
+    EXPECT_FALSE(map.inWaffle(i, e + Eigen::Vector3d(0, 0, waffle_half + 1e-4)));
+    EXPECT_FALSE(map.inCylinder(i, e + Eigen::Vector3d(1.0, 0, 0)));  // beyond the lateral reach
+    EXPECT_EQ(map.occupant(e + Eigen::Vector3d(0, 0, 0.15), VolumeModel::Waffle).surfel, i);
+  }
+}
+
+TEST(SurfelMap, ElevatedSurfelsFollowTheNormal) {
+  const double a = test::rad(15.0);
+  const auto f = [&](double x, double) { return std::tan(a) * x; };
+  const SurfelMap map = SurfelMap::build(test::heightField(-4, 4, -4, 4, 0.05, f, 0.0));
+  for (std::size_t i = 0; i < map.size(); i += 97) {
+    const Surfel& s = map.surfel(i);
+    if (!s.traversable()) continue;
+    const Eigen::Vector3d d = map.elevatedPosition(i) - s.center;  // eq. 7: v_s + d_e n_s
+    EXPECT_NEAR(d.norm(), map.params().elevation_m, 1e-6);
+    EXPECT_NEAR(d.normalized().dot(Eigen::Vector3d(-std::sin(a), 0, std::cos(a))), 1.0, 1e-4);
+  }
+}
+
+TEST(SurfelMap, CostsAndQueriesAtPoints) {
+  auto pts = test::flatPlane(4.0, 0.05);
+  for (auto& p : pts)
+    if (p.x() > 1.0) p.z() = std::tan(test::rad(30.0)) * (p.x() - 1.0);  // too steep beyond x = 1
+  const SurfelMap map = SurfelMap::build(pts);
+  const double de = map.params().elevation_m;
+  EXPECT_TRUE(map.traversableAt({-2.0, 0.0, de}));
+  EXPECT_LT(map.costAt({-2.0, 0.0, de}), 5.0);
+  EXPECT_FALSE(map.traversableAt({3.0, 0.0, std::tan(test::rad(30.0)) * 2.0 + de / std::cos(test::rad(30.0))}));
+  EXPECT_DOUBLE_EQ(map.costAt({-2.0, 0.0, 3.0}), map.params().critics.max_cost);  // off the volume
+  const auto near = map.nearestSurfels({-2.0, 0.0, de}, 5, 1.0);
+  ASSERT_EQ(near.size(), 5u);
+  double last = 0.0;
+  for (auto i : near) {
+    const double d = (map.elevatedPosition(i) - Eigen::Vector3d(-2.0, 0.0, de)).norm();
+    EXPECT_GE(d, last);
+    last = d;
+  }
+  std::size_t trav = 0;
+  for (auto i : map.traversableIndices()) trav += map.surfel(i).traversable();
+  EXPECT_EQ(trav, map.stats().traversable);
+  EXPECT_GT(map.stats().traversable, 0u);
+  EXPECT_LT(map.stats().traversable, map.size());
+}
+
+TEST(SurfelMap, BoxQueryFindsCloudPoints) {
+  const SurfelMap map = SurfelMap::build(roadUnderDeck());
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = Eigen::Vector3d(0, 0, 2.5);
+  EXPECT_FALSE(map.anyPointInBox(pose, {1.0, 0.5, 2.0}));   // between road and deck
+  EXPECT_TRUE(map.anyPointInBox(pose, {1.0, 0.5, 2.6}));    // reaches the deck (and road)
+  pose.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_TRUE(map.anyPointInBox(pose, {6.0, 0.3, 0.3}));    // tilted 0.5 rad: its ends reach the deck/road
+}
+
+TEST(SurfelMap, TooFewNeighboursAreMarkedNeverNaN) {
+  auto pts = test::flatPlane(2.0, 0.05);
+  pts.emplace_back(10.0, 10.0, 0.0);  // isolated points far away
+  pts.emplace_back(10.05, 10.0, 0.0);
+  pts.emplace_back(-10.0, 10.0, 3.0);
+  const SurfelMap map = SurfelMap::build(pts);
+  EXPECT_EQ(map.stats().too_few_points, 2u);
+  for (const Surfel& s : map.surfels()) {
+    EXPECT_TRUE(std::isfinite(s.cost));
+    EXPECT_TRUE(std::isfinite(s.tilt_deg) && std::isfinite(s.roughness_m));
+    if (s.failed & kTooFewPoints) {
+      EXPECT_FALSE(s.traversable());
+      EXPECT_FLOAT_EQ(s.cost, 255.f);
+    }
+  }
+}
+
+void expectSameSurfels(const SurfelMap& a, const SurfelMap& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Surfel &x = a.surfel(i), &y = b.surfel(i);
+    ASSERT_EQ(x.center, y.center) << i;
+    ASSERT_EQ(x.normal, y.normal) << i;
+    ASSERT_EQ(std::memcmp(&x.tilt_deg, &y.tilt_deg, 5 * sizeof(float)), 0) << i;
+    ASSERT_EQ(x.num_neighbors, y.num_neighbors);
+    ASSERT_EQ(x.failed, y.failed);
+  }
+}
+
+TEST(SurfelMap, DeterministicWithOneAndTwoThreads) {
+  const auto pts = hills();
+  SurfelMapParams one, two;
+  one.num_threads = 1;
+  two.num_threads = 2;
+  const SurfelMap a = SurfelMap::build(pts, one), b = SurfelMap::build(pts, two), c = SurfelMap::build(pts, two);
+  expectSameSurfels(a, b);
+  expectSameSurfels(b, c);
+}
+
+TEST(SurfelMap, LargeCoordinatesGiveTheSameCritics) {
+  const auto pts = hills(8.0);
+  const Eigen::Vector3d utm(600000.0, 6600000.0, 120.0);
+  std::vector<Eigen::Vector3d> far(pts);
+  for (auto& p : far) p += utm;
+  const SurfelMap a = SurfelMap::build(pts), b = SurfelMap::build(far);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const Surfel &x = a.surfel(i), &y = b.surfel(i);
+    ASSERT_NEAR((y.center - utm - x.center).norm(), 0.0, 1e-6);
+    EXPECT_NEAR(x.tilt_deg, y.tilt_deg, 1e-3);
+    EXPECT_NEAR(x.roughness_m, y.roughness_m, 1e-5);
+    EXPECT_NEAR(x.height_diff_m, y.height_diff_m, 1e-5);
+    EXPECT_NEAR(x.clearance_m, y.clearance_m, 1e-5);
+    EXPECT_EQ(x.failed, y.failed);
+  }
+  // Queries in world coordinates work there too.
+  const Eigen::Vector3d q = a.elevatedPosition(a.size() / 2);
+  EXPECT_EQ(a.surfaceNear(q, 0.3).surfel, b.surfaceNear(q + utm, 0.3).surfel);
+  EXPECT_NEAR(b.surfaceNear(q + utm, 0.3).position.z() - utm.z(), a.surfaceNear(q, 0.3).position.z(), 1e-4);
+}
+
+TEST(SurfelMap, SaveLoadRoundTripsAndFailedSaveKeepsTheOldFile) {
+  const SurfelMap map = SurfelMap::build(roadUnderDeck());
+  const std::string path = tmpPath("bridge.surfels");
+  map.save(path);
+  const SurfelMap back = SurfelMap::load(path);
+  expectSameSurfels(map, back);
+  EXPECT_EQ(back.pointCount(), map.pointCount());
+  EXPECT_EQ(back.stats().max_layers, 2u);
+  EXPECT_EQ(back.layersAt(0.3, 0.4).size(), 2u);
+  EXPECT_EQ(back.origin(), map.origin());
+  const auto size_before = fs::file_size(path);
+  // A save into a directory that does not exist fails and leaves no stray file.
+  EXPECT_THROW(map.save(tmpPath("no/such/dir/x.surfels")), IoError);
+  // A save whose final rename fails (the target is a directory) throws and removes its temporary file.
+  fs::create_directories(path + ".d");
+  EXPECT_THROW(map.save(path + ".d"), IoError);
+  for (const auto& entry : fs::directory_iterator(fs::path(path).parent_path()))
+    EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
+  // Saving a different map over the file replaces it whole; loading it gives that map.
+  const SurfelMap small = SurfelMap::build(test::flatPlane(2.0));
+  small.save(path);
+  EXPECT_NE(fs::file_size(path), size_before);
+  expectSameSurfels(SurfelMap::load(path), small);
+  EXPECT_NO_THROW(SurfelMap::load(path));
+}
+
+TEST(SurfelMap, ExportsCostCloudAsPcdAndPly) {
+  const SurfelMap map = SurfelMap::build(roadUnderDeck());
+  for (const char* ext : {"pcd", "ply"}) {
+    const std::string path = tmpPath(std::string("cost.") + ext);
+    map.exportCostCloud(path);
+    const auto pts = loadCloud(path);  // read back with PCL's readers
+    ASSERT_EQ(pts.size(), map.size()) << ext;
+    EXPECT_NEAR((pts[7] - map.surfel(7).center).norm(), 0.0, 1e-3) << ext;
+  }
+  EXPECT_THROW(map.exportCostCloud(tmpPath("cost.txt")), IoError);
+  Surfel red;
+  red.failed = kTiltFailed;
+  EXPECT_EQ(SurfelMap::costColor(red, 255.0), (Eigen::Matrix<std::uint8_t, 3, 1>(255, 0, 0)));
+  Surfel green;
+  EXPECT_EQ(SurfelMap::costColor(green, 255.0)[0], 0);
+  EXPECT_GT(SurfelMap::costColor(green, 255.0)[1], 150);
+}
+
+TEST(SurfelMap, PreprocessingRemovesOutliersAndThinsTheCloud) {
+  auto pts = test::flatPlane(3.0, 0.05);
+  pts.emplace_back(0.0, 0.0, 2.0);  // a lone outlier floating above the ground
+  SurfelMapParams params;
+  params.preprocess.sor_k = 8;
+  params.preprocess.voxel_leaf_m = 0.1;
+  const SurfelMap map = SurfelMap::build(pts, params);
+  EXPECT_LT(map.stats().points_used, pts.size() / 3);
+  EXPECT_EQ(map.layersAt(0.0, 0.0).size(), 1u);
+  SurfelMapParams plain;
+  EXPECT_EQ(SurfelMap::build(pts, plain).stats().too_few_points, 1u);  // without SOR it is a surfel
+}
+
+}  // namespace
+}  // namespace surfel_nav
