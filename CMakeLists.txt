@@ -29,8 +29,17 @@ add_library(surfel_nav SHARED
   src/map/surfel_map_io.cpp
   src/map/preprocess.cpp
   src/io/cloud_io.cpp
+  src/io/pcd_reader.cpp
+  src/io/ply_reader.cpp
   src/pcl/from_pcl.cpp
   src/scenes/scenes.cpp
+  src/ompl/robot_model.cpp
+  src/ompl/traversability.cpp
+  src/ompl/elevation_state_space.cpp
+  src/ompl/surfel_samplers.cpp
+  src/ompl/surfel_validity.cpp
+  src/ompl/surfel_cost_objective.cpp
+  src/ompl/planning.cpp
 )
 add_library(surfel_nav::surfel_nav ALIAS surfel_nav)
 target_compile_features(surfel_nav PUBLIC cxx_std_17)

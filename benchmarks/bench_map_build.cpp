@@ -10,6 +10,7 @@
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
+#include <pcl/console/print.h>
 #include <pcl/filters/uniform_sampling.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/pcl_config.h>
@@ -239,6 +240,9 @@ std::vector<ReferenceSurfel> referenceSurfels(const Cloud::Ptr& cloud, const Sur
 PipelineResult runReference(const std::vector<Eigen::Vector3d>& points) {
   PipelineResult r;
   const SurfelMapParams p = benchParams(1);
+  // Collinear samples of the grid make PCL print "Sample points too similar or collinear!" (as an error,
+  // though RANSAC just draws again) tens of times; a fit that really fails shows in reference_surfels.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
   const Cloud::Ptr cloud = toPcl(points);  // not timed: vox_nav starts from a PCL cloud
   const auto t0 = Clock::now();
   const std::vector<ReferenceSurfel> surfels = referenceSurfels(cloud, p);
@@ -389,6 +393,13 @@ nlohmann::json orNull(const std::optional<Measured>& m, double (*get)(const Meas
   return get(*m);
 }
 
+/// Whether a mean normal error exists: the pipeline ran and fitted at least one plane.
+bool hasNormalError(const std::optional<Measured>& m) { return m && m->result.ok && m->result.fitted > 0; }
+
+nlohmann::json normalErrorJson(const std::optional<Measured>& m) {
+  return hasNormalError(m) ? nlohmann::json(m->result.normal_error_deg) : nlohmann::json(nullptr);
+}
+
 nlohmann::json rowJson(const Row& r) {
   const std::optional<Measured> lib(r.library);
   const double mpoints = static_cast<double>(r.points) / 1e6;
@@ -402,8 +413,8 @@ nlohmann::json rowJson(const Row& r) {
                                   : nlohmann::json(nullptr);
   j["peak_rss_mb"] = orNull(lib, [](const Measured& m) { return m.peak_rss_mb; });
   j["reference_peak_rss_mb"] = orNull(r.reference, [](const Measured& m) { return m.peak_rss_mb; });
-  j["normal_error_deg"] = orNull(lib, [](const Measured& m) { return m.result.normal_error_deg; });
-  j["reference_normal_error_deg"] = orNull(r.reference, [](const Measured& m) { return m.result.normal_error_deg; });
+  j["normal_error_deg"] = normalErrorJson(lib);
+  j["reference_normal_error_deg"] = normalErrorJson(r.reference);
   j["build_s_per_mpoint"] = r.library.result.ok ? nlohmann::json(r.library.result.seconds / mpoints) : nlohmann::json(nullptr);
   j["cloud_rss_mb"] = r.cloud_rss_mb;
   j["baseline_rss_mb"] = r.baseline_rss_mb;
@@ -414,7 +425,7 @@ nlohmann::json rowJson(const Row& r) {
   return j;
 }
 
-/// "%*.*f" of a value, or "-" when it is absent.
+/// A value printed with `precision` decimals, or "-" when it is absent.
 std::string cell(bool present, double v, int precision) {
   if (!present) return "-";
   char buf[64];
@@ -437,8 +448,8 @@ void printRow(const Row& r) {
               cell(lib, a.seconds / mpoints, 3).c_str(), cell(ref, ref ? r.reference->result.seconds : 0.0, 2).c_str(),
               cell(lib && ref, ref ? r.reference->result.seconds / a.seconds : 0.0, 1).c_str(),
               cell(lib, r.library.peak_rss_mb, 1).c_str(), cell(ref, ref ? r.reference->peak_rss_mb : 0.0, 1).c_str(),
-              r.cloud_rss_mb, cell(lib, a.normal_error_deg, 3).c_str(),
-              cell(ref, ref ? r.reference->result.normal_error_deg : 0.0, 3).c_str());
+              r.cloud_rss_mb, cell(hasNormalError(r.library), a.normal_error_deg, 3).c_str(),
+              cell(hasNormalError(r.reference), ref ? r.reference->result.normal_error_deg : 0.0, 3).c_str());
   std::fflush(stdout);
 }
 
@@ -492,13 +503,13 @@ int main(int argc, char** argv) {
                "peak RSS of each (measured in separate child processes) and mean normal error against the "
                "analytic terrain normals."};
   app.add_option("--points", points, "Benchmark only this cloud size (default: 100000, 1000000 and 4000000)")
-      ->check(CLI::Range(std::size_t{3}, std::size_t{200000000}));
+      ->check(CLI::Range(std::size_t{1}, std::size_t{200000000}));
   app.add_flag("--no-reference", no_reference, "Skip the (slow) PCL reference pipeline");
   app.add_option("--reference-max-points", opt.reference_max_points,
                  "Skip the reference above this many points (its fields become null)")
       ->capture_default_str();
   app.add_option("--threads", opt.threads, "Library worker threads, 0 = all cores")
-      ->check(CLI::NonNegativeNumber)
+      ->check(CLI::Range(0, 4096))
       ->capture_default_str();
   app.add_option("--seed", opt.seed, "Seed of the terrain noise")->capture_default_str();
   app.add_option("--json", opt.json_path, "Also write the results to this JSON file");

@@ -10,6 +10,7 @@ endfunction()
 surfel_nav_test(test_cost_critics test_cost_critics.cpp)
 surfel_nav_test(test_surfel_map test_surfel_map.cpp)
 surfel_nav_test(test_bad_input test_bad_input.cpp)
+surfel_nav_test(test_cloud_readers test_cloud_readers.cpp)
 
 # PCL adapter and file reading: the only test that needs PCL headers.
 surfel_nav_test(test_pcl_adapter test_pcl_adapter.cpp)
@@ -26,3 +27,6 @@ add_test(NAME consumer_find_package
     -DCLOUD=${CMAKE_CURRENT_BINARY_DIR}/consumer/cloud.ply
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
 set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 900)
+
+surfel_nav_test(test_elevation_state_space test_elevation_state_space.cpp)
+surfel_nav_test(test_planning test_planning.cpp)

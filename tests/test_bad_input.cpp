@@ -116,6 +116,28 @@ TEST(BadInput, MissingUnreadableOrMalformedCloudFiles) {
   expectError<IoError>([&] { loadCloud(writeFile("noxyz.pcd", no_xyz)); }, "no 'x' field");
 }
 
+TEST(BadInput, TruncatedOrHostileCloudFilesNameTheProblem) {
+  expectError<IoError>([] { loadCloud(writeFile("empty.pcd", "")); }, "malformed PCD header");
+  expectError<IoError>([] { loadCloud(writeFile("empty.ply", "")); }, "malformed PLY header");
+  expectError<IoError>([] { loadCloud(writeFile("binary.ply", std::string("\0\xff\x01ply\n", 6))); }, "malformed");
+  const std::string header =
+      "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\n"
+      "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000\nDATA binary\n";
+  expectError<IoError>([&] { loadCloud(writeFile("cut.pcd", header + std::string(100, '\0'))); },
+                       "truncated: header says 1000 points, data holds 8");
+  const std::string ascii = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1 2 3\n1 2 x\n";
+  expectError<IoError>([&] { loadCloud(writeFile("word.pcd", ascii)); }, "line 7: 'x' is not a number");
+  const std::string ply =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";
+  expectError<IoError>([&] { loadCloud(writeFile("cut.ply", ply + std::string(20, '\0'))); },
+                       "truncated: header says 5 vertices, data holds 1");
+  expectError<IoError>([&] { loadCloud(writeFile("huge.ply", "ply\nformat ascii 1.0\nelement vertex 99999999999999\n"
+                                                             "property float x\nproperty float y\nproperty float z\n"
+                                                             "end_header\n1 2 3\n")); },
+                       "truncated");
+}
+
 TEST(BadInput, BadSavedMaps) {
   expectError<IoError>([] { SurfelMap::load("/nonexistent/map.surfels"); }, "No such file");
   expectError<IoError>([] { SurfelMap::load(writeFile("junk.surfels", "hello world, not a map at all")); }, "bad magic");

@@ -7,7 +7,9 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/pcl/from_pcl.hpp"
@@ -83,6 +85,59 @@ TEST(FromFile, PcdAndPlyWrittenByPclGiveTheSameMap) {
   const auto back = loadCloud(ply_double);
   ASSERT_EQ(back.size(), utm.size());
   EXPECT_EQ(back[123], utm[123]);
+}
+
+// Clouds with more fields than x, y, z, organized and with NaN points, in every encoding PCL writes.
+TEST(FromFile, PclFilesWithMoreFieldsReadBackExactly) {
+  pcl::PointCloud<pcl::PointXYZRGBNormal> cloud(20, 10);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    auto& p = cloud[i];
+    p.x = 0.37f * static_cast<float>(i) - 3.1f;
+    p.y = 1.0f / (1.0f + static_cast<float>(i));
+    p.z = 612345.25f + static_cast<float>(i % 7);
+    p.r = static_cast<std::uint8_t>(i);
+    p.normal_x = p.curvature = 0.5f;
+  }
+  cloud.is_dense = true;
+  const auto dir = std::filesystem::temp_directory_path() / ("surfel_nav_pcl_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = [&](const char* name) { return (dir / name).string(); };
+  const auto expectSame = [&](const std::string& file, bool exact) {
+    const auto pts = loadCloud(file);
+    ASSERT_EQ(pts.size(), cloud.size()) << file;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Eigen::Vector3d q = cloud[i].getVector3fMap().cast<double>();
+      if (exact) {
+        ASSERT_EQ(pts[i], q) << file << " point " << i;
+      } else {
+        ASSERT_LT((pts[i] - q).norm(), 1e-6 * (1 + q.norm())) << file << " point " << i;
+      }
+    }
+  };
+  ASSERT_EQ(pcl::io::savePLYFileBinary(path("n.ply"), cloud), 0);
+  ASSERT_EQ(pcl::io::savePLYFileASCII(path("na.ply"), cloud), 0);
+  expectSame(path("n.ply"), true);
+  expectSame(path("na.ply"), false);
+  cloud[3].x = cloud[3].y = cloud[3].z = std::numeric_limits<float>::quiet_NaN();
+  cloud.is_dense = false;
+  ASSERT_EQ(pcl::io::savePCDFileBinary(path("n.pcd"), cloud), 0);
+  ASSERT_EQ(pcl::io::savePCDFileASCII(path("na.pcd"), cloud), 0);
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(path("nz.pcd"), cloud), 0);
+  for (const char* name : {"n.pcd", "na.pcd", "nz.pcd"}) {
+    const auto pts = loadCloud(path(name));
+    ASSERT_EQ(pts.size(), cloud.size()) << name;
+    EXPECT_TRUE(std::isnan(pts[3].x()) && std::isnan(pts[3].y()) && std::isnan(pts[3].z())) << name;
+    const bool exact = std::string(name) != "na.pcd";
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      if (i == 3) continue;
+      const Eigen::Vector3d q = cloud[i].getVector3fMap().cast<double>();
+      if (exact) {
+        ASSERT_EQ(pts[i], q) << name << " point " << i;
+      } else {
+        ASSERT_LT((pts[i] - q).norm(), 1e-6 * (1 + q.norm())) << name << " point " << i;
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -88,6 +88,12 @@ std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
 
 SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m, bool traversable_only) const {
   const Impl& m = *impl_;
+  return snap(pw, tolerance_m, [&](std::uint32_t i) { return !traversable_only || m.surfels[i].traversable(); });
+}
+
+SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,
+                             const std::function<bool(std::uint32_t)>& accept) const {
+  const Impl& m = *impl_;
   SurfacePoint out;
   if (m.surfels.empty() || !pw.allFinite() || !(tolerance_m >= 0.0)) return out;
   const Eigen::Vector3f p = m.toLocal(pw);
@@ -98,7 +104,7 @@ SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m, bool
   m.surfel_grid.forEachInBox(p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach),
                              [&](std::uint32_t slot) {
                                const std::uint32_t i = m.surfel_grid.id(slot);
-                               if (traversable_only && !m.surfels[i].traversable()) return;
+                               if (!accept(i)) return;
                                const Eigen::Vector3f& e = m.elevated[i];
                                const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
                                const Eigen::Vector3f q =

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -108,6 +109,8 @@ public:
   /// @brief Snaps `p` to the nearest point of the elevated layer within `tolerance_m` (3-D distance),
   /// optionally only on traversable surfels. Empty result when nothing is that close.
   SurfacePoint snap(const Eigen::Vector3d& p, double tolerance_m, bool traversable_only = true) const;
+  /// Same, accepting only surfels for which `accept(index)` is true (e.g. traversable for one robot).
+  SurfacePoint snap(const Eigen::Vector3d& p, double tolerance_m, const std::function<bool(std::uint32_t)>& accept) const;
 
   /// @brief Up to k surfels whose elevated centre is nearest to p within `max_radius_m`, nearest first.
   std::vector<std::uint32_t> nearestSurfels(const Eigen::Vector3d& p, std::size_t k, double max_radius_m) const;

@@ -1,0 +1,88 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <ompl/base/StateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+
+#include <Eigen/Core>
+#include <memory>
+#include <mutex>
+#include <utility>
+
+#include "surfel_nav/ompl/robot_model.hpp"
+#include "surfel_nav/ompl/traversability.hpp"
+
+namespace surfel_nav {
+
+/// @brief The paper's elevation state space: SE2 (plain, Dubins or Reeds-Shepp) composed with z
+/// (Sec. III-B). Bounds come from the map. Interpolation follows the terrain: the SE2 part is interpolated
+/// by the SE2 model and z is put on the elevated surfel layer under the interpolated x, y (the layer
+/// nearest the straight-line z), so intermediate states lie on the surface; t = 0 and t = 1 return the end
+/// points exactly. Distance is the SE2 model's distance plus |dz| (OMPL's compound distance, weights 1, 1).
+///
+/// Thread safety: every const method is safe to call concurrently (no mutable scratch state); the
+/// samplers it allocates are per-thread objects as OMPL expects.
+class ElevationStateSpace : public ompl::base::CompoundStateSpace {
+public:
+  class StateType : public ompl::base::CompoundStateSpace::StateType {
+  public:
+    double getX() const { return as<ompl::base::SE2StateSpace::StateType>(0)->getX(); }
+    double getY() const { return as<ompl::base::SE2StateSpace::StateType>(0)->getY(); }
+    double getYaw() const { return as<ompl::base::SE2StateSpace::StateType>(0)->getYaw(); }
+    double getZ() const;
+    Eigen::Vector3d position() const { return {getX(), getY(), getZ()}; }
+    void setXYZYaw(double x, double y, double z, double yaw);
+  };
+
+  /// @param traversability the map as this robot sees it (also used by the surfel state sampler).
+  explicit ElevationStateSpace(std::shared_ptr<const Traversability> traversability);
+
+  MotionModel motionModel() const { return model_; }
+  const Traversability& traversability() const { return *trav_; }
+  const std::shared_ptr<const Traversability>& traversabilityPtr() const { return trav_; }
+
+  /// Length of the SE2 part of the motion (Dubins / Reeds-Shepp curve length, or straight line) [m].
+  double se2Distance(const ompl::base::State* a, const ompl::base::State* b) const;
+
+  void interpolate(const ompl::base::State* from, const ompl::base::State* to, double t,
+                   ompl::base::State* state) const override;
+
+  /// OMPL's own checks with the flags OMPL uses for its Dubins space (interpolation, triangle inequality
+  /// and distance bound off, symmetry off for Dubins): terrain-following interpolation is not a geodesic of
+  /// the compound metric, exactly as a Dubins curve is not.
+  void sanityChecks() const override;
+
+  /// The surfel StateSampler (draws elevated traversable surfels with a random heading), unless
+  /// setUniformSampling(true) restores OMPL's default uniform sampling over the bounds.
+  ompl::base::StateSamplerPtr allocDefaultStateSampler() const override;
+  void setUniformSampling(bool uniform) { uniform_sampling_ = uniform; }
+  bool uniformSampling() const { return uniform_sampling_; }
+  /// Cost-weighted surfel sampling (weight M / J_i, the paper's discrete distribution) when true.
+  void setCostWeightedSampling(bool weighted) { cost_weighted_ = weighted; }
+  bool costWeightedSampling() const { return cost_weighted_; }
+  /// Restricts surfel sampling to the connected region of `region` (-1: no restriction).
+  void setSamplingRegion(std::int32_t region) { sampling_region_ = region; }
+  std::int32_t samplingRegion() const { return sampling_region_; }
+
+  /// Default projection: (x, y), cells of 1/20 of the map's extent (KPIECE, SBL, ProjEST, ...).
+  void registerProjections() override;
+
+  ompl::base::State* allocState() const override;
+  void freeState(ompl::base::State* state) const override;
+
+  /// The surfel distribution for the current sampling settings (built once per setting, then shared).
+  std::shared_ptr<const class SurfelDistribution> surfelDistribution() const;
+
+private:
+  mutable std::mutex dist_mutex_;
+  mutable std::shared_ptr<const class SurfelDistribution> dist_;
+  mutable std::pair<bool, std::int32_t> dist_key_{false, -2};
+  std::shared_ptr<const Traversability> trav_;
+  MotionModel model_;
+  bool uniform_sampling_ = false;
+  bool cost_weighted_ = false;
+  std::int32_t sampling_region_ = -1;
+};
+
+}  // namespace surfel_nav

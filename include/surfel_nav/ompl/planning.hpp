@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <ompl/geometric/SimpleSetup.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/ompl/elevation_state_space.hpp"
+#include "surfel_nav/ompl/surfel_cost_objective.hpp"
+#include "surfel_nav/ompl/surfel_validity.hpp"
+
+namespace surfel_nav {
+
+/// @brief How a plan is set up.
+struct PlannerOptions {
+  /// OMPL geometric planner by name (case-insensitive, '*' or "star"): PRM, PRMstar, LazyPRM, LazyPRMstar,
+  /// RRT, RRTConnect, RRTstar, InformedRRTstar, BITstar, FMT, KPIECE1, BKPIECE1, LBKPIECE1, SBL, EST,
+  /// ProjEST, SST, TRRT, AnytimePathShortening (RRTConnect + PRM* in parallel threads).
+  std::string planner = "RRTConnect";
+  ObjectiveKind objective = ObjectiveKind::Length;
+  double cost_weight = 4.0 / 255.0;  ///< SCOO weight in ObjectiveKind::Combined
+  double time_s = 5.0;               ///< planning time budget [s]
+  bool surfel_sampling = true;       ///< false: OMPL's default uniform sampling (for comparisons)
+  bool cost_weighted_sampling = false;
+  bool restrict_to_start_region = false;  ///< sample only the region connected to the start
+  double snap_tolerance_m = 1.0;     ///< start/goal must be within this of a traversable surface
+  double goal_tolerance_m = 0.2;     ///< exact solution: goal gap under this (the paper's 0.2 m)
+  bool simplify = true;              ///< shortcut and smooth the solution (keeps it valid)
+};
+
+/// @brief A start or goal pose put on the surface.
+struct SnappedPose {
+  Eigen::Vector4d pose = Eigen::Vector4d::Zero();  ///< x, y, z (elevated layer), yaw
+  std::uint32_t surfel = SurfacePoint::kNone;
+  double moved_m = 0.0;                            ///< distance from the requested position
+};
+
+/// @brief The outcome of a plan.
+struct PlanResult {
+  bool solved = false;        ///< a path was returned (exact or approximate)
+  bool exact = false;         ///< its end is within goal_tolerance_m of the goal
+  double goal_gap_m = 0.0;    ///< 3-D distance from the path's end to the goal
+  double length_m = 0.0;      ///< 3-D length of the densely interpolated path
+  double cost = 0.0;          ///< integrated surfel cost along it (SCOO's motion cost, cost x m)
+  double objective_cost = 0.0;///< the planner objective's value of the path
+  double time_s = 0.0;        ///< planning time
+  std::string planner;
+  SnappedPose start, goal;
+  std::vector<Eigen::Vector4d> states;  ///< x, y, z, yaw, at most motion_resolution_m apart
+  std::string message;        ///< why nothing was found, when not solved
+};
+
+/// @brief One call from a SurfelMap and a RobotModel to a ready ompl::geometric::SimpleSetup: space,
+/// validity checker, motion validator, samplers and objective. Use plan() or take simpleSetup() and drive
+/// OMPL yourself. Not thread-safe itself (one planning query at a time), but the OMPL planners it runs may
+/// use several threads internally.
+class SurfelPlanner {
+public:
+  /// @throws ParameterError for an invalid robot or options (unknown planner name, ...).
+  SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotModel& robot, const PlannerOptions& options = {});
+
+  /// Snaps (x, y, z, yaw) to the surface layer nearest to it.
+  /// @throws PlanningError when no traversable surface is within snap_tolerance_m (saying how far the nearest
+  /// one is and why the nearby surface is refused) or when the state is invalid (body collision).
+  SnappedPose snap(const Eigen::Vector4d& pose, const char* what = "pose") const;
+
+  /// Plans from start to goal (x, y, z, yaw), within options().time_s.
+  /// @throws PlanningError for a start or goal that cannot be snapped.
+  PlanResult plan(const Eigen::Vector4d& start, const Eigen::Vector4d& goal);
+
+  const std::shared_ptr<ompl::geometric::SimpleSetup>& simpleSetup() const { return ss_; }
+  const std::shared_ptr<ElevationStateSpace>& space() const { return space_; }
+  const Traversability& traversability() const { return *trav_; }
+  const PlannerOptions& options() const { return options_; }
+  const RobotModel& robot() const { return robot_; }
+
+  /// Integrated surfel cost (cost x m) and 3-D length of a polyline of states.
+  double pathCost(const std::vector<Eigen::Vector4d>& states) const;
+
+private:
+  std::shared_ptr<const Traversability> trav_;
+  RobotModel robot_;
+  PlannerOptions options_;
+  std::shared_ptr<ElevationStateSpace> space_;
+  std::shared_ptr<ompl::geometric::SimpleSetup> ss_;
+  std::shared_ptr<SurfelValidityChecker> checker_;
+};
+
+/// @brief Names accepted by PlannerOptions::planner (canonical spelling).
+std::vector<std::string> plannerNames();
+
+/// @brief Allocates an OMPL geometric planner by name. @throws ParameterError for an unknown name.
+ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
+
+}  // namespace surfel_nav

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <ompl/base/objectives/StateCostIntegralObjective.h>
+
+#include <string>
+
+#include "surfel_nav/ompl/elevation_state_space.hpp"
+
+namespace surfel_nav {
+
+/// @brief The paper's SCOO: a state-cost integral whose state cost is the surfel cost J at the state
+/// (eq. 6; M off the surface) and whose motion cost integrates J over the terrain-following motion by the
+/// trapezoid rule every `motion_resolution_m` metres of 3-D arc length: units cost x metres. Composes with
+/// OMPL's objectives (`+`, `*`, MultiOptimizationObjective). Thread-safe.
+class SurfelCostObjective : public ompl::base::StateCostIntegralObjective {
+public:
+  explicit SurfelCostObjective(const ompl::base::SpaceInformationPtr& si);
+  ompl::base::Cost stateCost(const ompl::base::State* s) const override;
+  ompl::base::Cost motionCost(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+
+private:
+  const ElevationStateSpace* space_;
+  double resolution_;
+};
+
+/// @brief Which objective a plan optimises.
+enum class ObjectiveKind : std::uint8_t {
+  Length,    ///< OMPL's PathLengthOptimizationObjective (in the space's distance).
+  Cost,      ///< SurfelCostObjective alone.
+  Combined,  ///< length + cost_weight * SCOO, through OMPL's operators (paper Sec. III-C).
+};
+std::string toString(ObjectiveKind k);
+ObjectiveKind parseObjective(const std::string& name);  ///< "length", "cost", "combined"
+
+/// @brief Allocates the objective; `cost_weight` scales SCOO in the combined objective (per cost unit).
+ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si, ObjectiveKind kind,
+                                                   double cost_weight = 1.0 / 255.0);
+
+}  // namespace surfel_nav

@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/ValidStateSampler.h>
+
+#include <memory>
+#include <vector>
+
+#include "surfel_nav/ompl/elevation_state_space.hpp"
+
+namespace surfel_nav {
+
+/// @brief The index distribution over traversable surfels shared by both samplers: uniform, or weighted
+/// by M / max(J_i, 1) (paper eq. 8; J is clamped at 1 so that zero-cost surfels get a finite weight),
+/// optionally restricted to one connected region. Immutable; shared by all sampler instances.
+class SurfelDistribution {
+public:
+  SurfelDistribution(const Traversability& trav, bool cost_weighted, std::int32_t region);
+  bool empty() const { return members_.empty(); }
+  std::size_t size() const { return members_.size(); }
+  /// Draws a surfel index from u in [0, 1).
+  std::uint32_t draw(double u) const;
+  const std::vector<std::uint32_t>& members() const { return members_; }
+  /// Whether surfel i may be sampled (traversable, and in the region when restricted).
+  bool allows(std::uint32_t i) const;
+  const Traversability& traversability() const { return *trav_; }
+
+private:
+  const Traversability* trav_;
+  std::int32_t region_;
+  std::vector<std::uint32_t> members_;
+  std::vector<double> cdf_;  // empty for the uniform distribution
+};
+
+/// @brief StateSampler on the elevated traversable surfels with a uniform random heading (used by RRT*,
+/// BIT*, FMT*, LazyPRM*, ... which draw from the space's sampler). One instance per thread, as in OMPL.
+class SurfelStateSampler : public ompl::base::StateSampler {
+public:
+  SurfelStateSampler(const ElevationStateSpace* space, std::shared_ptr<const SurfelDistribution> dist);
+  void sampleUniform(ompl::base::State* state) override;
+  /// A traversable surfel state within `distance` (horizontal) of `near`, on the layer nearest to it.
+  void sampleUniformNear(ompl::base::State* state, const ompl::base::State* near, double distance) override;
+  void sampleGaussian(ompl::base::State* state, const ompl::base::State* mean, double stddev) override;
+
+private:
+  bool sampleAround(ompl::base::State* state, const ompl::base::State* near, double dx, double dy, double max_dz);
+  const ElevationStateSpace* space_;
+  std::shared_ptr<const SurfelDistribution> dist_;
+};
+
+/// @brief The paper's SVSS: a ValidStateSampler drawing only states on traversable elevated surfels
+/// (then checked by the space information's validity checker, e.g. for the robot body), with a random
+/// heading. Used by the PRM family. One instance per thread.
+class SurfelValidStateSampler : public ompl::base::ValidStateSampler {
+public:
+  SurfelValidStateSampler(const ompl::base::SpaceInformation* si, std::shared_ptr<const SurfelDistribution> dist);
+  bool sample(ompl::base::State* state) override;
+  bool sampleNear(ompl::base::State* state, const ompl::base::State* near, double distance) override;
+
+private:
+  SurfelStateSampler sampler_;
+};
+
+/// @brief Allocator for SpaceInformation::setValidStateSamplerAllocator(); each allocation uses the space's
+/// sampling settings (cost weighting, region) at that time. `space` must outlive the allocator.
+ompl::base::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(const ElevationStateSpace& space);
+
+}  // namespace surfel_nav

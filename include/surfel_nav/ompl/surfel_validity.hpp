@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#pragma once
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/StateValidityChecker.h>
+
+#include <memory>
+#include <string>
+
+#include "surfel_nav/ompl/elevation_state_space.hpp"
+
+namespace surfel_nav {
+
+/// @brief Why a state is invalid.
+enum class InvalidReason : std::uint8_t {
+  None,            ///< valid
+  OutOfBounds,     ///< outside the space's bounds
+  OffSurface,      ///< not inside the occupancy volume of any surfel
+  NonTraversable,  ///< on a surfel whose critics leave the robot's ranges (see `failed_critics`)
+  BodyCollision,   ///< the robot's body box holds a point of the cloud (a low ceiling, an overhang)
+};
+
+struct Validity {
+  InvalidReason reason = InvalidReason::None;
+  std::uint8_t failed_critics = 0;  ///< CriticFlag bits, for NonTraversable
+  std::uint32_t surfel = SurfacePoint::kNone;
+  explicit operator bool() const { return reason == InvalidReason::None; }
+  /// One line, e.g. "non-traversable surfel (tilt, ground clearance)".
+  std::string describe() const;
+};
+
+/// @brief Valid only inside the occupancy volume of a surfel traversable for the robot; optionally the
+/// robot body (a box of footprint x [ground clearance, height] on the surfel, oriented by its normal and
+/// the heading) must hold no cloud point. Thread-safe (const, no scratch state).
+class SurfelValidityChecker : public ompl::base::StateValidityChecker {
+public:
+  explicit SurfelValidityChecker(const ompl::base::SpaceInformationPtr& si);
+  bool isValid(const ompl::base::State* state) const override;
+  Validity explain(const ompl::base::State* state) const;
+  /// Explains a world point with heading (used to report why a start or goal is refused).
+  Validity explain(const Eigen::Vector3d& p, double yaw, bool check_bounds = false) const;
+
+private:
+  const ElevationStateSpace* space_;
+  const Traversability* trav_;
+};
+
+/// @brief Checks motions state by state every `motion_resolution_m` metres along the terrain-following
+/// interpolation (not a fraction of the space's extent), and refuses a motion that jumps between layers or
+/// climbs / drops a step higher than the robot's `max_step_m` between consecutive checked states.
+/// Thread-safe: states are allocated per call, and OMPL's valid/invalid motion counters (plain integers in
+/// OMPL 1.5, a data race under PRM's threads) are left untouched.
+class SurfelMotionValidator : public ompl::base::MotionValidator {
+public:
+  explicit SurfelMotionValidator(const ompl::base::SpaceInformationPtr& si);
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& last_valid) const override;
+  /// Number of checked steps for the motion s1 -> s2.
+  unsigned int steps(const ompl::base::State* s1, const ompl::base::State* s2) const;
+  /// Largest z change allowed between consecutive checked states.
+  double maxStepBetweenChecks() const { return max_dz_; }
+
+private:
+  const ElevationStateSpace* space_;
+  double resolution_;
+  double max_dz_;
+};
+
+}  // namespace surfel_nav

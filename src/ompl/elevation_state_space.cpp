@@ -1,0 +1,146 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include "surfel_nav/ompl/elevation_state_space.hpp"
+
+#include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/ReedsSheppStateSpace.h>
+
+#include <limits>
+
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/ompl/surfel_samplers.hpp"
+
+namespace ob = ompl::base;
+
+namespace surfel_nav {
+namespace {
+
+/// Projects a state on its (x, y): what KPIECE, SBL and ProjEST discretise.
+class XYProjection : public ob::ProjectionEvaluator {
+public:
+  explicit XYProjection(const ob::StateSpace* space) : ob::ProjectionEvaluator(space) {}
+  unsigned int getDimension() const override { return 2; }
+  void defaultCellSizes() override {
+    const auto* se2 = space_->as<ob::CompoundStateSpace>()->getSubspace(0)->as<ob::SE2StateSpace>();
+    const ob::RealVectorBounds& b = se2->getBounds();
+    cellSizes_ = {(b.high[0] - b.low[0]) / 20.0, (b.high[1] - b.low[1]) / 20.0};
+  }
+  void project(const ob::State* state, Eigen::Ref<Eigen::VectorXd> out) const override {
+    const auto* s = state->as<ElevationStateSpace::StateType>();
+    out[0] = s->getX();
+    out[1] = s->getY();
+  }
+};
+
+}  // namespace
+
+double ElevationStateSpace::StateType::getZ() const {
+  return as<ob::RealVectorStateSpace::StateType>(1)->values[0];
+}
+
+void ElevationStateSpace::StateType::setXYZYaw(double x, double y, double z, double yaw) {
+  auto* se2 = as<ob::SE2StateSpace::StateType>(0);
+  se2->setXY(x, y);
+  se2->setYaw(yaw);
+  as<ob::RealVectorStateSpace::StateType>(1)->values[0] = z;
+}
+
+ElevationStateSpace::ElevationStateSpace(std::shared_ptr<const Traversability> trav)
+    : trav_(std::move(trav)), model_(MotionModel::SE2) {
+  if (!trav_) throw ParameterError("ElevationStateSpace needs a Traversability");
+  model_ = trav_->robot().motion_model;
+  const SurfelMap& map = trav_->map();
+  if (map.empty()) throw ParameterError("ElevationStateSpace needs a map with surfels; this one is empty");
+  setName("Elevation" + getName());
+  type_ = ob::STATE_SPACE_TYPE_COUNT + 17;
+
+  std::shared_ptr<ob::SE2StateSpace> se2;
+  const double rho = trav_->robot().turning_radius_m;
+  switch (model_) {
+    case MotionModel::SE2: se2 = std::make_shared<ob::SE2StateSpace>(); break;
+    case MotionModel::Dubins: se2 = std::make_shared<ob::DubinsStateSpace>(rho, false); break;
+    case MotionModel::ReedsShepp: se2 = std::make_shared<ob::ReedsSheppStateSpace>(rho); break;
+  }
+  // Bounds: the elevated surfels' box, grown by one surfel reach so that surfel states never touch them.
+  const Eigen::AlignedBox3d box = map.bounds();
+  const double margin = map.params().surfaceReach();
+  ob::RealVectorBounds xy(2);
+  for (int k = 0; k < 2; ++k) {
+    xy.low[k] = box.min()[k] - margin;
+    xy.high[k] = box.max()[k] + margin;
+  }
+  se2->setBounds(xy);
+  auto z = std::make_shared<ob::RealVectorStateSpace>(1);
+  const double zmargin = map.params().volume_thickness_m + margin;
+  z->setBounds(box.min().z() - zmargin, box.max().z() + zmargin);
+  addSubspace(se2, 1.0);
+  addSubspace(z, 1.0);
+  lock();
+}
+
+ob::State* ElevationStateSpace::allocState() const {
+  auto* state = new StateType();
+  allocStateComponents(state);
+  return state;
+}
+
+void ElevationStateSpace::freeState(ob::State* state) const { CompoundStateSpace::freeState(state); }
+
+double ElevationStateSpace::se2Distance(const ob::State* a, const ob::State* b) const {
+  return components_[0]->distance(a->as<StateType>()->components[0], b->as<StateType>()->components[0]);
+}
+
+void ElevationStateSpace::interpolate(const ob::State* from, const ob::State* to, double t, ob::State* state) const {
+  if (t <= 0.0) {
+    if (state != from) copyState(state, from);
+    return;
+  }
+  if (t >= 1.0) {
+    if (state != to) copyState(state, to);
+    return;
+  }
+  // Read the ends first: `state` may alias `from` or `to`.
+  const double z0 = from->as<StateType>()->getZ(), z1 = to->as<StateType>()->getZ();
+  auto* out = state->as<StateType>();
+  components_[0]->interpolate(from->as<StateType>()->components[0], to->as<StateType>()->components[0], t,
+                              out->components[0]);
+  const double z_line = z0 + t * (z1 - z0);
+  const SurfacePoint sp = trav_->map().surfaceNear({out->getX(), out->getY(), z_line},
+                                                   std::numeric_limits<double>::infinity());
+  out->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = sp ? sp.position.z() : z_line;
+}
+
+void ElevationStateSpace::sanityChecks() const {
+  const double zero = std::numeric_limits<double>::epsilon();
+  const double eps = model_ == MotionModel::ReedsShepp ? 0.1 : std::numeric_limits<float>::epsilon();
+  unsigned int flags = ~(ob::StateSpace::STATESPACE_INTERPOLATION | ob::StateSpace::STATESPACE_TRIANGLE_INEQUALITY |
+                         ob::StateSpace::STATESPACE_DISTANCE_BOUND);
+  if (model_ == MotionModel::Dubins) flags &= ~ob::StateSpace::STATESPACE_DISTANCE_SYMMETRIC;
+  StateSpace::sanityChecks(zero, eps, flags);
+}
+
+std::shared_ptr<const SurfelDistribution> ElevationStateSpace::surfelDistribution() const {
+  std::lock_guard<std::mutex> lock(dist_mutex_);
+  const std::pair<bool, std::int32_t> key{cost_weighted_, sampling_region_};
+  if (!dist_ || dist_key_ != key) {
+    dist_ = std::make_shared<SurfelDistribution>(*trav_, cost_weighted_, sampling_region_);
+    dist_key_ = key;
+  }
+  return dist_;
+}
+
+ob::StateSamplerPtr ElevationStateSpace::allocDefaultStateSampler() const {
+  if (!uniform_sampling_) {
+    auto dist = surfelDistribution();
+    if (!dist->empty()) return std::make_shared<SurfelStateSampler>(this, std::move(dist));
+  }
+  return CompoundStateSpace::allocDefaultStateSampler();
+}
+
+void ElevationStateSpace::registerProjections() {
+  registerDefaultProjection(std::make_shared<XYProjection>(this));
+}
+
+}  // namespace surfel_nav

@@ -1,0 +1,264 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include "surfel_nav/ompl/planning.hpp"
+
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/planners/AnytimePathShortening.h>
+#include <ompl/geometric/planners/est/EST.h>
+#include <ompl/geometric/planners/est/ProjEST.h>
+#include <ompl/geometric/planners/fmt/FMT.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/kpiece/BKPIECE1.h>
+#include <ompl/geometric/planners/kpiece/KPIECE1.h>
+#include <ompl/geometric/planners/kpiece/LBKPIECE1.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/prm/LazyPRMstar.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/geometric/planners/rrt/TRRT.h>
+#include <ompl/geometric/planners/sbl/SBL.h>
+#include <ompl/geometric/planners/sst/SST.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/ompl/surfel_samplers.hpp"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace surfel_nav {
+namespace {
+
+using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
+
+template <class P>
+PlannerFactory make() {
+  return [](const ob::SpaceInformationPtr& si) { return std::make_shared<P>(si); };
+}
+
+/// Canonical name -> factory; the one place that knows OMPL's planner classes.
+const std::vector<std::pair<std::string, PlannerFactory>>& planners() {
+  static const std::vector<std::pair<std::string, PlannerFactory>> table = {
+      {"PRM", make<og::PRM>()},
+      {"PRMstar", make<og::PRMstar>()},
+      {"LazyPRM", make<og::LazyPRM>()},
+      {"LazyPRMstar", make<og::LazyPRMstar>()},
+      {"RRT", make<og::RRT>()},
+      {"RRTConnect", make<og::RRTConnect>()},
+      {"RRTstar", make<og::RRTstar>()},
+      {"InformedRRTstar", make<og::InformedRRTstar>()},
+      {"BITstar", make<og::BITstar>()},
+      {"FMT", make<og::FMT>()},
+      {"KPIECE1", make<og::KPIECE1>()},
+      {"BKPIECE1", make<og::BKPIECE1>()},
+      {"LBKPIECE1", make<og::LBKPIECE1>()},
+      {"SBL", make<og::SBL>()},
+      {"EST", make<og::EST>()},
+      {"ProjEST", make<og::ProjEST>()},
+      {"SST", make<og::SST>()},
+      {"TRRT", make<og::TRRT>()},
+      {"AnytimePathShortening",
+       [](const ob::SpaceInformationPtr& si) -> ob::PlannerPtr {
+         auto aps = std::make_shared<og::AnytimePathShortening>(si);
+         ob::PlannerPtr connect = std::make_shared<og::RRTConnect>(si), prm = std::make_shared<og::PRMstar>(si);
+         aps->addPlanner(connect);
+         aps->addPlanner(prm);
+         return aps;
+       }},
+  };
+  return table;
+}
+
+std::string normalise(std::string s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '*') {
+      out += "star";
+    } else if (c != '_' && c != '-' && c != ' ') {
+      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    }
+  }
+  if (out == "kpiece") out = "kpiece1";
+  if (out == "aps") out = "anytimepathshortening";
+  return out;
+}
+
+const PlannerFactory* findPlanner(const std::string& name, std::string* canonical = nullptr) {
+  const std::string key = normalise(name);
+  for (const auto& [n, f] : planners())
+    if (normalise(n) == key) {
+      if (canonical) *canonical = n;
+      return &f;
+    }
+  return nullptr;
+}
+
+std::string unknownPlanner(const std::string& name) {
+  std::string msg = "unknown planner '" + name + "'; known planners:";
+  for (const auto& n : plannerNames()) msg += " " + n;
+  return msg;
+}
+
+Eigen::Vector4d poseOf(const ob::State* s) {
+  const auto* e = s->as<ElevationStateSpace::StateType>();
+  return {e->getX(), e->getY(), e->getZ(), e->getYaw()};
+}
+
+std::string fmt(const Eigen::Vector3d& p) {
+  std::ostringstream o;
+  o.precision(3);
+  o << std::fixed << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  return o.str();
+}
+
+}  // namespace
+
+std::vector<std::string> plannerNames() {
+  std::vector<std::string> names;
+  for (const auto& p : planners()) names.push_back(p.first);
+  return names;
+}
+
+ob::PlannerPtr allocatePlanner(const ob::SpaceInformationPtr& si, const std::string& name) {
+  const PlannerFactory* f = findPlanner(name);
+  if (!f) throw ParameterError(unknownPlanner(name));
+  return (*f)(si);
+}
+
+SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotModel& robot,
+                             const PlannerOptions& options)
+    : robot_(robot), options_(options) {
+  if (!findPlanner(options.planner, &options_.planner)) throw ParameterError(unknownPlanner(options.planner));
+  if (!std::isfinite(options.time_s) || options.time_s < 0.0)
+    throw ParameterError("planning time must be finite and >= 0 s, got " + std::to_string(options.time_s));
+  if (!(options.snap_tolerance_m > 0.0) || !std::isfinite(options.snap_tolerance_m))
+    throw ParameterError("snap_tolerance_m must be finite and > 0");
+  if (!(options.goal_tolerance_m > 0.0) || !std::isfinite(options.goal_tolerance_m))
+    throw ParameterError("goal_tolerance_m must be finite and > 0");
+  trav_ = std::make_shared<Traversability>(std::move(map), robot);
+  space_ = std::make_shared<ElevationStateSpace>(trav_);
+  space_->setUniformSampling(!options.surfel_sampling);
+  space_->setCostWeightedSampling(options.cost_weighted_sampling);
+  ss_ = std::make_shared<og::SimpleSetup>(space_);
+  const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
+  checker_ = std::make_shared<SurfelValidityChecker>(si);
+  ss_->setStateValidityChecker(checker_);
+  si->setMotionValidator(std::make_shared<SurfelMotionValidator>(si));
+  if (options.surfel_sampling) si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(*space_));
+  ss_->setOptimizationObjective(makeObjective(si, options.objective, options.cost_weight));
+}
+
+SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) const {
+  const Eigen::Vector3d p = pose.head<3>();
+  if (!pose.allFinite()) throw PlanningError(std::string(what) + " has a non-finite coordinate");
+  const SurfelMap& map = trav_->map();
+  const double tol = options_.snap_tolerance_m;
+  SurfacePoint sp = map.snap(p, tol, [&](std::uint32_t i) { return trav_->traversable(i); });
+  if (!sp) {
+    std::ostringstream msg;
+    msg << what << " " << fmt(p) << " is not within " << tol << " m of traversable ground";
+    const SurfacePoint any = map.snap(p, 1e9, false);
+    const SurfacePoint trav = map.snap(p, 1e9, [&](std::uint32_t i) { return trav_->traversable(i); });
+    if (any && (any.position - p).norm() <= tol)
+      msg << "; the surface there is non-traversable (" << CostCritics::describe(trav_->failed(any.surfel)) << ")";
+    if (trav)
+      msg << "; the nearest traversable surface is " << (trav.position - p).norm() << " m away at " << fmt(trav.position);
+    else
+      msg << "; the map has no traversable surface for this robot";
+    throw PlanningError(msg.str());
+  }
+  SnappedPose out;
+  out.surfel = sp.surfel;
+  out.pose << sp.position, pose[3];
+  Validity v = checker_->explain(sp.position, pose[3], true);
+  if (!v) {  // the layer point may fall into a neighbour's cell: use the surfel's own elevated centre
+    const Eigen::Vector3d e = map.elevatedPosition(sp.surfel);
+    const Validity ve = checker_->explain(e, pose[3], true);
+    if (!ve) throw PlanningError(std::string(what) + " " + fmt(p) + " snaps to " + fmt(sp.position) + ", which is invalid: " + v.describe());
+    out.pose.head<3>() = e;
+  }
+  out.moved_m = (out.pose.head<3>() - p).norm();
+  return out;
+}
+
+double SurfelPlanner::pathCost(const std::vector<Eigen::Vector4d>& states) const {
+  double total = 0.0;
+  for (std::size_t k = 1; k < states.size(); ++k) {
+    const Eigen::Vector3d a = states[k - 1].head<3>(), b = states[k].head<3>();
+    total += 0.5 * (trav_->costAt(a) + trav_->costAt(b)) * (b - a).norm();
+  }
+  return total;
+}
+
+PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector4d& goal) {
+  PlanResult r;
+  r.planner = options_.planner;
+  r.start = snap(start, "start");
+  r.goal = snap(goal, "goal");
+  const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
+  if (options_.restrict_to_start_region) {
+    const auto& regions = trav_->regions();
+    space_->setSamplingRegion(regions[r.start.surfel]);
+  } else {
+    space_->setSamplingRegion(-1);
+  }
+  ss_->clear();
+  ob::ScopedState<ElevationStateSpace> s(space_), g(space_);
+  s->setXYZYaw(r.start.pose[0], r.start.pose[1], r.start.pose[2], r.start.pose[3]);
+  g->setXYZYaw(r.goal.pose[0], r.goal.pose[1], r.goal.pose[2], r.goal.pose[3]);
+  ss_->setStartAndGoalStates(s, g, options_.goal_tolerance_m);
+  ss_->setPlanner(allocatePlanner(si, options_.planner));
+  ss_->setup();
+  if (options_.time_s <= 0.0) {
+    r.message = "zero time budget: nothing planned";
+    return r;
+  }
+  const ob::PlannerStatus status = ss_->solve(options_.time_s);
+  r.time_s = ss_->getLastPlanComputationTime();
+  if (status != ob::PlannerStatus::EXACT_SOLUTION && status != ob::PlannerStatus::APPROXIMATE_SOLUTION) {
+    r.message = std::string("no solution: ") + status.asString();
+    return r;
+  }
+  og::PathGeometric path = ss_->getSolutionPath();
+  if (options_.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) {
+    og::PathSimplifier simplifier(si, ss_->getGoal(), ss_->getOptimizationObjective());
+    simplifier.simplify(path, std::min(1.0, 0.2 * options_.time_s + 0.05));
+  }
+  r.objective_cost = path.cost(ss_->getOptimizationObjective()).value();
+  // Densify along the terrain-following motions at the motion-check resolution.
+  const auto* mv = static_cast<const SurfelMotionValidator*>(si->getMotionValidator().get());
+  ob::State* tmp = si->allocState();
+  for (std::size_t k = 0; k < path.getStateCount(); ++k) {
+    if (k == 0) {
+      r.states.push_back(poseOf(path.getState(0)));
+      continue;
+    }
+    const ob::State* a = path.getState(k - 1);
+    const ob::State* b = path.getState(k);
+    const unsigned int n = mv->steps(a, b);
+    for (unsigned int j = 1; j <= n; ++j) {
+      space_->interpolate(a, b, static_cast<double>(j) / n, tmp);
+      r.states.push_back(poseOf(tmp));
+    }
+  }
+  si->freeState(tmp);
+  for (std::size_t k = 1; k < r.states.size(); ++k)
+    r.length_m += (r.states[k].head<3>() - r.states[k - 1].head<3>()).norm();
+  r.cost = pathCost(r.states);
+  r.goal_gap_m = (r.states.back().head<3>() - r.goal.pose.head<3>()).norm();
+  r.solved = true;
+  r.exact = status == ob::PlannerStatus::EXACT_SOLUTION && r.goal_gap_m < options_.goal_tolerance_m + 1e-9;
+  if (!r.exact) r.message = "approximate solution: the path ends " + std::to_string(r.goal_gap_m) + " m from the goal";
+  return r;
+}
+
+}  // namespace surfel_nav

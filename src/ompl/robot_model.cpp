@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include "surfel_nav/ompl/robot_model.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/map/cost_critics.hpp"
+
+namespace surfel_nav {
+
+std::string toString(MotionModel m) {
+  switch (m) {
+    case MotionModel::SE2: return "se2";
+    case MotionModel::Dubins: return "dubins";
+    case MotionModel::ReedsShepp: return "reeds_shepp";
+  }
+  return "?";
+}
+
+MotionModel parseMotionModel(const std::string& name) {
+  if (name == "se2") return MotionModel::SE2;
+  if (name == "dubins") return MotionModel::Dubins;
+  if (name == "reeds_shepp" || name == "reedsshepp") return MotionModel::ReedsShepp;
+  throw ParameterError("unknown motion model '" + name + "'; known models: se2, dubins, reeds_shepp");
+}
+
+SurfelMapParams RobotModel::mapParams(SurfelMapParams base) const {
+  base.critics = critics;
+  base.elevation_m = elevation_m;
+  return base;
+}
+
+void RobotModel::validate() const {
+  const auto positive = [](const char* name, double v) {
+    if (!std::isfinite(v) || v <= 0.0) {
+      std::ostringstream m;
+      m << "robot parameter '" << name << "' must be finite and > 0, got " << v;
+      throw ParameterError(m.str());
+    }
+  };
+  positive("length_m", length_m);
+  positive("width_m", width_m);
+  positive("height_m", height_m);
+  positive("max_step_m", max_step_m);
+  positive("motion_resolution_m", motion_resolution_m);
+  if (motion_model != MotionModel::SE2) positive("turning_radius_m", turning_radius_m);
+  if (!std::isfinite(elevation_m) || elevation_m < 0.0)
+    throw ParameterError("robot parameter 'elevation_m' (d_e) must be finite and >= 0");
+  CostCritics{critics};
+  if (check_body && !(height_m > groundClearance()))
+    throw ParameterError("robot height_m must exceed its ground clearance (critics.clearance_m.max)");
+}
+
+}  // namespace surfel_nav

@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include "surfel_nav/ompl/surfel_samplers.hpp"
+
+#include <ompl/base/SpaceInformation.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ob = ompl::base;
+
+namespace surfel_nav {
+
+SurfelDistribution::SurfelDistribution(const Traversability& trav, bool cost_weighted, std::int32_t region)
+    : trav_(&trav), region_(region) {
+  members_ = region < 0 ? trav.traversableIndices() : trav.regionMembers(region);
+  if (!cost_weighted || members_.empty()) return;
+  // Eq. 8: P(i) proportional to M / J_i; J is clamped at 1 so that zero-cost surfels stay finite.
+  cdf_.resize(members_.size());
+  double acc = 0.0;
+  for (std::size_t k = 0; k < members_.size(); ++k) {
+    acc += trav.maxCost() / std::max(1.0, static_cast<double>(trav.cost(members_[k])));
+    cdf_[k] = acc;
+  }
+  for (double& c : cdf_) c /= acc;
+}
+
+std::uint32_t SurfelDistribution::draw(double u) const {
+  if (cdf_.empty()) {
+    const std::size_t k = std::min(members_.size() - 1, static_cast<std::size_t>(u * static_cast<double>(members_.size())));
+    return members_[k];
+  }
+  const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
+  return members_[std::min<std::size_t>(static_cast<std::size_t>(it - cdf_.begin()), members_.size() - 1)];
+}
+
+bool SurfelDistribution::allows(std::uint32_t i) const {
+  if (!trav_->traversable(i)) return false;
+  return region_ < 0 || trav_->regions()[i] == region_;
+}
+
+SurfelStateSampler::SurfelStateSampler(const ElevationStateSpace* space, std::shared_ptr<const SurfelDistribution> dist)
+    : ob::StateSampler(space), space_(space), dist_(std::move(dist)) {}
+
+void SurfelStateSampler::sampleUniform(ob::State* state) {
+  // The paper's SVSS: an elevated traversable surfel (eq. 7) with a random heading.
+  const std::uint32_t i = dist_->draw(rng_.uniform01());
+  const Eigen::Vector3d e = dist_->traversability().map().elevatedPosition(i);
+  state->as<ElevationStateSpace::StateType>()->setXYZYaw(e.x(), e.y(), e.z(), rng_.uniformReal(-M_PI, M_PI));
+}
+
+bool SurfelStateSampler::sampleAround(ob::State* state, const ob::State* near, double dx, double dy, double max_dz) {
+  const auto* n = near->as<ElevationStateSpace::StateType>();
+  const double x = n->getX() + dx, y = n->getY() + dy;
+  const SurfelMap& map = dist_->traversability().map();
+  const SurfacePoint sp = map.surfaceNear({x, y, n->getZ()}, std::max(max_dz, map.params().neighbor_radius_m));
+  if (!sp) return false;
+  const SurfacePoint occ = map.occupant(sp.position);
+  if (!occ || !dist_->allows(occ.surfel)) return false;
+  state->as<ElevationStateSpace::StateType>()->setXYZYaw(x, y, sp.position.z(), rng_.uniformReal(-M_PI, M_PI));
+  return space_->satisfiesBounds(state);
+}
+
+void SurfelStateSampler::sampleUniformNear(ob::State* state, const ob::State* near, double distance) {
+  for (int attempt = 0; attempt < 32; ++attempt) {
+    const double r = distance * std::sqrt(rng_.uniform01()), a = rng_.uniformReal(-M_PI, M_PI);
+    if (sampleAround(state, near, r * std::cos(a), r * std::sin(a), distance)) return;
+  }
+  space_->copyState(state, near);  // nothing traversable nearby: stay where we are
+}
+
+void SurfelStateSampler::sampleGaussian(ob::State* state, const ob::State* mean, double stddev) {
+  for (int attempt = 0; attempt < 32; ++attempt)
+    if (sampleAround(state, mean, rng_.gaussian(0.0, stddev), rng_.gaussian(0.0, stddev), 3.0 * stddev)) return;
+  space_->copyState(state, mean);
+}
+
+SurfelValidStateSampler::SurfelValidStateSampler(const ob::SpaceInformation* si,
+                                                 std::shared_ptr<const SurfelDistribution> dist)
+    : ob::ValidStateSampler(si), sampler_(si->getStateSpace()->as<ElevationStateSpace>(), std::move(dist)) {
+  name_ = "surfel";
+}
+
+bool SurfelValidStateSampler::sample(ob::State* state) {
+  for (unsigned int k = 0; k < attempts_; ++k) {
+    sampler_.sampleUniform(state);
+    if (si_->isValid(state)) return true;  // e.g. the body check may still refuse a traversable surfel
+  }
+  return false;
+}
+
+bool SurfelValidStateSampler::sampleNear(ob::State* state, const ob::State* near, double distance) {
+  for (unsigned int k = 0; k < attempts_; ++k) {
+    sampler_.sampleUniformNear(state, near, distance);
+    if (si_->isValid(state) && si_->distance(state, near) > 0.0) return true;
+  }
+  return false;
+}
+
+ob::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(const ElevationStateSpace& space) {
+  const ElevationStateSpace* sp = &space;  // the space outlives the SpaceInformation that holds the allocator
+  return [sp](const ob::SpaceInformation* si) -> ob::ValidStateSamplerPtr {
+    return std::make_shared<SurfelValidStateSampler>(si, sp->surfelDistribution());
+  };
+}
+
+}  // namespace surfel_nav

@@ -1,0 +1,285 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// ElevationStateSpace, samplers, validity and motion checking against terrain with known answers.
+#include <gtest/gtest.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/util/Console.h>
+
+#include <cmath>
+
+#include "surfel_nav/ompl/planning.hpp"
+#include "surfel_nav/ompl/surfel_samplers.hpp"
+#include "test_util.hpp"
+
+namespace ob = ompl::base;
+
+namespace surfel_nav {
+namespace {
+
+double hill(double x, double y) { return 0.9 * std::sin(x / 3.0) * std::cos(y / 4.0); }
+
+std::shared_ptr<const SurfelMap> hillMap() {
+  static const auto map =
+      std::make_shared<const SurfelMap>(SurfelMap::build(test::heightField(-10, 10, -10, 10, 0.1, hill, 0.01)));
+  return map;
+}
+
+/// Road (z = 0) under a deck at z = 5 spanning x in [-6, 6], y in [-2, 2].
+std::shared_ptr<const SurfelMap> deckMap() {
+  static const auto map = [] {
+    auto pts = test::heightField(-12, 12, -12, 12, 0.1, [](double, double) { return 0.0; }, 0.005, 3);
+    const auto deck = test::heightField(-6, 6, -2, 2, 0.1, [](double, double) { return 5.0; }, 0.005, 4);
+    pts.insert(pts.end(), deck.begin(), deck.end());
+    return std::make_shared<const SurfelMap>(SurfelMap::build(pts));
+  }();
+  return map;
+}
+
+struct Fixture {
+  explicit Fixture(std::shared_ptr<const SurfelMap> map, RobotModel robot = {}, PlannerOptions opt = {})
+      : planner(std::move(map), robot, opt), si(planner.simpleSetup()->getSpaceInformation()) {
+    si->setup();
+  }
+  ob::ScopedState<ElevationStateSpace> state(double x, double y, double z, double yaw = 0.0) {
+    ob::ScopedState<ElevationStateSpace> s(planner.space());
+    s->setXYZYaw(x, y, z, yaw);
+    return s;
+  }
+  SurfelPlanner planner;
+  ob::SpaceInformationPtr si;
+};
+
+class EveryModel : public ::testing::TestWithParam<MotionModel> {};
+
+TEST_P(EveryModel, PassesOmplSanityChecks) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  RobotModel robot;
+  robot.motion_model = GetParam();
+  Fixture f(hillMap(), robot);
+  EXPECT_NO_THROW(f.planner.space()->sanityChecks());
+  EXPECT_NO_THROW(f.si->getStateSpace()->as<ElevationStateSpace>()->sanityChecks());
+  EXPECT_TRUE(f.planner.space()->hasDefaultProjection());
+  EXPECT_EQ(f.planner.space()->getDefaultProjection()->getDimension(), 2u);
+}
+
+TEST_P(EveryModel, InterpolationFollowsTheTerrainAndKeepsTheEnds) {
+  RobotModel robot;
+  robot.motion_model = GetParam();
+  robot.turning_radius_m = 2.0;
+  Fixture f(hillMap(), robot);
+  const double de = robot.elevation_m;
+  const auto z = [&](double x, double y) {  // elevated layer over the analytic hill: h + d_e / n_z
+    const double gx = 0.9 / 3.0 * std::cos(x / 3.0) * std::cos(y / 4.0), gy = -0.9 / 4.0 * std::sin(x / 3.0) * std::sin(y / 4.0);
+    return hill(x, y) + de * std::sqrt(1.0 + gx * gx + gy * gy);
+  };
+  auto a = f.state(-7.0, -5.0, z(-7.0, -5.0), 0.3), b = f.state(6.0, 4.0, z(6.0, 4.0), 1.2);
+  auto s = f.state(0, 0, 0);
+  double max_off_line = 0.0;
+  for (int k = 1; k < 20; ++k) {
+    const double t = k / 20.0;
+    f.planner.space()->interpolate(a.get(), b.get(), t, s.get());
+    EXPECT_NEAR(s->getZ(), z(s->getX(), s->getY()), 0.03) << t;
+    max_off_line = std::max(max_off_line, std::abs(s->getZ() - (a->getZ() + t * (b->getZ() - a->getZ()))));
+    EXPECT_TRUE(f.si->isValid(s.get())) << t;
+  }
+  EXPECT_GT(max_off_line, 0.3);  // not a straight line in z
+  f.planner.space()->interpolate(a.get(), b.get(), 0.0, s.get());
+  EXPECT_TRUE(f.planner.space()->equalStates(s.get(), a.get()));
+  f.planner.space()->interpolate(a.get(), b.get(), 1.0, s.get());
+  EXPECT_TRUE(f.planner.space()->equalStates(s.get(), b.get()));
+  // Aliasing: interpolating into the source state works as OMPL requires.
+  auto c = a;
+  f.planner.space()->interpolate(c.get(), b.get(), 0.5, c.get());
+  f.planner.space()->interpolate(a.get(), b.get(), 0.5, s.get());
+  EXPECT_TRUE(f.planner.space()->equalStates(s.get(), c.get()));
+}
+
+TEST_P(EveryModel, SerializationRoundTrips) {
+  RobotModel robot;
+  robot.motion_model = GetParam();
+  Fixture f(hillMap(), robot);
+  auto a = f.state(1.5, -2.25, 0.75, -0.5), b = f.state(0, 0, 0);
+  std::vector<char> buf(f.planner.space()->getSerializationLength());
+  f.planner.space()->serialize(buf.data(), a.get());
+  f.planner.space()->deserialize(b.get(), buf.data());
+  EXPECT_TRUE(f.planner.space()->equalStates(a.get(), b.get()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, EveryModel,
+                         ::testing::Values(MotionModel::SE2, MotionModel::Dubins, MotionModel::ReedsShepp));
+
+TEST(ElevationStateSpace, DistanceAccountsForZ) {
+  Fixture f(deckMap());
+  auto a = f.state(0.5, 0.5, 0.2), b = f.state(0.5, 0.5, 5.2), c = f.state(3.5, 4.5, 0.2);
+  EXPECT_NEAR(f.si->distance(a.get(), b.get()), 5.0, 1e-9);
+  EXPECT_NEAR(f.si->distance(a.get(), c.get()), 5.0, 1e-9);  // SE2 3-4-5, same heading, same z
+}
+
+TEST(SurfelSampling, DrawsTraversableSurfelsWithRandomHeadings) {
+  Fixture f(deckMap());
+  auto sampler = f.planner.space()->allocStateSampler();
+  auto s = f.state(0, 0, 0);
+  double sx = 0, sxx = 0;
+  int valid = 0, deck = 0;
+  const int n = 4000;
+  for (int k = 0; k < n; ++k) {
+    sampler->sampleUniform(s.get());
+    valid += f.si->isValid(s.get());
+    deck += s->getZ() > 4.0;
+    sx += s->getYaw();
+    sxx += s->getYaw() * s->getYaw();
+  }
+  EXPECT_EQ(valid, n);
+  const double mean = sx / n, var = sxx / n - mean * mean;
+  EXPECT_NEAR(var, M_PI * M_PI / 3.0, 0.3);  // uniform on [-pi, pi)
+  // The deck holds 48 of ~624 m^2 of surface: about 7 % of the samples.
+  EXPECT_NEAR(static_cast<double>(deck) / n, 48.0 / (576.0 + 48.0), 0.025);
+  // OMPL's uniform sampling (the comparison switch) lands mostly off the thin surface volume.
+  f.planner.space()->setUniformSampling(true);
+  auto uniform = f.planner.space()->allocStateSampler();
+  int uniform_valid = 0;
+  for (int k = 0; k < 1000; ++k) {
+    uniform->sampleUniform(s.get());
+    uniform_valid += f.si->isValid(s.get());
+  }
+  EXPECT_LT(uniform_valid, 300);
+}
+
+TEST(SurfelSampling, ValidStateSamplerAndSampleNear) {
+  Fixture f(deckMap());
+  auto vss = f.si->allocValidStateSampler();
+  EXPECT_EQ(vss->getName(), "surfel");
+  auto s = f.state(0, 0, 0), near = f.state(0.0, 0.0, 5.2);
+  for (int k = 0; k < 200; ++k) {
+    ASSERT_TRUE(vss->sample(s.get()));
+    EXPECT_TRUE(f.si->isValid(s.get()));
+    ASSERT_TRUE(vss->sampleNear(s.get(), near.get(), 1.0));
+    EXPECT_TRUE(f.si->isValid(s.get()));
+    EXPECT_LE(std::hypot(s->getX(), s->getY()), 1.0 + 1e-9);
+    EXPECT_NEAR(s->getZ(), 5.2, 0.05);  // near a deck state: stays on the deck, never the road below
+  }
+}
+
+TEST(SurfelSampling, CostWeightingPrefersLowCost) {
+  // Smooth ground for x < 0, rough but traversable ground for x >= 0.
+  test::Noise noise(5);
+  auto pts = test::heightField(-8, 8, -4, 4, 0.05, [](double, double) { return 0.0; });
+  for (auto& p : pts)
+    if (p.x() >= 0) p.z() += noise(0.04);
+  PlannerOptions uniform, weighted;
+  weighted.cost_weighted_sampling = true;
+  const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
+  const auto mean_cost = [&](const PlannerOptions& o) {
+    Fixture f(map, {}, o);
+    auto sampler = f.planner.space()->allocStateSampler();
+    auto s = f.state(0, 0, 0);
+    double c = 0;
+    for (int k = 0; k < 3000; ++k) {
+      sampler->sampleUniform(s.get());
+      c += f.planner.traversability().costAt(s->position());
+    }
+    return c / 3000;
+  };
+  EXPECT_LT(mean_cost(weighted), 0.6 * mean_cost(uniform));
+}
+
+TEST(SurfelSampling, CanBeRestrictedToTheStartRegion) {
+  // A plateau 2 m up with vertical walls: no motion connects it to the ground.
+  auto pts = test::heightField(-8, 8, -8, 8, 0.1, [](double x, double y) {
+    return (std::abs(x - 4) < 2 && std::abs(y) < 2) ? 2.0 : 0.0;
+  });
+  const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
+  Fixture f(map);
+  const auto& regions = f.planner.traversability().regions();
+  const auto ground = map->surfaceNear({-5, 0, 0.2}, 0.5), plateau = map->surfaceNear({4, 0, 2.2}, 0.5);
+  ASSERT_TRUE(ground && plateau);
+  EXPECT_NE(regions[ground.surfel], regions[plateau.surfel]);
+  f.planner.space()->setSamplingRegion(regions[ground.surfel]);
+  auto sampler = f.planner.space()->allocStateSampler();
+  auto s = f.state(0, 0, 0);
+  for (int k = 0; k < 2000; ++k) {
+    sampler->sampleUniform(s.get());
+    ASSERT_LT(s->getZ(), 1.0);
+  }
+}
+
+TEST(Validity, ExplainsWhyAStateIsInvalid) {
+  auto pts = test::heightField(-6, 6, -6, 6, 0.05, [](double x, double) { return x > 2 ? std::tan(test::rad(30)) * (x - 2) : 0.0; });
+  // A low slab 0.7 m above the ground over x in [-4, -2]: a ceiling for a 1 m tall robot.
+  const auto slab = test::heightField(-4, -2, -1, 1, 0.05, [](double, double) { return 0.7; });
+  pts.insert(pts.end(), slab.begin(), slab.end());
+  const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
+  RobotModel tall;
+  tall.check_body = true;
+  tall.height_m = 1.0;
+  Fixture f(map, tall);
+  const auto* checker = static_cast<const SurfelValidityChecker*>(f.si->getStateValidityChecker().get());
+  EXPECT_TRUE(checker->explain(f.state(0.0, 0.0, 0.2).get()));
+  EXPECT_EQ(checker->explain(f.state(0.0, 0.0, 1.5).get()).reason, InvalidReason::OffSurface);
+  const Validity steep = checker->explain(f.state(4.5, 0.0, std::tan(test::rad(30)) * 2.5 + 0.23).get());
+  EXPECT_EQ(steep.reason, InvalidReason::NonTraversable);
+  EXPECT_TRUE(steep.failed_critics & kTiltFailed) << steep.describe();
+  EXPECT_NE(steep.describe().find("tilt"), std::string::npos);
+  EXPECT_EQ(checker->explain(f.state(-3.0, 0.0, 0.2).get()).reason, InvalidReason::BodyCollision);
+  EXPECT_EQ(checker->explain(f.state(50.0, 0.0, 0.2).get()).reason, InvalidReason::OutOfBounds);
+  // A short robot passes under the slab.
+  RobotModel short_robot = tall;
+  short_robot.height_m = 0.5;
+  Fixture g(map, short_robot);
+  EXPECT_TRUE(g.si->isValid(g.state(-3.0, 0.0, 0.2).get()));
+}
+
+TEST(MotionValidator, RefusesLayerJumpsAndHighSteps) {
+  Fixture f(deckMap());
+  const auto* mv = static_cast<const SurfelMotionValidator*>(f.si->getMotionValidator().get());
+  // Along the road under the deck, and along the deck: fine. From the deck down to the road: refused.
+  EXPECT_TRUE(f.si->checkMotion(f.state(-8, 0, 0.2).get(), f.state(8, 0, 0.2).get()));
+  EXPECT_TRUE(f.si->checkMotion(f.state(-5, 0, 5.2).get(), f.state(5, 1, 5.2).get()));
+  EXPECT_FALSE(f.si->checkMotion(f.state(0, 0, 5.2).get(), f.state(0, 8, 0.2).get()));
+  EXPECT_FALSE(f.si->checkMotion(f.state(0, 0, 5.2).get(), f.state(0, 0, 0.2).get()));
+  // Resolution is in metres: a 4 m straight motion is checked every 5 cm.
+  EXPECT_EQ(mv->steps(f.state(-8, 0, 0.2).get(), f.state(-4, 0, 0.2).get()), 80u);
+
+  // A 10 cm step: within every critic, but above a robot whose max step is 5 cm.
+  const auto step = std::make_shared<const SurfelMap>(SurfelMap::build(
+      test::heightField(-5, 5, -3, 3, 0.05, [](double x, double) { return x > 0 ? 0.1 : 0.0; })));
+  RobotModel careful;
+  careful.max_step_m = 0.05;
+  Fixture g(step, careful), h(step);
+  for (Fixture* fx : {&g, &h}) {
+    ASSERT_TRUE(fx->si->isValid(fx->state(-3, 0, 0.2).get()));
+    ASSERT_TRUE(fx->si->isValid(fx->state(3, 0, 0.3).get()));
+  }
+  EXPECT_FALSE(g.si->checkMotion(g.state(-3, 0, 0.2).get(), g.state(3, 0, 0.3).get()));
+  EXPECT_TRUE(h.si->checkMotion(h.state(-3, 0, 0.2).get(), h.state(3, 0, 0.3).get()));
+  std::pair<ob::State*, double> last{g.si->allocState(), 0.0};
+  EXPECT_FALSE(mv->checkMotion(f.state(0, 0, 5.2).get(), f.state(0, 8, 0.2).get(), last));
+  EXPECT_GT(last.second, 0.1);
+  EXPECT_LT(last.second, 0.5);  // the deck ends at y = 2 of 8
+  g.si->freeState(last.first);
+}
+
+TEST(CostObjective, IntegratesSurfelCostAlongTheMotion) {
+  auto pts = test::heightField(-6, 6, -3, 3, 0.05, [](double x, double) { return x > 0 ? std::tan(test::rad(10)) * x : 0.0; });
+  const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
+  Fixture f(map);
+  const auto obj = makeObjective(f.si, ObjectiveKind::Cost);
+  auto a = f.state(-5, 0, 0.2), b = f.state(-1, 0, 0.2);
+  // Flat ground: cost ~0. On the 10 deg slope: J = M * 0.25 * (10/20) + hd share, for ~4 m.
+  EXPECT_LT(obj->motionCost(a.get(), b.get()).value(), 4.0 * 2.0);
+  const double zc = std::tan(test::rad(10)) * 3.0 + 0.2 / std::cos(test::rad(10));
+  auto c = f.state(1.5, 0, std::tan(test::rad(10)) * 1.5 + 0.2 / std::cos(test::rad(10))), d = f.state(4.5, 0, zc + std::tan(test::rad(10)) * 1.5);
+  const double j = f.planner.traversability().costAt(c->position());
+  EXPECT_GT(j, 255.0 * 0.25 * 0.5 - 5.0);
+  const double arc = 3.0 / std::cos(test::rad(10));
+  EXPECT_NEAR(obj->motionCost(c.get(), d.get()).value(), j * arc, 0.1 * j * arc);
+  EXPECT_NEAR(obj->stateCost(c.get()).value(), j, 1e-9);
+  // Combined = length + w * SCOO.
+  const auto comb = makeObjective(f.si, ObjectiveKind::Combined, 0.01);
+  EXPECT_NEAR(comb->motionCost(c.get(), d.get()).value(),
+              f.si->distance(c.get(), d.get()) + 0.01 * obj->motionCost(c.get(), d.get()).value(), 1e-6);
+}
+
+}  // namespace
+}  // namespace surfel_nav
