@@ -77,8 +77,14 @@ TEST_P(SceneQueries, SolvedOrRefusedAsPhysicsSays) {
   PlannerOptions opt;
   opt.planner = "RRTConnect";
   opt.time_s = c.expect_exact ? 20.0 : 3.0;
-  const PlanResult r = planQuery(c.scene, q, robot, opt);
-  EXPECT_EQ(r.exact, c.expect_exact) << c.scene << "/" << c.query << ": " << q.why << " (" << r.message << ")";
+  try {
+    const PlanResult r = planQuery(c.scene, q, robot, opt);
+    EXPECT_EQ(r.exact, c.expect_exact) << c.scene << "/" << c.query << ": " << q.why << " (" << r.message << ")";
+  } catch (const PlanningError& e) {
+    // A tall robot cannot even stand at a start or goal under a low deck: refused up front, saying why.
+    EXPECT_FALSE(c.expect_exact) << e.what();
+    EXPECT_NE(std::string(e.what()).find("collides"), std::string::npos) << e.what();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -114,7 +120,7 @@ TEST(Planning, BridgePathsUseBothLayersInBothDirections) {
     const Eigen::Vector3d hi = reverse ? r.states.front().head<3>() : r.states.back().head<3>();
     EXPECT_LT(lo.z(), 1.0);
     EXPECT_GT(hi.z(), 4.5);
-    EXPECT_EQ(map->layersAt(lo.x(), lo.y()).size(), 2u);
+    EXPECT_GE(map->layersAt(lo.x(), lo.y()).size(), 2u);  // road, deck (and the deck's underside)
   }
   // Across under the bridge: the path must pass below the deck.
   const SceneQuery& across = query("bridge", "under_bridge_across");
@@ -122,7 +128,7 @@ TEST(Planning, BridgePathsUseBothLayersInBothDirections) {
   const PlanResult r = planner.plan(across.start, across.goal);
   ASSERT_TRUE(r.exact) << r.message;
   bool under = false;
-  for (const auto& s : r.states) under |= std::abs(s.y()) < 2.0 && s.z() < 1.0 && map->layersAt(s.x(), s.y()).size() == 2;
+  for (const auto& s : r.states) under |= std::abs(s.y()) < 2.0 && s.z() < 1.0 && map->layersAt(s.x(), s.y()).size() >= 2;
   EXPECT_TRUE(under);
 }
 

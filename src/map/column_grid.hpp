@@ -24,10 +24,12 @@ public:
   template <class F>
   void forEachInBox(float x, float y, float r, float zlo, float zhi, F&& f) const {
     if (nx_ == 0) return;
-    const int ix0 = std::max(0, static_cast<int>(std::floor((x - r) * inv_cell_)));
-    const int ix1 = std::min(nx_ - 1, static_cast<int>(std::floor((x + r) * inv_cell_)));
-    const int iy0 = std::max(0, static_cast<int>(std::floor((y - r) * inv_cell_)));
-    const int iy1 = std::min(ny_ - 1, static_cast<int>(std::floor((y + r) * inv_cell_)));
+    // Clamp in floating point before converting: a huge radius must not overflow int.
+    const auto col = [this](float v, int n) {
+      return static_cast<int>(std::clamp(std::floor(v * inv_cell_), -1.f, static_cast<float>(n)));
+    };
+    const int ix0 = std::max(0, col(x - r, nx_)), ix1 = std::min(nx_ - 1, col(x + r, nx_));
+    const int iy0 = std::max(0, col(y - r, ny_)), iy1 = std::min(ny_ - 1, col(y + r, ny_));
     for (int iy = iy0; iy <= iy1; ++iy) {
       for (int ix = ix0; ix <= ix1; ++ix) {
         const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;

@@ -30,7 +30,7 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
     if ((e.head<2>() - p.head<2>()).squaredNorm() > r2) return;
     best_dz = std::min(best_dz, std::abs(m.layerZ(i, p.x(), p.y()) - p.z()));
   });
-  if (!(best_dz <= mv)) return out;
+  if (!std::isfinite(best_dz) || !(best_dz <= mv)) return out;  // nothing under p, or too far
   // Pass 2: within that layer, the horizontally nearest surfel gives the plane.
   float best_lat = std::numeric_limits<float>::infinity();
   m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
@@ -44,6 +44,7 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
       out.surfel = i;
     }
   });
+  if (out.surfel == SurfacePoint::kNone) return out;
   const float z = m.layerZ(out.surfel, p.x(), p.y());
   out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), z));
   out.position.head<2>() = pw.head<2>();

@@ -7,6 +7,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
+#include <cmath>
 #include <limits>
 
 #include "surfel_nav/errors.hpp"
@@ -43,7 +44,10 @@ double ElevationStateSpace::StateType::getZ() const {
 void ElevationStateSpace::StateType::setXYZYaw(double x, double y, double z, double yaw) {
   auto* se2 = as<ob::SE2StateSpace::StateType>(0);
   se2->setXY(x, y);
-  se2->setYaw(yaw);
+  // OMPL 1.5's SO2 bounds are [-pi, pi): normalise so that a heading of pi is in bounds.
+  double a = std::remainder(yaw, 2.0 * M_PI);
+  if (a >= M_PI) a -= 2.0 * M_PI;
+  se2->setYaw(a);
   as<ob::RealVectorStateSpace::StateType>(1)->values[0] = z;
 }
 

@@ -4,6 +4,7 @@
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
+#include <ompl/base/samplers/informed/RejectionInfSampler.h>
 
 #include <cmath>
 
@@ -12,6 +13,21 @@
 namespace ob = ompl::base;
 
 namespace surfel_nav {
+namespace {
+
+/// OMPL's path length, with rejection-based informed sampling: OMPL's direct informed sampler supports only
+/// RealVector, SE2 and SE3 spaces, so InformedRRT* and BIT* would throw on the elevation space. Rejection
+/// sampling draws from the space's (surfel) sampler and keeps states that could improve the solution.
+class ElevationPathLength : public ob::PathLengthOptimizationObjective {
+public:
+  using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned int max_calls) const override {
+    return std::make_shared<ob::RejectionInfSampler>(pdef, max_calls);
+  }
+};
+
+}  // namespace
 
 SurfelCostObjective::SurfelCostObjective(const ob::SpaceInformationPtr& si)
     : ob::StateCostIntegralObjective(si, true),
@@ -65,7 +81,7 @@ ObjectiveKind parseObjective(const std::string& name) {
 ob::OptimizationObjectivePtr makeObjective(const ob::SpaceInformationPtr& si, ObjectiveKind kind, double cost_weight) {
   if (!std::isfinite(cost_weight) || cost_weight < 0.0)
     throw ParameterError("cost_weight must be finite and >= 0, got " + std::to_string(cost_weight));
-  const ob::OptimizationObjectivePtr length = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+  const ob::OptimizationObjectivePtr length = std::make_shared<ElevationPathLength>(si);
   switch (kind) {
     case ObjectiveKind::Length: return length;
     case ObjectiveKind::Cost: return std::make_shared<SurfelCostObjective>(si);

@@ -32,6 +32,7 @@ public:
     double getYaw() const { return as<ompl::base::SE2StateSpace::StateType>(0)->getYaw(); }
     double getZ() const;
     Eigen::Vector3d position() const { return {getX(), getY(), getZ()}; }
+    /// Sets the state; yaw is normalised to [-pi, pi) (OMPL 1.5's SO2 bounds).
     void setXYZYaw(double x, double y, double z, double yaw);
   };
 
@@ -44,6 +45,12 @@ public:
 
   /// Length of the SE2 part of the motion (Dubins / Reeds-Shepp curve length, or straight line) [m].
   double se2Distance(const ompl::base::State* a, const ompl::base::State* b) const;
+
+  /// As the SE2 model's: Dubins is neither a metric nor symmetric (OMPL then avoids GNAT, which can loop
+  /// forever on a non-metric distance).
+  bool isMetricSpace() const override { return components_[0]->isMetricSpace(); }
+  bool hasSymmetricDistance() const override { return components_[0]->hasSymmetricDistance(); }
+  bool hasSymmetricInterpolate() const override { return components_[0]->hasSymmetricInterpolate(); }
 
   void interpolate(const ompl::base::State* from, const ompl::base::State* to, double t,
                    ompl::base::State* state) const override;

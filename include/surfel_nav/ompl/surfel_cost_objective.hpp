@@ -27,7 +27,7 @@ private:
 
 /// @brief Which objective a plan optimises.
 enum class ObjectiveKind : std::uint8_t {
-  Length,    ///< OMPL's PathLengthOptimizationObjective (in the space's distance).
+  Length,    ///< OMPL's path length (in the space's distance), with rejection informed sampling.
   Cost,      ///< SurfelCostObjective alone.
   Combined,  ///< length + cost_weight * SCOO, through OMPL's operators (paper Sec. III-C).
 };
