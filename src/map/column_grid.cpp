@@ -53,12 +53,15 @@ void ColumnGrid::build(const std::vector<Eigen::Vector3f>& pts, float cell, std:
         return pts[a].z() < pts[bb].z() || (pts[a].z() == pts[bb].z() && a < bb);
       });
   }
-  pts_.resize(n);
+  x_.resize(n);
+  y_.resize(n);
   z_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::int64_t s = 0; s < static_cast<std::int64_t>(n); ++s) {
-    pts_[s] = pts[ids_[s]];
-    z_[s] = pts_[s].z();
+    const Eigen::Vector3f& p = pts[ids_[s]];
+    x_[s] = p.x();
+    y_[s] = p.y();
+    z_[s] = p.z();
   }
 }
 

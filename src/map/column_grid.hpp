@@ -19,30 +19,46 @@ public:
   /// ordered by (column, z, input index). @throws CloudError when more than `max_columns` columns are needed.
   void build(const std::vector<Eigen::Vector3f>& pts, float cell, std::size_t max_columns);
 
-  /// Calls f(slot) for each point in the columns touched by the square [x +- r] x [y +- r] with z in
-  /// [zlo, zhi]; the caller tests the exact shape.
+  /// Calls f(begin, end) with the contiguous slot range of each column that the disc of radius r around
+  /// (x, y) touches; ranges of long columns are cut to z in [zlo, zhi], short ones are passed whole. The
+  /// caller tests the exact shape (and z).
   template <class F>
-  void forEachInBox(float x, float y, float r, float zlo, float zhi, F&& f) const {
+  void forEachRange(float x, float y, float r, float zlo, float zhi, F&& f) const {
     if (nx_ == 0) return;
     // Clamp in floating point before converting: a huge radius must not overflow int.
     const auto col = [this](float v, int n) {
       return static_cast<int>(std::clamp(std::floor(v * inv_cell_), -1.f, static_cast<float>(n)));
     };
-    const int ix0 = std::max(0, col(x - r, nx_)), ix1 = std::min(nx_ - 1, col(x + r, nx_));
-    const int iy0 = std::max(0, col(y - r, ny_)), iy1 = std::min(ny_ - 1, col(y + r, ny_));
+    // Points beyond the grid were clamped into its border columns, so ranges are clamped the same way.
+    const int ix0 = std::clamp(col(x - r, nx_), 0, nx_ - 1), ix1 = std::clamp(col(x + r, nx_), 0, nx_ - 1);
+    const int iy0 = std::clamp(col(y - r, ny_), 0, ny_ - 1), iy1 = std::clamp(col(y + r, ny_), 0, ny_ - 1);
+    const float r2 = r * r;
     for (int iy = iy0; iy <= iy1; ++iy) {
+      // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped.
+      const float cy0 = iy * cell_, dy = std::max({0.f, cy0 - y, y - (cy0 + cell_)});
       for (int ix = ix0; ix <= ix1; ++ix) {
+        const float cx0 = ix * cell_, dx = std::max({0.f, cx0 - x, x - (cx0 + cell_)});
+        if (dx * dx + dy * dy > r2 && ix != 0 && iy != 0 && ix != nx_ - 1 && iy != ny_ - 1) continue;
         const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
         const float* zb = z_.data() + begin_[c];
         const float* ze = z_.data() + begin_[c + 1];
-        const float* it = (ze - zb > 8) ? std::lower_bound(zb, ze, zlo) : zb;
-        for (; it != ze; ++it) {
-          if (*it < zlo) continue;
-          if (*it > zhi) break;
-          f(static_cast<std::uint32_t>(it - z_.data()));
-        }
+        if (ze - zb > 32) {  // tall or multi-layer column: cut it to the z-window
+          zb = std::lower_bound(zb, ze, zlo);
+          ze = std::upper_bound(zb, ze, zhi);
+        }  // short columns are handed over whole: the caller's exact test rejects the rest
+        if (ze != zb) f(static_cast<std::uint32_t>(zb - z_.data()), static_cast<std::uint32_t>(ze - z_.data()));
       }
     }
+  }
+
+  /// Calls f(slot) for each point in the columns touched by the disc of radius r around (x, y) with z in
+  /// [zlo, zhi]; the caller tests the exact shape.
+  template <class F>
+  void forEachNear(float x, float y, float r, float zlo, float zhi, F&& f) const {
+    forEachRange(x, y, r, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+      for (std::uint32_t s = b; s < e; ++s)
+        if (z_[s] >= zlo && z_[s] <= zhi) f(s);
+    });
   }
 
   std::size_t size() const { return ids_.size(); }
@@ -53,19 +69,21 @@ public:
   std::uint32_t columnBegin(std::size_t c) const { return begin_[c]; }
   std::uint32_t columnEnd(std::size_t c) const { return begin_[c + 1]; }
   std::size_t columns() const { return begin_.empty() ? 0 : begin_.size() - 1; }
-  const Eigen::Vector3f& point(std::uint32_t slot) const { return pts_[slot]; }
+  Eigen::Vector3f point(std::uint32_t slot) const { return {x_[slot], y_[slot], z_[slot]}; }
+  const float* xs() const { return x_.data(); }
+  const float* ys() const { return y_.data(); }
+  const float* zs() const { return z_.data(); }
   std::uint32_t id(std::uint32_t slot) const { return ids_[slot]; }
   std::size_t memoryBytes() const {
-    return pts_.capacity() * sizeof(Eigen::Vector3f) + ids_.capacity() * 4 + z_.capacity() * 4 + begin_.capacity() * 4;
+    return (x_.capacity() + y_.capacity() + z_.capacity() + ids_.capacity() + begin_.capacity()) * 4;
   }
 
 private:
   float cell_ = 1.f, inv_cell_ = 1.f;
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> begin_;   // nx*ny + 1
-  std::vector<Eigen::Vector3f> pts_;   // slot order
+  std::vector<float> x_, y_, z_;       // slot order, structure of arrays (z sorted within each column)
   std::vector<std::uint32_t> ids_;     // input index of each slot
-  std::vector<float> z_;               // pts_[slot].z(), contiguous for the binary search
 };
 
 }  // namespace surfel_nav::detail

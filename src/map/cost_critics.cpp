@@ -71,24 +71,25 @@ double CostCritics::tiltDeg(const Eigen::Vector3f& n) {
                               std::abs(std::atan2(static_cast<double>(n.y()), static_cast<double>(n.z()))));
 }
 
-CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f* pts, std::size_t n) {
+CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const float* x, const float* y,
+                                  const float* z, std::size_t n) {
   CriticValues c;
   c.tilt_deg = tiltDeg(normal);
   if (n == 0) return c;
-  const Eigen::Vector3d nd = normal.cast<double>();
-  const double inv_len = 1.0 / nd.norm();  // eq. 3/5 divide by sqrt(A^2 + B^2 + C^2)
-  double sum_abs = 0.0, max_above = -std::numeric_limits<double>::infinity();
-  float zmin = pts[0].z(), zmax = pts[0].z();
+  const float inv_len = 1.f / normal.norm();  // eqs. 3 and 5 divide by sqrt(A^2 + B^2 + C^2)
+  const float nx = normal.x() * inv_len, ny = normal.y() * inv_len, nz = normal.z() * inv_len, dd = d * inv_len;
+  float sum_abs = 0.f, max_above = -std::numeric_limits<float>::infinity();
+  float zmin = z[0], zmax = z[0];
   for (std::size_t i = 0; i < n; ++i) {
-    const double dist = (nd.dot(pts[i].cast<double>()) + d) * inv_len;
+    const float dist = nx * x[i] + ny * y[i] + nz * z[i] + dd;
     sum_abs += std::abs(dist);
     max_above = std::max(max_above, dist);
-    zmin = std::min(zmin, pts[i].z());
-    zmax = std::max(zmax, pts[i].z());
+    zmin = std::min(zmin, z[i]);
+    zmax = std::max(zmax, z[i]);
   }
-  c.roughness_m = sum_abs / static_cast<double>(n);  // eq. 3: mean |point-to-plane distance|
-  c.height_diff_m = static_cast<double>(zmax) - zmin; // eq. 4: max z - min z
-  c.clearance_m = std::max(0.0, max_above);           // eq. 5: farthest point above the plane
+  c.roughness_m = static_cast<double>(sum_abs) / static_cast<double>(n);  // eq. 3: mean |point-to-plane distance|
+  c.height_diff_m = static_cast<double>(zmax) - zmin;                    // eq. 4: max z - min z
+  c.clearance_m = std::max(0.0, static_cast<double>(max_above));         // eq. 5: farthest point above the plane
   return c;
 }
 

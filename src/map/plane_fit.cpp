@@ -31,29 +31,37 @@ void orientUp(Plane& plane) {
   }
 }
 
-Plane fitPlanePca(const Eigen::Vector3f* pts, std::size_t n, const std::uint8_t* use) {
+Plane fitPlanePca(const Neighborhood& nb, const float* use) {
   Plane plane;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!use || use[i]) {
-      mean += pts[i].cast<double>();
-      ++m;
-    }
-  if (m < 3) return plane;
-  mean /= static_cast<double>(m);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < n; ++i)
-    if (!use || use[i]) {
-      const Eigen::Vector3d q = pts[i].cast<double>() - mean;
-      cov.noalias() += q * q.transpose();
-    }
-  cov /= static_cast<double>(m);
+  const std::size_t n = nb.size();
+  const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
+  // One pass of moments in float (surfel-local coordinates are within r_s), solved in double.
+  float w = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float u = use ? use[i] : 1.f;
+    const float ux = u * x[i], uy = u * y[i], uz = u * z[i];
+    w += u;
+    sx += ux;
+    sy += uy;
+    sz += uz;
+    sxx += ux * x[i];
+    sxy += ux * y[i];
+    sxz += ux * z[i];
+    syy += uy * y[i];
+    syz += uy * z[i];
+    szz += uz * z[i];
+  }
+  if (w < 3.f) return plane;
+  const double m = w;
+  const Eigen::Vector3d mean(sx / m, sy / m, sz / m);
+  Eigen::Matrix3d cov;
+  cov << sxx / m, sxy / m, sxz / m, sxy / m, syy / m, syz / m, sxz / m, syz / m, szz / m;
+  cov -= mean * mean.transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(cov);
   const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
   // Degenerate: identical or collinear points give no plane (second eigenvalue vanishes).
-  if (!(ev(2) > 0.0) || ev(1) <= 1e-10 * ev(2) || ev(1) < 1e-14) return plane;
+  if (!(ev(2) > 0.0) || ev(1) <= 1e-10 * ev(2) || ev(1) < 1e-12) return plane;
   Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
   if (!normal.allFinite()) return plane;
   plane.ok = true;
@@ -63,26 +71,30 @@ Plane fitPlanePca(const Eigen::Vector3f* pts, std::size_t n, const std::uint8_t*
   return plane;
 }
 
-Plane fitPlaneRansac(const Eigen::Vector3f* pts, std::size_t n, const SurfelMapParams& params, std::uint64_t seed,
-                     std::vector<std::uint8_t>& scratch) {
+Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std::uint64_t seed,
+                     std::vector<float>& scratch) {
+  const std::size_t n = nb.size();
   if (n < 3) return {};
+  const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
   SplitMix64 rng{seed * 0x2545F4914F6CDD1Dull + 1};
   const float thr = static_cast<float>(params.ransac_threshold_m);
   const double log_fail = std::log(1.0 - params.ransac_confidence);
   std::size_t best_inliers = 0;
   Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
   float best_d = 0.f;
-  std::size_t needed = static_cast<std::size_t>(params.ransac_max_iterations);
-  for (std::size_t it = 0; it < needed && it < static_cast<std::size_t>(params.ransac_max_iterations); ++it) {
+  const std::size_t max_it = static_cast<std::size_t>(params.ransac_max_iterations);
+  std::size_t needed = max_it;
+  for (std::size_t it = 0; it < needed; ++it) {
     const std::size_t a = rng.below(n), b = rng.below(n), c = rng.below(n);
     if (a == b || b == c || a == c) continue;
-    Eigen::Vector3f nrm = (pts[b] - pts[a]).cross(pts[c] - pts[a]);
+    const Eigen::Vector3f pa(x[a], y[a], z[a]);
+    Eigen::Vector3f nrm = (Eigen::Vector3f(x[b], y[b], z[b]) - pa).cross(Eigen::Vector3f(x[c], y[c], z[c]) - pa);
     const float len = nrm.norm();
     if (!(len > 1e-9f)) continue;
     nrm /= len;
-    const float d = -nrm.dot(pts[a]);
+    const float nx = nrm.x(), ny = nrm.y(), nz = nrm.z(), d = -nrm.dot(pa);
     std::size_t inl = 0;
-    for (std::size_t i = 0; i < n; ++i) inl += std::abs(nrm.dot(pts[i]) + d) <= thr;
+    for (std::size_t i = 0; i < n; ++i) inl += std::abs(nx * x[i] + ny * y[i] + nz * z[i] + d) <= thr;
     if (inl > best_inliers) {
       best_inliers = inl;
       best_n = nrm;
@@ -98,10 +110,11 @@ Plane fitPlaneRansac(const Eigen::Vector3f* pts, std::size_t n, const SurfelMapP
       }
     }
   }
-  if (best_inliers < 3) return fitPlanePca(pts, n);
+  if (best_inliers < 3) return fitPlanePca(nb);
   scratch.resize(n);
-  for (std::size_t i = 0; i < n; ++i) scratch[i] = std::abs(best_n.dot(pts[i]) + best_d) <= thr;
-  Plane refined = fitPlanePca(pts, n, scratch.data());
+  const float nx = best_n.x(), ny = best_n.y(), nz = best_n.z();
+  for (std::size_t i = 0; i < n; ++i) scratch[i] = std::abs(nx * x[i] + ny * y[i] + nz * z[i] + best_d) <= thr ? 1.f : 0.f;
+  Plane refined = fitPlanePca(nb, scratch.data());
   if (!refined.ok) {  // inliers degenerate (e.g. collinear): keep the RANSAC hypothesis
     refined.ok = true;
     refined.normal = best_n;

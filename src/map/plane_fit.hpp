@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -18,13 +19,42 @@ struct Plane {
   float d = 0.f;
 };
 
-/// Least squares (PCA) plane of pts[i] for which use[i] != 0 (all when `use` is null).
-Plane fitPlanePca(const Eigen::Vector3f* pts, std::size_t n, const std::uint8_t* use = nullptr);
+/// The neighbourhood of one surfel, surfel-local coordinates, as a structure of arrays (vectorisable loops).
+/// Buffers only grow, so a thread reuses them for every surfel without clearing or zero-filling.
+struct Neighborhood {
+  std::vector<float> x, y, z;  // capacity; the first n entries are the points
+  std::size_t n = 0;
+  std::size_t size() const { return n; }
+  void clear() { n = 0; }
+  void reserve(std::size_t cap) {
+    if (x.size() < cap) {
+      x.resize(cap);
+      y.resize(cap);
+      z.resize(cap);
+    }
+  }
+  /// Appends the points k in [b, e) with |p_k - c|^2 <= r2, relative to c: branch-free compaction.
+  void appendWithin(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e, float cx,
+                    float cy, float cz, float r2) {
+    if (x.size() < n + (e - b)) reserve(2 * (n + (e - b)));
+    float *ox = x.data(), *oy = y.data(), *oz = z.data();
+    for (std::uint32_t k = b; k < e; ++k) {
+      const float qx = px[k] - cx, qy = py[k] - cy, qz = pz[k] - cz;
+      ox[n] = qx;
+      oy[n] = qy;
+      oz[n] = qz;
+      n += (qx * qx + qy * qy + qz * qz <= r2);
+    }
+  }
+};
+
+/// Least squares (PCA) plane of the points i for which use[i] != 0 (all when `use` is null).
+Plane fitPlanePca(const Neighborhood& nb, const float* use = nullptr);
 
 /// RANSAC plane (3-point hypotheses, adaptive iteration count) refined by least squares on its inliers.
 /// `seed` makes it deterministic per surfel whatever thread runs it; `scratch` avoids allocations.
-Plane fitPlaneRansac(const Eigen::Vector3f* pts, std::size_t n, const SurfelMapParams& params, std::uint64_t seed,
-                     std::vector<std::uint8_t>& scratch);
+Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std::uint64_t seed,
+                     std::vector<float>& scratch);
 
 /// Orients n so that n_z >= 0 (ties: n_x >= 0, then n_y >= 0) and flips d with it.
 void orientUp(Plane& plane);

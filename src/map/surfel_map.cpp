@@ -104,24 +104,31 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   if (points.empty()) throw CloudError("the cloud is empty: no point to build a map from");
   const ThreadScope threads(params.num_threads);
 
+  // Local frame (float) relative to the floor of the minimum corner. Without voxel / outlier filtering the
+  // input is converted in one pass, skipping non-finite points, with no double-precision copy.
   std::size_t finite = 0;
-  std::vector<Eigen::Vector3d> pts = detail::preprocess(points, params.preprocess, &finite);
+  std::vector<Eigen::Vector3d> filtered;
+  const bool filtering = params.preprocess.voxel_leaf_m > 0.0 || params.preprocess.sor_k > 0;
+  if (filtering) filtered = detail::preprocess(points, params.preprocess, &finite);
+  const std::vector<Eigen::Vector3d>& src = filtering ? filtered : points;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  std::size_t used = 0;
+  for (const auto& p : src)
+    if (p.allFinite()) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+      ++used;
+    }
+  if (!filtering) finite = used;
   if (finite == 0)
     throw CloudError("all " + std::to_string(points.size()) + " points of the cloud are NaN or Inf");
-  if (pts.size() < 3)
-    throw CloudError("the cloud has " + std::to_string(pts.size()) +
-                     " finite point(s) after preprocessing; a plane needs at least 3");
-
-  Eigen::Vector3d lo = pts.front(), hi = pts.front();
-  for (const auto& p : pts) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
+  if (used < 3)
+    throw CloudError("the cloud has " + std::to_string(used) + " finite point(s) after preprocessing; a plane needs at least 3");
   if (params.memory_limit_bytes > 0) {
-    const std::size_t need = estimateBuildBytes(pts.size(), hi - lo, params);
+    const std::size_t need = estimateBuildBytes(used, hi - lo, params);
     if (need > params.memory_limit_bytes) {
       std::ostringstream m;
-      m << "building a map of " << pts.size() << " points would need about " << (need >> 20) << " MiB, over the limit of "
+      m << "building a map of " << used << " points would need about " << (need >> 20) << " MiB, over the limit of "
         << (params.memory_limit_bytes >> 20) << " MiB (memory_limit_bytes)";
       throw CloudError(m.str());
     }
@@ -130,14 +137,16 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   auto impl = std::make_shared<Impl>();
   impl->params = params;
   impl->origin = lo.array().floor().matrix();
-  std::vector<Eigen::Vector3f> local(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) local[i] = (pts[i] - impl->origin).cast<float>();
-  std::vector<Eigen::Vector3d>().swap(pts);
+  std::vector<Eigen::Vector3f> local;
+  local.reserve(used);
+  for (const auto& p : src)
+    if (p.allFinite()) local.push_back((p - impl->origin).cast<float>());
+  std::vector<Eigen::Vector3d>().swap(filtered);
   checkNotDegenerate(local);
 
   const float ds = static_cast<float>(params.sampling_voxel_m);
   const float rs = static_cast<float>(params.neighbor_radius_m);
-  impl->points.build(local, rs, detail::kMaxColumns);
+  impl->points.build(local, detail::pointColumnSize(params), detail::kMaxColumns);
 
   // Uniform sampling (d_s voxels): in each voxel the point nearest the voxel centre is a surfel centre.
   std::vector<Eigen::Vector3f> centres;
@@ -172,31 +181,33 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   const std::int64_t m = static_cast<std::int64_t>(centres.size());
 #pragma omp parallel
   {
-    std::vector<Eigen::Vector3f> nbrs;
-    std::vector<std::uint8_t> scratch;
+    detail::Neighborhood nb;
+    std::vector<float> scratch;
+    const float *px = impl->points.xs(), *py = impl->points.ys(), *pz = impl->points.zs();
 #pragma omp for schedule(dynamic, 512)
     for (std::int64_t i = 0; i < m; ++i) {
       const Eigen::Vector3f& c = centres[i];
-      nbrs.clear();
-      impl->points.forEachInBox(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t slot) {
-        const Eigen::Vector3f q = impl->points.point(slot) - c;  // surfel-local: keeps float precision
-        if (q.squaredNorm() <= r2) nbrs.push_back(q);
+      nb.clear();
+      // Surfel-local coordinates keep float precision.
+      impl->points.forEachRange(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t b, std::uint32_t e) {
+        nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
       });
       Surfel& s = impl->surfels[i];
       s.center = c.cast<double>() + impl->origin;
-      s.num_neighbors = static_cast<std::uint32_t>(nbrs.size());
+      s.num_neighbors = static_cast<std::uint32_t>(nb.size());
       detail::Plane plane;
-      if (nbrs.size() >= static_cast<std::size_t>(params.min_neighbors)) {
+      if (nb.size() >= static_cast<std::size_t>(params.min_neighbors)) {
         plane = params.plane_fit == PlaneFit::Ransac
-                    ? detail::fitPlaneRansac(nbrs.data(), nbrs.size(), params, static_cast<std::uint64_t>(i), scratch)
-                    : detail::fitPlanePca(nbrs.data(), nbrs.size());
+                    ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch)
+                    : detail::fitPlanePca(nb);
       }
       if (!plane.ok) {
         s.failed = kTooFewPoints;
         s.cost = static_cast<float>(params.critics.max_cost);
         continue;
       }
-      const CriticValues v = CostCritics::measure(plane.normal, plane.d, nbrs.data(), nbrs.size());
+      const CriticValues v =
+          CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size());
       s.normal = plane.normal;
       s.tilt_deg = static_cast<float>(v.tilt_deg);
       s.roughness_m = static_cast<float>(v.roughness_m);

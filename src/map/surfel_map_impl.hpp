@@ -42,6 +42,9 @@ struct SurfelMap::Impl {
 namespace detail {
 /// Derives the query structures of `impl` from its surfels and points (used by build and load).
 void finalize(SurfelMap::Impl& impl);
+/// Column side of the grid of original points: r_s / 2, so the columns a neighbourhood disc touches cover
+/// it tightly (corner columns are culled).
+inline float pointColumnSize(const SurfelMapParams& p) { return static_cast<float>(0.5 * p.neighbor_radius_m); }
 /// Upper bound on dense grid columns any map may allocate.
 constexpr std::size_t kMaxColumns = std::size_t{1} << 28;
 /// Removes non-finite points, applies voxel down-sampling and statistical outlier removal (params).

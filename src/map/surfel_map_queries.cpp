@@ -24,7 +24,7 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
   const float mv = static_cast<float>(max_vertical_m), win = mv + slopeMargin(m.reach), r2 = m.reach * m.reach;
   // Pass 1: the layer whose plane passes nearest to p vertically.
   float best_dz = std::numeric_limits<float>::infinity();
-  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
+  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
     const std::uint32_t i = m.surfel_grid.id(slot);
     const Eigen::Vector3f& e = m.elevated[i];
     if ((e.head<2>() - p.head<2>()).squaredNorm() > r2) return;
@@ -33,7 +33,7 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
   if (!std::isfinite(best_dz) || !(best_dz <= mv)) return out;  // nothing under p, or too far
   // Pass 2: within that layer, the horizontally nearest surfel gives the plane.
   float best_lat = std::numeric_limits<float>::infinity();
-  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
+  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
     const std::uint32_t i = m.surfel_grid.id(slot);
     const Eigen::Vector3f& e = m.elevated[i];
     const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
@@ -64,7 +64,7 @@ std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
   };
   std::vector<Cand> c;
   const float r2 = m.reach * m.reach, inf = std::numeric_limits<float>::infinity();
-  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, -inf, inf, [&](std::uint32_t slot) {
+  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, -inf, inf, [&](std::uint32_t slot) {
     const std::uint32_t i = m.surfel_grid.id(slot);
     const float lat2 = (m.elevated[i].head<2>() - p.head<2>()).squaredNorm();
     if (lat2 <= r2) c.push_back({m.layerZ(i, p.x(), p.y()), lat2, i});
@@ -102,7 +102,7 @@ SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,
   float best = std::numeric_limits<float>::infinity();
   Eigen::Vector3f best_q = Eigen::Vector3f::Zero();
   float best_lat2 = 0.f;
-  m.surfel_grid.forEachInBox(p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach),
+  m.surfel_grid.forEachNear(p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach),
                              [&](std::uint32_t slot) {
                                const std::uint32_t i = m.surfel_grid.id(slot);
                                if (!accept(i)) return;
@@ -132,7 +132,7 @@ std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, 
   if (m.surfels.empty() || k == 0 || !pw.allFinite() || !(max_radius_m >= 0.0)) return {};
   const Eigen::Vector3f p = m.toLocal(pw);
   const float r = static_cast<float>(max_radius_m), r2 = r * r;
-  m.surfel_grid.forEachInBox(p.x(), p.y(), r, p.z() - r, p.z() + r, [&](std::uint32_t slot) {
+  m.surfel_grid.forEachNear(p.x(), p.y(), r, p.z() - r, p.z() + r, [&](std::uint32_t slot) {
     const std::uint32_t i = m.surfel_grid.id(slot);
     const float d2 = (m.elevated[i] - p).squaredNorm();
     if (d2 <= r2) c.emplace_back(d2, i);
@@ -178,7 +178,7 @@ SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) c
   const float half = model == VolumeModel::Cylinder ? m.half_thickness : m.waffle_half;
   const float win = half + slopeMargin(m.reach), r2 = m.reach * m.reach;
   float best_rho2 = std::numeric_limits<float>::infinity(), best_h = 0.f;
-  m.surfel_grid.forEachInBox(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
+  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
     const std::uint32_t i = m.surfel_grid.id(slot);
     float h, rho2;
     axial(m, i, p, h, rho2);
@@ -216,7 +216,7 @@ bool SurfelMap::anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector
   const float r = hf.norm();
   bool hit = false;
   // A bounding sphere selects candidate columns; the exact test is in the box frame.
-  m.points.forEachInBox(c.x(), c.y(), r, c.z() - r, c.z() + r, [&](std::uint32_t slot) {
+  m.points.forEachNear(c.x(), c.y(), r, c.z() - r, c.z() + r, [&](std::uint32_t slot) {
     if (hit) return;
     const Eigen::Vector3f q = rt * (m.points.point(slot) - c);
     hit = std::abs(q.x()) <= hf.x() && std::abs(q.y()) <= hf.y() && std::abs(q.z()) <= hf.z();

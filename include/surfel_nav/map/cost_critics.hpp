@@ -20,9 +20,10 @@ public:
   /// zero, or max_cost <= 0.
   explicit CostCritics(const CriticParams& params = {});
 
-  /// @brief Measures the critics of the points `pts[0..n)` against the plane n.x + d = 0 (unit n, n_z >= 0).
-  /// Points and plane must be in the same frame; a frame local to the points keeps float precision.
-  static CriticValues measure(const Eigen::Vector3f& normal, float d, const Eigen::Vector3f* pts, std::size_t n);
+  /// @brief Measures the critics of the points (x[i], y[i], z[i]), i < n, against the plane n.p + d = 0 (unit
+  /// n, n_z >= 0). Points and plane in the same frame; a frame local to the points keeps float precision.
+  static CriticValues measure(const Eigen::Vector3f& normal, float d, const float* x, const float* y, const float* z,
+                              std::size_t n);
 
   /// @brief Tilt of a unit normal, max(|atan2(n_x, n_z)|, |atan2(n_y, n_z)|) in degrees (eq. 2).
   static double tiltDeg(const Eigen::Vector3f& normal);
