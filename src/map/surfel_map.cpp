@@ -151,8 +151,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   // Uniform sampling (d_s voxels): in each voxel the point nearest the voxel centre is a surfel centre.
   std::vector<Eigen::Vector3f> centres;
   {
-    detail::ColumnGrid sampling;
-    sampling.build(local, ds, detail::kMaxColumns);
+    const detail::ColumnGrid& sampling = impl->points;  // columns of d_s: voxel runs are contiguous in z
     for (std::size_t c = 0; c < sampling.columns(); ++c) {
       const float cx = (static_cast<float>(c % sampling.nx()) + 0.5f) * ds;
       const float cy = (static_cast<float>(c / sampling.nx()) + 0.5f) * ds;

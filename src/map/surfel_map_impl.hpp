@@ -42,9 +42,10 @@ struct SurfelMap::Impl {
 namespace detail {
 /// Derives the query structures of `impl` from its surfels and points (used by build and load).
 void finalize(SurfelMap::Impl& impl);
-/// Column side of the grid of original points: r_s / 2, so the columns a neighbourhood disc touches cover
-/// it tightly (corner columns are culled).
-inline float pointColumnSize(const SurfelMapParams& p) { return static_cast<float>(0.5 * p.neighbor_radius_m); }
+/// Column side of the grid of original points: d_s, so that the uniform sampling reads its voxels straight
+/// from the grid (a voxel is a z-run of one column), and the columns a neighbourhood disc touches cover it
+/// tightly (corner columns are culled).
+inline float pointColumnSize(const SurfelMapParams& p) { return static_cast<float>(p.sampling_voxel_m); }
 /// Upper bound on dense grid columns any map may allocate.
 constexpr std::size_t kMaxColumns = std::size_t{1} << 28;
 /// Removes non-finite points, applies voxel down-sampling and statistical outlier removal (params).
