@@ -17,7 +17,36 @@ class ColumnGrid {
 public:
   /// @brief Bins `pts` (local frame, x, y >= 0) into columns of side `cell`. Deterministic: slots are
   /// ordered by (column, z, input index). @throws CloudError when more than `max_columns` columns are needed.
-  void build(const std::vector<Eigen::Vector3f>& pts, float cell, std::size_t max_columns);
+  void build(const std::vector<Eigen::Vector3f>& pts, float cell, std::size_t max_columns, bool keep_ids = true) {
+    build(pts.size(), [&](std::size_t i) { return pts[i]; }, cell, max_columns, keep_ids);
+  }
+
+  /// @brief Same, reading point i through get(i) -> Eigen::Vector3f, so that no copy of the cloud is needed.
+  /// Without `keep_ids`, id() is unavailable (saves 4 bytes a point).
+  template <class Get>
+  void build(std::size_t n, Get&& get, float cell, std::size_t max_columns, bool keep_ids) {
+    setExtent(n, get, cell, max_columns);
+    const std::size_t ncols = columns();
+    // Counting sort by column: histogram, prefix sum, stable scatter (input order within a column).
+    for (std::size_t i = 0; i < n; ++i) ++begin_[columnOf(get(i)) + 1];
+    for (std::size_t c = 0; c < ncols; ++c) begin_[c + 1] += begin_[c];
+    x_.resize(n);
+    y_.resize(n);
+    z_.resize(n);
+    if (keep_ids) ids_.resize(n);
+    {
+      std::vector<std::uint32_t> fill(begin_.begin(), begin_.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3f p = get(i);
+        const std::uint32_t s = fill[columnOf(p)]++;
+        x_[s] = p.x();
+        y_[s] = p.y();
+        z_[s] = p.z();
+        if (keep_ids) ids_[s] = static_cast<std::uint32_t>(i);
+      }
+    }
+    sortColumnsByZ();
+  }
 
   /// Calls f(begin, end) with the contiguous slot range of each column that the disc of radius r around
   /// (x, y) touches; ranges of long columns are cut to z in [zlo, zhi], short ones are passed whole. The
@@ -61,7 +90,7 @@ public:
     });
   }
 
-  std::size_t size() const { return ids_.size(); }
+  std::size_t size() const { return x_.size(); }
   float cell() const { return cell_; }
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -73,12 +102,32 @@ public:
   const float* xs() const { return x_.data(); }
   const float* ys() const { return y_.data(); }
   const float* zs() const { return z_.data(); }
-  std::uint32_t id(std::uint32_t slot) const { return ids_[slot]; }
+  std::uint32_t id(std::uint32_t slot) const { return ids_[slot]; }  ///< needs build(..., keep_ids)
   std::size_t memoryBytes() const {
     return (x_.capacity() + y_.capacity() + z_.capacity() + ids_.capacity() + begin_.capacity()) * 4;
   }
 
 private:
+  template <class Get>
+  void setExtent(std::size_t n, Get& get, float cell, std::size_t max_columns) {
+    float xmax = 0.f, ymax = 0.f;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3f p = get(i);
+      xmax = std::max(xmax, p.x());
+      ymax = std::max(ymax, p.y());
+    }
+    setExtent(xmax, ymax, cell, max_columns);
+  }
+  /// Sizes the grid for x in [0, xmax], y in [0, ymax]; throws CloudError beyond max_columns.
+  void setExtent(float xmax, float ymax, float cell, std::size_t max_columns);
+  std::uint32_t columnOf(const Eigen::Vector3f& p) const {
+    const int ix = std::min(nx_ - 1, std::max(0, static_cast<int>(p.x() * inv_cell_)));
+    const int iy = std::min(ny_ - 1, std::max(0, static_cast<int>(p.y() * inv_cell_)));
+    return static_cast<std::uint32_t>(static_cast<std::size_t>(iy) * nx_ + ix);
+  }
+  /// Sorts each column by z, stably (ties keep input order): the result does not depend on threads.
+  void sortColumnsByZ();
+
   float cell_ = 1.f, inv_cell_ = 1.f;
   int nx_ = 0, ny_ = 0;
   std::vector<std::uint32_t> begin_;   // nx*ny + 1

@@ -51,16 +51,17 @@ std::size_t estimateBuildBytes(std::size_t n, const Eigen::Vector3d& extent, con
 }
 
 /// Refuses identical or collinear clouds: no surfel plane could be fitted anywhere.
-void checkNotDegenerate(const std::vector<Eigen::Vector3f>& local) {
+template <class Get>
+void checkNotDegenerate(std::size_t n, Get& get) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (const auto& p : local) mean += p.cast<double>();
-  mean /= static_cast<double>(local.size());
+  for (std::size_t i = 0; i < n; ++i) mean += get(i).template cast<double>();
+  mean /= static_cast<double>(n);
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& p : local) {
-    const Eigen::Vector3d q = p.cast<double>() - mean;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d q = get(i).template cast<double>() - mean;
     cov.noalias() += q * q.transpose();
   }
-  cov /= static_cast<double>(local.size());
+  cov /= static_cast<double>(n);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d ev = eig.eigenvalues();
   constexpr double kTiny = 1e-5 * 1e-5;  // (10 micrometres)^2
@@ -137,16 +138,24 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   auto impl = std::make_shared<Impl>();
   impl->params = params;
   impl->origin = lo.array().floor().matrix();
-  std::vector<Eigen::Vector3f> local;
-  local.reserve(used);
-  for (const auto& p : src)
-    if (p.allFinite()) local.push_back((p - impl->origin).cast<float>());
-  std::vector<Eigen::Vector3d>().swap(filtered);
-  checkNotDegenerate(local);
+  // The grid reads the cloud in place, converted to the local frame on the fly (no copy of the cloud).
+  std::vector<std::uint32_t> finite_index;  // only when some points are not finite
+  if (used != src.size()) {
+    finite_index.reserve(used);
+    for (std::size_t i = 0; i < src.size(); ++i)
+      if (src[i].allFinite()) finite_index.push_back(static_cast<std::uint32_t>(i));
+  }
+  const Eigen::Vector3d origin = impl->origin;
+  const auto local = [&](std::size_t i) -> Eigen::Vector3f {
+    return ((finite_index.empty() ? src[i] : src[finite_index[i]]) - origin).cast<float>();
+  };
+  checkNotDegenerate(used, local);
 
   const float ds = static_cast<float>(params.sampling_voxel_m);
   const float rs = static_cast<float>(params.neighbor_radius_m);
-  impl->points.build(local, detail::pointColumnSize(params), detail::kMaxColumns);
+  impl->points.build(used, local, detail::pointColumnSize(params), detail::kMaxColumns, /*keep_ids=*/false);
+  std::vector<Eigen::Vector3d>().swap(filtered);
+  std::vector<std::uint32_t>().swap(finite_index);
 
   // Uniform sampling (d_s voxels): in each voxel the point nearest the voxel centre is a surfel centre.
   std::vector<Eigen::Vector3f> centres;
@@ -218,7 +227,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   }
 
   impl->stats.points_in = points.size();
-  impl->stats.points_used = local.size();
+  impl->stats.points_used = used;
   detail::finalize(*impl);
   impl->stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return SurfelMap(std::move(impl));

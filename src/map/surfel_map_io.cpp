@@ -253,7 +253,7 @@ SurfelMap SurfelMap::load(const std::string& path) {
   }
   if (r.remaining() != 0) r.fail("trailing bytes after the points");
   try {
-    impl->points.build(pts, detail::pointColumnSize(impl->params), detail::kMaxColumns);
+    impl->points.build(pts, detail::pointColumnSize(impl->params), detail::kMaxColumns, /*keep_ids=*/false);
     detail::finalize(*impl);
   } catch (const CloudError& e) {
     r.fail(e.what());
