@@ -4,6 +4,7 @@
 /// @file Umbrella header: the whole public API of surfel_nav.
 
 #include "surfel_nav/errors.hpp"
+#include "surfel_nav/io/atomic_file.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
 #include "surfel_nav/map/surfel.hpp"

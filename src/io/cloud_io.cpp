@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sys/stat.h>
 
-#include "io/atomic_file.hpp"
+#include "io/path_util.hpp"
 #include "io/readers.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
@@ -31,7 +31,7 @@ std::vector<Eigen::Vector3d> loadCloud(const std::string& path) {
 void saveCloud(const std::string& path, const std::vector<Eigen::Vector3d>& points) {
   const std::string ext = detail::extensionOf(path);
   if (ext != "pcd" && ext != "ply") throw IoError("cannot write '" + path + "': the extension must be .pcd or .ply");
-  detail::writeFileAtomically(path, [&](std::ostream& out) {
+  writeFileAtomically(path, [&](std::ostream& out) {
     if (ext == "pcd") {
       out << "# .PCD v0.7 - surfel_nav\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH "
           << points.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << points.size() << "\nDATA binary\n";

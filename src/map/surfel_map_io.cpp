@@ -12,50 +12,11 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "io/atomic_file.hpp"
+#include "io/path_util.hpp"
 #include "map/surfel_map_impl.hpp"
 #include "surfel_nav/errors.hpp"
 
 namespace surfel_nav {
-namespace detail {
-
-std::string extensionOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  const auto dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-  std::string ext = path.substr(dot + 1);
-  for (auto& ch : ext) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return ext;
-}
-
-void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write, bool binary) {
-  if (path.empty()) throw IoError("cannot write: empty file name");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, binary ? std::ios::binary | std::ios::trunc : std::ios::trunc);
-    if (!out) throw IoError("cannot write '" + path + "': " + std::strerror(errno));
-    try {
-      write(out);
-    } catch (...) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw;
-    }
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw IoError("cannot write '" + path + "': write failed (disk full?)");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw IoError("cannot write '" + path + "': " + why);
-  }
-}
-
-}  // namespace detail
 
 namespace {
 
@@ -198,7 +159,7 @@ void SurfelMap::save(const std::string& path) const {
   for (std::uint32_t s = 0; s < m.points.size(); ++s)
     for (int k = 0; k < 3; ++k) w.put(m.points.point(s)[k]);
   w.put(fnv1a(w.buf.data(), w.buf.size()));
-  detail::writeFileAtomically(path, [&](std::ostream& out) { out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size())); });
+  writeFileAtomically(path, [&](std::ostream& out) { out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size())); });
 }
 
 SurfelMap SurfelMap::load(const std::string& path) {
@@ -275,7 +236,7 @@ void SurfelMap::exportCostCloud(const std::string& path) const {
   const Impl& m = *impl_;
   if (ext == "pcd") {
     // PCD v0.7 as PCL writes it; rgb is the packed 0x00RRGGBB word PCL's PointXYZRGB uses. float precision.
-    detail::writeFileAtomically(path, [&](std::ostream& out) {
+    writeFileAtomically(path, [&](std::ostream& out) {
       out << "# .PCD v0.7 - surfel_nav cost-coloured surfels\nVERSION 0.7\n"
           << "FIELDS x y z rgb normal_x normal_y normal_z cost\nSIZE 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F\n"
           << "COUNT 1 1 1 1 1 1 1 1\nWIDTH " << m.surfels.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
@@ -293,7 +254,7 @@ void SurfelMap::exportCostCloud(const std::string& path) const {
     return;
   }
   if (ext != "ply") throw IoError("cannot export '" + path + "': the extension must be .pcd or .ply");
-  detail::writeFileAtomically(path, [&](std::ostream& out) {
+  writeFileAtomically(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\n"
         << "comment surfel_nav cost-coloured surfels; cost in [0, " << m.params.critics.max_cost
         << "], traversable 0/1\n"
