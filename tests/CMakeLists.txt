@@ -30,3 +30,27 @@ set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 900)
 
 surfel_nav_test(test_elevation_state_space test_elevation_state_space.cpp)
 surfel_nav_test(test_planning test_planning.cpp)
+
+# The command-line tools (examples/), run as a user runs them: outputs, exit statuses, bad input.
+if(TARGET surfel_nav_plan)
+  find_package(nlohmann_json 3 REQUIRED)
+  surfel_nav_test(test_tools test_tools.cpp)
+  target_link_libraries(test_tools PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_tools PRIVATE
+    SURFEL_NAV_SCENE_TOOL="$<TARGET_FILE:surfel_nav_scene>"
+    SURFEL_NAV_MAP_TOOL="$<TARGET_FILE:surfel_nav_map>"
+    SURFEL_NAV_PLAN_TOOL="$<TARGET_FILE:surfel_nav_plan>"
+    SURFEL_NAV_TOOLS_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/tools_work")
+  add_dependencies(test_tools surfel_nav_scene surfel_nav_map surfel_nav_plan)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools_work)
+endif()
+# TSan builds: a canary proving that a race in an OpenMP loop is still reported with the stage's OpenMP
+# set-up and suppressions (it passes when TSan reports exactly that race, after the race-free parts ran).
+if(SURFEL_NAV_SANITIZE MATCHES "thread")
+  add_executable(tsan_canary sanitizers/tsan_canary.cpp)
+  target_link_libraries(tsan_canary PRIVATE surfel_nav::surfel_nav OpenMP::OpenMP_CXX)
+  add_test(NAME TsanCanary.ReportsARaceInAnOpenMpLoop COMMAND tsan_canary)
+  set_tests_properties(TsanCanary.ReportsARaceInAnOpenMpLoop PROPERTIES
+    PASS_REGULAR_EXPRESSION "race-free parts done.*WARNING: ThreadSanitizer: data race.*racyOpenMpSum"
+    ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/tsan.supp")
+endif()

@@ -263,6 +263,8 @@ void finalize(SurfelMap::Impl& impl) {
     std::size_t layers = 0;
     float last = -std::numeric_limits<float>::infinity();
     for (std::uint32_t s = g.columnBegin(c); s < g.columnEnd(c); ++s) {
+      // Layers are surfaces a robot could stand on: walls and steep faces (tilt > 45 deg) do not count.
+      if (impl.surfels[g.id(s)].normal.z() < 0.7071f) continue;
       if (g.point(s).z() - last > impl.layer_gap) ++layers;
       last = g.point(s).z();
     }
