@@ -83,8 +83,6 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
   Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
   float best_d = 0.f;
   const std::size_t max_it = static_cast<std::size_t>(params.ransac_max_iterations);
-  constexpr std::size_t kScore = 48;
-  const std::size_t stride = n > kScore ? n / kScore : 1, scored = (n + stride - 1) / stride;
   std::size_t needed = max_it;
   for (std::size_t it = 0; it < needed; ++it) {
     const std::size_t a = rng.below(n), b = rng.below(n), c = rng.below(n);
@@ -95,16 +93,14 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
     if (!(len > 1e-9f)) continue;
     nrm /= len;
     const float nx = nrm.x(), ny = nrm.y(), nz = nrm.z(), d = -nrm.dot(pa);
-    // Hypotheses are scored on an evenly strided subset of at most kScore points (preemptive scoring);
-    // the winner's inliers are then taken from all points.
     std::size_t inl = 0;
-    for (std::size_t i = 0; i < n; i += stride) inl += std::abs(nx * x[i] + ny * y[i] + nz * z[i] + d) <= thr;
+    for (std::size_t i = 0; i < n; ++i) inl += std::abs(nx * x[i] + ny * y[i] + nz * z[i] + d) <= thr;
     if (inl > best_inliers) {
       best_inliers = inl;
       best_n = nrm;
       best_d = d;
       // Adaptive stop: iterations that find an all-inlier triple with the requested confidence.
-      const double w = static_cast<double>(inl) / static_cast<double>(scored);
+      const double w = static_cast<double>(inl) / static_cast<double>(n);
       const double p_good = w * w * w;
       if (p_good >= 1.0 - 1e-12) {
         needed = it + 1;
@@ -114,7 +110,7 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
       }
     }
   }
-  if (best_inliers < std::min<std::size_t>(3, scored)) return fitPlanePca(nb);
+  if (best_inliers < 3) return fitPlanePca(nb);
   scratch.resize(n);
   const float nx = best_n.x(), ny = best_n.y(), nz = best_n.z();
   for (std::size_t i = 0; i < n; ++i) scratch[i] = std::abs(nx * x[i] + ny * y[i] + nz * z[i] + best_d) <= thr ? 1.f : 0.f;
