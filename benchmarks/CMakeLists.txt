@@ -7,13 +7,55 @@ add_executable(bench_map_build bench_map_build.cpp terrain.hpp)
 target_include_directories(bench_map_build PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PCL_INCLUDE_DIRS})
 target_compile_definitions(bench_map_build PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(bench_map_build PRIVATE
-  surfel_nav::surfel_nav ${PCL_LIBRARIES} nlohmann_json::nlohmann_json CLI11::CLI11)
+  surfel_nav::surfel_nav bench_common ${PCL_LIBRARIES} nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_options(bench_map_build PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)
 
 if(SURFEL_NAV_BUILD_TESTS)
+  # The top level enables testing only after this directory: without it these tests would not be registered
+  # when the examples (which enable it earlier) are off.
+  enable_testing()
   # Small enough to finish in well under a second, reference included.
   add_test(NAME bench_map_build_smoke
            COMMAND bench_map_build --points 20000 --json ${CMAKE_CURRENT_BINARY_DIR}/bench_map_build_smoke.json)
   set_tests_properties(bench_map_build_smoke PROPERTIES TIMEOUT 60 LABELS benchmark)
+endif()
+
+# ------------------------------------------------------------------------------------------------------------
+# Planning benchmarks (paper Sec. IV): shared code, then one executable per experiment.
+add_library(bench_common STATIC bench_common.cpp bench_common.hpp ompl_log.cpp ompl_log.hpp)
+target_include_directories(bench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(bench_common PUBLIC surfel_nav::surfel_nav nlohmann_json::nlohmann_json CLI11::CLI11)
+target_compile_options(bench_common PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)
+
+function(surfel_nav_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE bench_common)
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)
+endfunction()
+
+surfel_nav_bench(bench_planners bench_planners.cpp)
+surfel_nav_bench(bench_objectives bench_objectives.cpp)
+surfel_nav_bench(bench_baselines bench_baselines.cpp)
+
+find_package(benchmark REQUIRED)
+surfel_nav_bench(bench_micro bench_micro.cpp terrain.hpp)
+target_link_libraries(bench_micro PRIVATE benchmark::benchmark)
+
+if(SURFEL_NAV_BUILD_TESTS)
+  # Each planning benchmark on a tiny problem: a small scene, 2 problems, 0.2 s per plan, a short verification.
+  set(_smoke ${CMAKE_CURRENT_BINARY_DIR}/smoke)
+  add_test(NAME bench_planners_smoke
+           COMMAND bench_planners --scene flat --problems 2 --min-distance 10 --max-distance 25 --verify-time 2
+                   --time 0.2 --planners RRTConnect,PRMstar --models se2,dubins --out ${_smoke}/planners)
+  add_test(NAME bench_objectives_smoke
+           COMMAND bench_objectives --scene rough_patch --problems 2 --min-distance 10 --max-distance 25
+                   --verify-time 2 --time 0.2 --out ${_smoke}/objectives)
+  add_test(NAME bench_baselines_smoke
+           COMMAND bench_baselines --scene bridge --problems 2 --min-distance 10 --max-distance 25 --verify-time 2
+                   --time 0.2 --out ${_smoke}/baselines)
+  add_test(NAME bench_micro_smoke
+           COMMAND bench_micro --points 20000 --repetitions 1 --min-time 0.01 --json ${_smoke}/micro.json)
+  set_tests_properties(bench_planners_smoke bench_objectives_smoke bench_baselines_smoke bench_micro_smoke
+                       PROPERTIES TIMEOUT 120 LABELS benchmark)
 endif()

@@ -5,6 +5,10 @@
 // the paper's published implementation (vox_nav) builds its surfels (paper Sec. III-A), on the same synthetic
 // terrain, and compares their peak memory and the accuracy of their normals.
 //
+// Sizes: 0.1 M, 1 M and 4 M points by default (--sizes adds 10 M, --points picks one); --cloud FILE benchmarks a
+// real cloud too (map parameters from its density unless --voxel / --radius, as bench_common's autoParams; normal
+// errors are only reported against the synthetic terrain's analytic normals).
+//
 // Each pipeline runs in its own fork()ed child, so the peak RSS of one does not leak into the other; the
 // parent generates the cloud once before forking and reads each child's ru_maxrss with wait4().
 
@@ -43,6 +47,8 @@
 #include <thread>
 #include <vector>
 
+#include "bench_common.hpp"
+#include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
 #include "surfel_nav/version.hpp"
@@ -62,14 +68,21 @@ constexpr double kKiBPerMiB = 1024.0;
 // Parameters and results
 // ----------------------------------------------------------------------------------------------------------
 
-/// The map parameters both pipelines use: library defaults, d_s = 0.2 m, r_s = 0.6 m.
+/// d_s and r_s of the cloud being benchmarked: 0.2 m and 0.6 m for the synthetic terrain; per cloud otherwise.
+double g_voxel_m = 0.2;
+double g_radius_m = 0.6;
+
+/// The map parameters both pipelines use: library defaults, d_s = g_voxel_m (0.2 m), r_s = g_radius_m (0.6 m).
 SurfelMapParams benchParams(int threads) {
   SurfelMapParams p;
-  p.sampling_voxel_m = 0.2;
-  p.neighbor_radius_m = 0.6;
+  p.sampling_voxel_m = g_voxel_m;
+  p.neighbor_radius_m = g_radius_m;
   p.num_threads = threads;
   return p;
 }
+
+/// Whether the cloud is the synthetic terrain (whose analytic normals give the normal error).
+bool g_analytic = true;
 
 /// What a child reports back through its pipe (plain data: it is written as raw bytes).
 struct PipelineResult {
@@ -89,6 +102,8 @@ struct Measured {
 
 /// One line of the report.
 struct Row {
+  std::string source = "synthetic terrain";  ///< "synthetic terrain" or the cloud file
+  double voxel_m = 0.2, radius_m = 0.6;
   std::size_t points = 0;
   double baseline_rss_mb = 0.0;  ///< Parent RSS before the cloud was generated (program and shared libraries).
   double cloud_rss_mb = 0.0;     ///< Parent RSS right after the cloud was generated.
@@ -116,6 +131,7 @@ PipelineResult runLibrary(const std::vector<Eigen::Vector3d>& points, int thread
 
   double sum = 0.0;
   for (const surfel_nav::Surfel& s : map.surfels()) {
+    if (!g_analytic) break;                               // a real cloud: no ground truth
     if (s.failed & surfel_nav::kTooFewPoints) continue;  // no plane fitted: its normal is a placeholder
     sum += normalErrorDeg(s.normal.cast<double>(), s.center);
     ++r.fitted;
@@ -249,9 +265,10 @@ PipelineResult runReference(const std::vector<Eigen::Vector3d>& points) {
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
 
   double sum = 0.0;
-  for (const ReferenceSurfel& s : surfels) sum += normalErrorDeg(s.plane.head<3>().cast<double>(), s.center.cast<double>());
+  if (g_analytic)
+    for (const ReferenceSurfel& s : surfels) sum += normalErrorDeg(s.plane.head<3>().cast<double>(), s.center.cast<double>());
   r.surfels = surfels.size();
-  r.fitted = surfels.size();
+  r.fitted = g_analytic ? surfels.size() : 0;
   r.normal_error_deg = r.fitted > 0 ? sum / static_cast<double>(r.fitted) : 0.0;
   r.ok = true;
   return r;
@@ -404,6 +421,9 @@ nlohmann::json rowJson(const Row& r) {
   const std::optional<Measured> lib(r.library);
   const double mpoints = static_cast<double>(r.points) / 1e6;
   nlohmann::json j;
+  j["source"] = r.source;
+  j["voxel_m"] = r.voxel_m;
+  j["radius_m"] = r.radius_m;
   j["points"] = r.points;
   j["surfels"] = r.library.result.ok ? nlohmann::json(r.library.result.surfels) : nlohmann::json(nullptr);
   j["build_s"] = orNull(lib, [](const Measured& m) { return m.result.seconds; });
@@ -416,6 +436,13 @@ nlohmann::json rowJson(const Row& r) {
   j["normal_error_deg"] = normalErrorJson(lib);
   j["reference_normal_error_deg"] = normalErrorJson(r.reference);
   j["build_s_per_mpoint"] = r.library.result.ok ? nlohmann::json(r.library.result.seconds / mpoints) : nlohmann::json(nullptr);
+  j["surfels_per_s"] = r.library.result.ok && r.library.result.seconds > 0.0
+                          ? nlohmann::json(static_cast<double>(r.library.result.surfels) / r.library.result.seconds)
+                          : nlohmann::json(nullptr);
+  j["reference_surfels_per_s"] =
+      (r.reference && r.reference->result.ok && r.reference->result.seconds > 0.0)
+          ? nlohmann::json(static_cast<double>(r.reference->result.surfels) / r.reference->result.seconds)
+          : nlohmann::json(nullptr);
   j["cloud_rss_mb"] = r.cloud_rss_mb;
   j["baseline_rss_mb"] = r.baseline_rss_mb;
   j["reference_surfels"] = (r.reference && r.reference->result.ok) ? nlohmann::json(r.reference->result.surfels)
@@ -459,6 +486,8 @@ void printRow(const Row& r) {
 
 struct Options {
   std::vector<std::size_t> sizes{100000, 1000000, 4000000};
+  std::vector<std::string> clouds;  ///< real clouds, benchmarked after the sizes
+  double voxel_m = 0.0, radius_m = 0.0;  ///< --voxel / --radius for the clouds (0: automatic)
   bool reference = true;
   std::size_t reference_max_points = 1000000;
   int threads = 0;
@@ -466,11 +495,28 @@ struct Options {
   std::string json_path;
 };
 
-Row benchmarkSize(std::size_t n, const Options& opt) {
+/// One size of the synthetic terrain (cloud empty) or one real cloud.
+Row benchmarkSize(std::size_t n, const Options& opt, const std::string& cloud_path = std::string()) {
   Row row;
-  row.points = n;
   row.baseline_rss_mb = currentRssMb();
-  const std::vector<Eigen::Vector3d> cloud = surfel_nav::bench::makeTerrain(n, opt.seed);
+  std::vector<Eigen::Vector3d> cloud;
+  if (cloud_path.empty()) {
+    cloud = surfel_nav::bench::makeTerrain(n, opt.seed);
+    g_voxel_m = 0.2;
+    g_radius_m = 0.6;
+    g_analytic = true;
+  } else {
+    cloud = surfel_nav::loadCloud(cloud_path);
+    const surfel_nav::bench::AutoParams a = surfel_nav::bench::autoParams(cloud);
+    g_voxel_m = opt.voxel_m > 0.0 ? opt.voxel_m : a.voxel_m;
+    g_radius_m = opt.radius_m > 0.0 ? opt.radius_m : a.radius_m;
+    g_analytic = false;
+    row.source = cloud_path;
+    n = cloud.size();
+  }
+  row.voxel_m = g_voxel_m;
+  row.radius_m = g_radius_m;
+  row.points = n;
   row.cloud_rss_mb = currentRssMb();
 
   row.library = runInChild([&] { return runLibrary(cloud, opt.threads); });
@@ -497,13 +543,23 @@ int main(int argc, char** argv) {
   Options opt;
   std::size_t points = 0;
   bool no_reference = false;
+  bool no_synthetic = false;
 
-  CLI::App app{"Times SurfelMap::build() (d_s 0.2 m, r_s 0.6 m) against a single-threaded plain-PCL reference "
+  CLI::App app{"Times SurfelMap::build() (d_s 0.2 m, r_s 0.6 m; per cloud for --cloud) against a single-threaded plain-PCL reference "
                "pipeline in the style of vox_nav, on a synthetic 0.1 m-grid terrain; reports time, speedup, "
                "peak RSS of each (measured in separate child processes) and mean normal error against the "
                "analytic terrain normals."};
   app.add_option("--points", points, "Benchmark only this cloud size (default: 100000, 1000000 and 4000000)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{200000000}));
+  app.add_option("--sizes", opt.sizes, "Synthetic cloud sizes, comma-separated (e.g. 100000,1000000,4000000,10000000)")
+      ->delimiter(',')
+      ->capture_default_str();
+  app.add_option("--cloud", opt.clouds, "Also benchmark this point cloud file (PCD / PLY; repeatable)");
+  app.add_option("--voxel", opt.voxel_m, "d_s for --cloud [m] (default: automatic from the density)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--radius", opt.radius_m, "r_s for --cloud [m] (default: automatic from the density)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--no-synthetic", no_synthetic, "Benchmark only the --cloud files");
   app.add_flag("--no-reference", no_reference, "Skip the (slow) PCL reference pipeline");
   app.add_option("--reference-max-points", opt.reference_max_points,
                  "Skip the reference above this many points (its fields become null)")
@@ -515,6 +571,7 @@ int main(int argc, char** argv) {
   app.add_option("--json", opt.json_path, "Also write the results to this JSON file");
   CLI11_PARSE(app, argc, argv);
   if (points > 0) opt.sizes = {points};
+  if (no_synthetic) opt.sizes.clear();
   opt.reference = !no_reference;
 
   const nlohmann::json machine = machineJson(opt.threads);
@@ -534,11 +591,25 @@ int main(int argc, char** argv) {
     printRow(rows.back());
     failed = failed || !rows.back().library.result.ok || (rows.back().reference && !rows.back().reference->result.ok);
   }
+  for (const std::string& path : opt.clouds) {
+    try {
+      rows.push_back(benchmarkSize(0, opt, path));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "cannot benchmark %s: %s\n", path.c_str(), e.what());
+      failed = true;
+      continue;
+    }
+    std::printf("%s (d_s %.2f m, r_s %.2f m):\n", path.c_str(), rows.back().voxel_m, rows.back().radius_m);
+    printRow(rows.back());
+    failed = failed || !rows.back().library.result.ok || (rows.back().reference && !rows.back().reference->result.ok);
+  }
   for (const Row& r : rows)
     if (!r.reference_note.empty()) std::printf("note: %zu points: reference %s\n", r.points, r.reference_note.c_str());
 
   if (!opt.json_path.empty()) {
     nlohmann::json out;
+    out["benchmark"] = "bench_map_build";
+    out["command"] = surfel_nav::bench::commandLine(argc, argv);
     out["machine"] = machine;
     out["results"] = nlohmann::json::array();
     for (const Row& r : rows) out["results"].push_back(rowJson(r));

@@ -229,11 +229,16 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
     return r;
   }
   og::PathGeometric path = ss_->getSolutionPath();
+  const ob::OptimizationObjectivePtr& objective = ss_->getOptimizationObjective();
   if (options_.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) {
-    og::PathSimplifier simplifier(si, ss_->getGoal(), ss_->getOptimizationObjective());
-    simplifier.simplify(path, std::min(1.0, 0.2 * options_.time_s + 0.05));
+    // OMPL's vertex reduction and smoothing ignore the objective: keep the simplified path only if the
+    // objective does not get worse (it can, with SCOO), so that simplification never undoes the optimiser.
+    og::PathGeometric simplified = path;
+    og::PathSimplifier simplifier(si, ss_->getGoal(), objective);
+    simplifier.simplify(simplified, std::min(1.0, 0.2 * options_.time_s + 0.05));
+    if (!objective->isCostBetterThan(path.cost(objective), simplified.cost(objective))) path = simplified;
   }
-  r.objective_cost = path.cost(ss_->getOptimizationObjective()).value();
+  r.objective_cost = path.cost(objective).value();
   // Densify along the terrain-following motions at the motion-check resolution.
   const auto* mv = static_cast<const SurfelMotionValidator*>(si->getMotionValidator().get());
   ob::State* tmp = si->allocState();

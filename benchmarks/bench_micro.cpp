@@ -1,0 +1,275 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+
+// bench_micro: Google Benchmark micro-benchmarks of the planning primitives on a 1 M-point terrain map
+// (benchmarks/terrain.hpp, d_s 0.2 m, r_s 0.6 m): state validity check, motion check (per metre), surfel
+// sampling and the nearest-surface query. Targets (issue 5): a validity check under 1 us median, a sample under
+// 0.5 us. Our own options are translated into Google Benchmark's; any --benchmark_* option passes through.
+// --json FILE writes Google Benchmark's JSON plus the medians and the targets' verdicts.
+
+#include <benchmark/benchmark.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "bench_common.hpp"
+#include "surfel_nav/ompl/surfel_samplers.hpp"
+#include "surfel_nav/ompl/surfel_validity.hpp"
+#include "terrain.hpp"
+
+namespace ob = ompl::base;
+using namespace surfel_nav;
+using namespace surfel_nav::bench;
+
+namespace {
+
+constexpr std::size_t kStates = 4096;
+
+/// The map, a planner on it and pre-drawn query data, built once.
+struct Fixture {
+  std::shared_ptr<const SurfelMap> map;
+  std::unique_ptr<SurfelPlanner> planner;
+  std::vector<ob::State*> valid_states;    // on traversable surfels (sampled)
+  std::vector<ob::State*> random_states;   // uniform in the space's bounds (mostly invalid)
+  std::vector<std::pair<ob::State*, ob::State*>> motions;  // valid states 1-5 m apart
+  double motion_metres = 0.0;              // total SE2 length of `motions`
+  std::vector<Eigen::Vector3d> surface_queries;  // x, y on the map, z within +-0.3 m of the elevated layer
+  double build_s = 0.0;
+};
+
+Fixture* g_fixture = nullptr;
+
+Fixture& fixture() { return *g_fixture; }
+
+void makeFixture(std::size_t points, std::uint64_t seed) {
+  auto* f = new Fixture;
+  const std::vector<Eigen::Vector3d> cloud = makeTerrain(points, seed);
+  SurfelMapParams p;
+  p.sampling_voxel_m = 0.2;
+  p.neighbor_radius_m = 0.6;
+  const auto t0 = std::chrono::steady_clock::now();
+  f->map = std::make_shared<const SurfelMap>(SurfelMap::build(cloud, p));
+  f->build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  f->planner = std::make_unique<SurfelPlanner>(f->map, RobotModel{}, PlannerOptions{});
+  const ob::SpaceInformationPtr& si = f->planner->simpleSetup()->getSpaceInformation();
+  si->setup();
+  const auto& space = f->planner->space();
+  ob::StateSamplerPtr surfel = space->allocDefaultStateSampler();
+  ob::StateSamplerPtr uniform = space->CompoundStateSpace::allocDefaultStateSampler();
+  std::mt19937_64 rng(seed);
+  for (std::size_t i = 0; i < kStates; ++i) {
+    ob::State* s = si->allocState();
+    surfel->sampleUniform(s);
+    f->valid_states.push_back(s);
+    ob::State* u = si->allocState();
+    uniform->sampleUniform(u);
+    f->random_states.push_back(u);
+  }
+  std::uniform_real_distribution<double> len(1.0, 5.0), ang(-M_PI, M_PI);
+  for (std::size_t i = 0; i < 512; ++i) {
+    ob::State* a = f->valid_states[i];
+    ob::State* b = si->allocState();
+    surfel->sampleUniformNear(b, a, len(rng));
+    f->motions.emplace_back(a, b);
+    f->motion_metres += space->se2Distance(a, b);
+  }
+  std::uniform_real_distribution<double> dz(-0.3, 0.3);
+  for (std::size_t i = 0; i < kStates; ++i) {
+    const auto* e = f->valid_states[i]->as<ElevationStateSpace::StateType>();
+    f->surface_queries.emplace_back(e->getX() + 0.05 * dz(rng), e->getY() + 0.05 * dz(rng), e->getZ() + dz(rng));
+  }
+  g_fixture = f;
+}
+
+void BM_ValidityCheck_Valid(benchmark::State& state) {
+  Fixture& f = fixture();
+  const ob::SpaceInformationPtr& si = f.planner->simpleSetup()->getSpaceInformation();
+  const ob::StateValidityChecker& checker = *si->getStateValidityChecker();
+  std::size_t i = 0, ok = 0;
+  for (auto _ : state) {
+    ok += checker.isValid(f.valid_states[i]);
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(ok);
+  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+}
+
+void BM_ValidityCheck_UniformState(benchmark::State& state) {
+  Fixture& f = fixture();
+  const ob::StateValidityChecker& checker = *f.planner->simpleSetup()->getSpaceInformation()->getStateValidityChecker();
+  std::size_t i = 0, ok = 0;
+  for (auto _ : state) {
+    ok += checker.isValid(f.random_states[i]);
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(ok);
+  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+}
+
+void BM_MotionCheck(benchmark::State& state) {
+  Fixture& f = fixture();
+  const ob::MotionValidator& mv = *f.planner->simpleSetup()->getSpaceInformation()->getMotionValidator();
+  std::size_t i = 0, ok = 0;
+  double metres = 0.0;
+  const double mean_len = f.motion_metres / static_cast<double>(f.motions.size());
+  for (auto _ : state) {
+    ok += mv.checkMotion(f.motions[i].first, f.motions[i].second);
+    i = (i + 1) % f.motions.size();
+  }
+  metres = mean_len * static_cast<double>(state.iterations());
+  benchmark::DoNotOptimize(ok);
+  // Time per metre of motion: seconds / metre (kIsRate | kInvert turns metres/s into s/metre).
+  state.counters["per_metre"] = benchmark::Counter(metres, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["mean_motion_m"] = mean_len;
+  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+}
+
+void BM_SurfelSample(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto& space = f.planner->space();
+  ob::StateSamplerPtr sampler = space->allocDefaultStateSampler();  // SurfelStateSampler
+  ob::State* s = space->allocState();
+  for (auto _ : state) {
+    sampler->sampleUniform(s);
+    benchmark::ClobberMemory();
+  }
+  space->freeState(s);
+}
+
+void BM_SurfaceNear(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::size_t i = 0, hit = 0;
+  for (auto _ : state) {
+    hit += static_cast<bool>(f.map->surfaceNear(f.surface_queries[i], 0.5));
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(hit);
+  state.counters["hit_fraction"] = static_cast<double>(hit) / static_cast<double>(state.iterations());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string json_path;
+  std::size_t points = 1000000;
+  std::uint64_t seed = 20260101;
+  int repetitions = 5;
+  double min_time = 0.2;
+  CLI::App app{"Google Benchmark micro-benchmarks on a synthetic terrain map (default 1 M points, d_s 0.2 m, r_s 0.6 m): "
+               "validity check, motion check per metre, surfel sampling, nearest-surface query. Targets: validity < 1 us "
+               "median, sample < 0.5 us. Options --benchmark_* are passed to Google Benchmark."};
+  app.add_option("--json", json_path, "Write Google Benchmark's JSON plus medians and target verdicts here");
+  app.add_option("--points", points, "Cloud size")->capture_default_str();
+  app.add_option("--seed", seed, "Seed of the terrain and of the query data")->capture_default_str();
+  app.add_option("--repetitions", repetitions, "Repetitions of each benchmark (the median is reported)")
+      ->capture_default_str();
+  app.add_option("--min-time", min_time, "Minimum time per repetition [s]")->capture_default_str();
+  app.allow_extras();
+  CLI11_PARSE(app, argc, argv);
+
+  // Google Benchmark's own arguments: ours translated, --benchmark_* passed through.
+  std::vector<std::string> gargs = {argv[0], "--benchmark_repetitions=" + std::to_string(repetitions),
+                                    "--benchmark_min_time=" + std::to_string(min_time),
+                                    "--benchmark_report_aggregates_only=true"};
+  const std::string gbench_json = json_path.empty() ? std::string() : json_path + ".gbench.json";
+  if (!gbench_json.empty()) {
+    gargs.push_back("--benchmark_out=" + gbench_json);
+    gargs.push_back("--benchmark_out_format=json");
+  }
+  for (const std::string& extra : app.remaining()) {
+    if (extra.rfind("--benchmark_", 0) != 0) {
+      std::fprintf(stderr, "bench_micro: unknown option %s\n", extra.c_str());
+      return 2;
+    }
+    gargs.push_back(extra);
+  }
+  std::vector<char*> gargv;
+  for (std::string& a : gargs) gargv.push_back(a.data());
+  int gargc = static_cast<int>(gargv.size());
+
+  quietOmpl();
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
+  std::fprintf(stderr, "bench_micro: building the %zu-point terrain map ...\n", points);
+  makeFixture(points, seed);
+  std::fprintf(stderr, "bench_micro: %zu surfels, built in %.2f s\n", fixture().map->size(), fixture().build_s);
+
+  benchmark::RegisterBenchmark("ValidityCheck/valid_state", BM_ValidityCheck_Valid);
+  benchmark::RegisterBenchmark("ValidityCheck/uniform_state", BM_ValidityCheck_UniformState);
+  benchmark::RegisterBenchmark("MotionCheck/1-5m", BM_MotionCheck);
+  benchmark::RegisterBenchmark("SurfelSampler/sampleUniform", BM_SurfelSample);
+  benchmark::RegisterBenchmark("SurfelMap/surfaceNear", BM_SurfaceNear);
+  benchmark::Initialize(&gargc, gargv.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+
+  if (json_path.empty()) return 0;
+  nlohmann::json g;
+  {
+    std::ifstream f(gbench_json);
+    if (!f) {
+      std::fprintf(stderr, "bench_micro: Google Benchmark wrote no %s\n", gbench_json.c_str());
+      return 1;
+    }
+    f >> g;
+  }
+  // Medians (ns), from the "_median" aggregates.
+  std::map<std::string, nlohmann::json> medians;
+  for (const auto& b : g.at("benchmarks")) {
+    if (b.value("aggregate_name", "") != "median") continue;
+    const std::string name = b.value("run_name", b.value("name", ""));
+    double scale = 1.0;  // to ns
+    const std::string unit = b.value("time_unit", "ns");
+    if (unit == "us") scale = 1e3;
+    if (unit == "ms") scale = 1e6;
+    if (unit == "s") scale = 1e9;
+    nlohmann::json r;
+    r["median_ns"] = b.at("real_time").get<double>() * scale;
+    r["median_cpu_ns"] = b.at("cpu_time").get<double>() * scale;
+    if (b.contains("per_metre")) r["median_ns_per_metre"] = b.at("per_metre").get<double>() * 1e9;
+    for (const char* k : {"valid_fraction", "hit_fraction", "mean_motion_m"})
+      if (b.contains(k)) r[k] = b.at(k);
+    medians[name] = r;
+  }
+  nlohmann::json out;
+  out["benchmark"] = "bench_micro";
+  out["command"] = commandLine(argc, argv);
+  out["machine"] = machineJson();
+  out["map"] = {{"points", points}, {"surfels", fixture().map->size()}, {"voxel_m", 0.2}, {"radius_m", 0.6},
+                {"build_s", fixture().build_s}, {"seed", seed}};
+  out["repetitions"] = repetitions;
+  out["results"] = medians;
+  const auto target = [&](const std::string& name, double limit_ns) {
+    nlohmann::json t;
+    t["benchmark"] = name;
+    t["target_ns"] = limit_ns;
+    if (medians.count(name)) {
+      const double v = medians[name]["median_ns"].get<double>();
+      const double cpu = medians[name]["median_cpu_ns"].get<double>();
+      t["median_ns"] = v;
+      t["met"] = v < limit_ns;
+      t["median_cpu_ns"] = cpu;
+      t["met_cpu"] = cpu < limit_ns;
+    } else {
+      t["median_ns"] = nullptr;
+      t["met"] = false;
+      t["median_cpu_ns"] = nullptr;
+      t["met_cpu"] = false;
+    }
+    return t;
+  };
+  out["targets"] = {{"validity_check", target("ValidityCheck/valid_state", 1000.0)},
+                    {"sample", target("SurfelSampler/sampleUniform", 500.0)}};
+  out["google_benchmark"] = g;
+  writeJson(json_path, out);
+  std::remove(gbench_json.c_str());
+  std::fprintf(stderr, "wrote %s\n", json_path.c_str());
+  return 0;
+}
