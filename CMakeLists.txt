@@ -5,6 +5,7 @@ project(surfel_nav VERSION 0.1.0 LANGUAGES C CXX)
 option(SURFEL_NAV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SURFEL_NAV_BUILD_EXAMPLES "Build the example command-line tools" ON)
 option(SURFEL_NAV_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SURFEL_NAV_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (Clang only)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -14,6 +15,7 @@ list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(surfel_navDependencies)   # Eigen, OMPL (wrapped as surfel_nav::ompl)
+include(Sanitizers)               # SURFEL_NAV_SANITIZE, fuzzer instrumentation: surfel_nav_instrument()
 
 # PCL is private: public headers only forward-declare pcl::PointCloud.
 find_package(PCL 1.10 REQUIRED COMPONENTS common io filters sample_consensus segmentation kdtree)
@@ -57,6 +59,7 @@ target_link_libraries(surfel_nav
   PRIVATE ${PCL_LIBRARIES} OpenMP::OpenMP_CXX nanoflann::nanoflann)
 target_compile_options(surfel_nav PRIVATE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)
+surfel_nav_instrument(surfel_nav)
 
 install(TARGETS surfel_nav EXPORT surfel_navTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -83,7 +86,12 @@ endif()
 if(SURFEL_NAV_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
 endif()
-if(SURFEL_NAV_BUILD_TESTS)
+if(SURFEL_NAV_BUILD_TESTS OR SURFEL_NAV_BUILD_FUZZERS)
   enable_testing()
+endif()
+if(SURFEL_NAV_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SURFEL_NAV_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

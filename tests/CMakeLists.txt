@@ -31,6 +31,22 @@ set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 900)
 surfel_nav_test(test_elevation_state_space test_elevation_state_space.cpp)
 surfel_nav_test(test_planning test_planning.cpp)
 
+# ---- Reliability (issue 6): bad-input matrix, numerical robustness, thread safety, determinism -------------
+surfel_nav_test(test_bad_input_matrix test_bad_input_matrix.cpp)
+target_include_directories(test_bad_input_matrix PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(test_bad_input_matrix PRIVATE ${PCL_LIBRARIES})
+surfel_nav_test(test_numerical_robustness test_numerical_robustness.cpp)
+surfel_nav_test(test_thread_safety test_thread_safety.cpp)
+# Determinism across processes: test_determinism launches determinism_probe (fresh processes, seeded OMPL).
+add_executable(determinism_probe determinism_probe.cpp)
+target_link_libraries(determinism_probe PRIVATE surfel_nav::surfel_nav)
+surfel_nav_test(test_determinism test_determinism.cpp)
+target_compile_definitions(test_determinism PRIVATE SURFEL_NAV_DETERMINISM_PROBE="$<TARGET_FILE:determinism_probe>")
+add_dependencies(test_determinism determinism_probe)
+# The committed fuzz seeds stay valid inputs (a seed that no longer parses would make the corpus useless).
+surfel_nav_test(test_fuzz_corpus test_fuzz_corpus.cpp)
+target_compile_definitions(test_fuzz_corpus PRIVATE SURFEL_NAV_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")
+
 # The command-line tools (examples/), run as a user runs them: outputs, exit statuses, bad input.
 if(TARGET surfel_nav_plan)
   find_package(nlohmann_json 3 REQUIRED)

@@ -48,34 +48,63 @@ struct CloudAdaptor {
 };
 
 /// PCL-style statistical outlier removal: mean distance to k neighbours against mean + stddev * sigma.
+/// Identical points are merged first (a k-d tree cannot split a stack of duplicates, which would make every
+/// query scan the whole stack): each unique point carries its multiplicity, and its copies count as
+/// neighbours at distance 0.
 std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& in, int k, double stddev) {
   if (in.size() <= static_cast<std::size_t>(k)) return in;
-  CloudAdaptor adaptor{in};
+  std::vector<std::uint32_t> order(in.size());
+  std::iota(order.begin(), order.end(), 0u);
+  const auto less = [&](std::uint32_t a, std::uint32_t b) {
+    return std::lexicographical_compare(in[a].data(), in[a].data() + 3, in[b].data(), in[b].data() + 3);
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return less(a, b) || (!less(b, a) && a < b); });
+  std::vector<Eigen::Vector3d> unique;
+  std::vector<std::uint32_t> count, unique_of(in.size());
+  for (std::size_t s = 0; s < order.size(); ++s) {
+    if (s == 0 || in[order[s]] != in[order[s - 1]]) {
+      unique.push_back(in[order[s]]);
+      count.push_back(0);
+    }
+    ++count.back();
+    unique_of[order[s]] = static_cast<std::uint32_t>(unique.size() - 1);
+  }
+  CloudAdaptor adaptor{unique};
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3, std::size_t>;
   Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
-  std::vector<double> mean_d(in.size());
+  const std::size_t q = std::min<std::size_t>(unique.size(), static_cast<std::size_t>(k) + 1);
+  std::vector<double> mean_u(unique.size());
 #pragma omp parallel
   {
-    std::vector<std::size_t> idx(k + 1);
-    std::vector<double> d2(k + 1);
+    std::vector<std::size_t> idx(q);
+    std::vector<double> d2(q);
 #pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < static_cast<std::int64_t>(in.size()); ++i) {
-      const std::size_t found = tree.knnSearch(in[i].data(), k + 1, idx.data(), d2.data());
-      double s = 0.0;
-      for (std::size_t j = 1; j < found; ++j) s += std::sqrt(d2[j]);  // j = 0 is the point itself
-      mean_d[i] = found > 1 ? s / static_cast<double>(found - 1) : 0.0;
+    for (std::int64_t u = 0; u < static_cast<std::int64_t>(unique.size()); ++u) {
+      const std::size_t found = tree.knnSearch(unique[u].data(), q, idx.data(), d2.data());
+      // The point's own copies first (distance 0), then the other unique points with their multiplicities.
+      std::size_t taken = std::min<std::size_t>(count[u] - 1, static_cast<std::size_t>(k));
+      double sum = 0.0;
+      for (std::size_t j = 0; j < found && taken < static_cast<std::size_t>(k); ++j) {
+        if (idx[j] == static_cast<std::size_t>(u)) continue;
+        const std::size_t use = std::min<std::size_t>(count[idx[j]], static_cast<std::size_t>(k) - taken);
+        sum += static_cast<double>(use) * std::sqrt(d2[j]);
+        taken += use;
+      }
+      mean_u[u] = taken > 0 ? sum / static_cast<double>(taken) : 0.0;
     }
   }
-  const double mu = std::accumulate(mean_d.begin(), mean_d.end(), 0.0) / static_cast<double>(in.size());
+  double mu = 0.0;
+  for (std::size_t i = 0; i < in.size(); ++i) mu += mean_u[unique_of[i]];
+  mu /= static_cast<double>(in.size());
   double var = 0.0;
-  for (double v : mean_d) var += (v - mu) * (v - mu);
+  for (std::size_t i = 0; i < in.size(); ++i) var += (mean_u[unique_of[i]] - mu) * (mean_u[unique_of[i]] - mu);
   const double sigma = std::sqrt(var / static_cast<double>(in.size() > 1 ? in.size() - 1 : 1));
   const double limit = mu + stddev * sigma;
   std::vector<Eigen::Vector3d> out;
   out.reserve(in.size());
   for (std::size_t i = 0; i < in.size(); ++i)
-    if (mean_d[i] <= limit) out.push_back(in[i]);
+    if (mean_u[unique_of[i]] <= limit) out.push_back(in[i]);
   return out;
 }
 

@@ -45,8 +45,9 @@ private:
 
 /// Rough peak memory of a build of n points, for the up-front limit check.
 std::size_t estimateBuildBytes(std::size_t n, const Eigen::Vector3d& extent, const SurfelMapParams& p) {
-  const double cols = (extent.x() / p.neighbor_radius_m + 2) * (extent.y() / p.neighbor_radius_m + 2) +
-                      (extent.x() / p.sampling_voxel_m + 2) * (extent.y() / p.sampling_voxel_m + 2);
+  // Dense grids: the point grid (columns of d_s) and the surfel grid (columns of surfaceReach()).
+  const auto columns = [&](double cell) { return (extent.x() / cell + 2) * (extent.y() / cell + 2); };
+  const double cols = columns(p.sampling_voxel_m) + columns(p.surfaceReach());
   return n * 140 + static_cast<std::size_t>(cols * 4.0);
 }
 
@@ -125,6 +126,15 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     throw CloudError("all " + std::to_string(points.size()) + " points of the cloud are NaN or Inf");
   if (used < 3)
     throw CloudError("the cloud has " + std::to_string(used) + " finite point(s) after preprocessing; a plane needs at least 3");
+  // The local frame is single precision: beyond 100 km its resolution would exceed a centimetre.
+  constexpr double kMaxExtent = 1e5;
+  if (!((hi - lo).maxCoeff() <= kMaxExtent)) {
+    std::ostringstream m;
+    m << "the cloud spans " << (hi - lo).maxCoeff() << " m (x " << lo.x() << " .. " << hi.x() << ", y " << lo.y()
+      << " .. " << hi.y() << ", z " << lo.z() << " .. " << hi.z() << "), more than the " << kMaxExtent
+      << " m a map may span: crop it or remove far outliers (preprocess.sor_k)";
+    throw CloudError(m.str());
+  }
   if (params.memory_limit_bytes > 0) {
     const std::size_t need = estimateBuildBytes(used, hi - lo, params);
     if (need > params.memory_limit_bytes) {
@@ -153,7 +163,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
 
   const float ds = static_cast<float>(params.sampling_voxel_m);
   const float rs = static_cast<float>(params.neighbor_radius_m);
-  impl->points.build(used, local, detail::pointColumnSize(params), detail::kMaxColumns, /*keep_ids=*/false);
+  impl->points.build(used, local, detail::pointColumnSize(params), detail::maxColumns(used), /*keep_ids=*/false);
   std::vector<Eigen::Vector3d>().swap(filtered);
   std::vector<std::uint32_t>().swap(finite_index);
 
@@ -256,7 +266,7 @@ void finalize(SurfelMap::Impl& impl) {
     if (s.failed & kTooFewPoints) ++st.too_few_points;
   }
   st.traversable = impl.traversable.size();
-  impl.surfel_grid.build(impl.elevated, impl.reach, kMaxColumns);
+  impl.surfel_grid.build(impl.elevated, impl.reach, maxColumns(n));
   std::size_t layers_max = n > 0 ? 1 : 0;
   const detail::ColumnGrid& g = impl.surfel_grid;
   for (std::size_t c = 0; c < g.columns(); ++c) {

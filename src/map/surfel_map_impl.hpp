@@ -2,6 +2,7 @@
 // Copyright (c) 2026, the surfel_nav developers
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include "map/column_grid.hpp"
@@ -48,6 +49,11 @@ void finalize(SurfelMap::Impl& impl);
 inline float pointColumnSize(const SurfelMapParams& p) { return static_cast<float>(p.sampling_voxel_m); }
 /// Upper bound on dense grid columns any map may allocate.
 constexpr std::size_t kMaxColumns = std::size_t{1} << 28;
+/// Columns a grid of n items may allocate: 16 per item, at least 4 M (16 MB), at most kMaxColumns, so that
+/// a few far-apart points (or a forged file) cannot make a dense grid of gigabytes.
+inline std::size_t maxColumns(std::size_t n) {
+  return std::min(kMaxColumns, std::max<std::size_t>(std::size_t{1} << 22, 16 * n));
+}
 /// Removes non-finite points, applies voxel down-sampling and statistical outlier removal (params).
 std::vector<Eigen::Vector3d> preprocess(const std::vector<Eigen::Vector3d>& in, const PreprocessParams& p,
                                         std::size_t* finite_count);

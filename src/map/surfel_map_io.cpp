@@ -10,6 +10,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "io/path_util.hpp"
@@ -142,7 +143,7 @@ void SurfelMap::save(const std::string& path) const {
   for (int k = 0; k < 3; ++k) w.put(m.origin[k]);
   w.put(static_cast<std::uint64_t>(m.stats.points_in));
   w.put(static_cast<std::uint64_t>(m.stats.points_used));
-  w.put(m.stats.build_seconds);
+  w.put(0.0);  // build_seconds is a property of a build, not of the map: identical maps give identical files
   w.put(static_cast<std::uint64_t>(m.surfels.size()));
   for (const Surfel& s : m.surfels) {
     for (int k = 0; k < 3; ++k) w.put(s.center[k]);
@@ -163,10 +164,18 @@ void SurfelMap::save(const std::string& path) const {
 }
 
 SurfelMap SurfelMap::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError("cannot load map '" + path + "': " + std::strerror(errno));
-  std::string buf((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw IoError("cannot load map '" + path + "': read error");
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) throw IoError("cannot load map '" + path + "': " + std::strerror(errno));
+  if (S_ISDIR(st.st_mode)) throw IoError("cannot load map '" + path + "': it is a directory");
+  std::string buf;
+  try {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw IoError("cannot load map '" + path + "': " + std::strerror(errno));
+    buf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (in.bad()) throw IoError("cannot load map '" + path + "': read error");
+  } catch (const std::ios_base::failure& e) {
+    throw IoError("cannot load map '" + path + "': " + e.what());
+  }
   Reader r(buf, path);
   if (buf.size() < sizeof(kMagic) + 12 || std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0)
     r.fail("not a surfel_nav map file (bad magic)");
@@ -214,7 +223,7 @@ SurfelMap SurfelMap::load(const std::string& path) {
   }
   if (r.remaining() != 0) r.fail("trailing bytes after the points");
   try {
-    impl->points.build(pts, detail::pointColumnSize(impl->params), detail::kMaxColumns, /*keep_ids=*/false);
+    impl->points.build(pts, detail::pointColumnSize(impl->params), detail::maxColumns(pts.size()), /*keep_ids=*/false);
     detail::finalize(*impl);
   } catch (const CloudError& e) {
     r.fail(e.what());

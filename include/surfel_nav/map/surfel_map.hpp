@@ -25,7 +25,7 @@ struct MapStats {
   std::size_t traversable = 0;
   std::size_t too_few_points = 0;   ///< Surfels with fewer than `min_neighbors` neighbours.
   std::size_t max_layers = 0;       ///< Most separate surfaces (tilt <= 45 deg) over one column of the map.
-  double build_seconds = 0.0;
+  double build_seconds = 0.0;      ///< Wall time of the build; 0 for a map read by load().
 };
 
 /// @brief Where a query met the elevated surfel layer.

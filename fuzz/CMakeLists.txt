@@ -1,0 +1,42 @@
+# libFuzzer targets (Clang only; SURFEL_NAV_BUILD_FUZZERS=ON). Each is built with
+# -fsanitize=fuzzer,address,undefined against the library built with the same sanitizers, and gets a short
+# bounded run in ctest (fixed seed, its committed corpus in fuzz/corpus/<target>/). A longer run:
+#   scripts/fuzz TARGET SECONDS
+set(SURFEL_NAV_FUZZ_RUNS 20000 CACHE STRING "libFuzzer -runs of the ctest fuzz runs")
+set(SURFEL_NAV_FUZZ_SECONDS 20 CACHE STRING "libFuzzer -max_total_time of the ctest fuzz runs [s]")
+add_custom_target(surfel_nav_fuzzers)
+
+function(surfel_nav_fuzzer name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE surfel_nav::surfel_nav)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(surfel_nav_fuzzers ${name})
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${name})
+  # The committed corpus is read only; new inputs go to a scratch corpus in the build tree. A crash, a leak,
+  # a timeout (-timeout s for one input) or too much memory makes libFuzzer exit non-zero: the test fails.
+  add_test(NAME fuzz_${name}
+    COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
+      UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+      ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:${name}> ${corpus} ${work}
+      -runs=${SURFEL_NAV_FUZZ_RUNS} -max_total_time=${SURFEL_NAV_FUZZ_SECONDS} -seed=1 -rss_limit_mb=1024
+      -timeout=10 -max_len=65536)
+  set_tests_properties(fuzz_${name} PROPERTIES TIMEOUT 300 LABELS fuzz)
+endfunction()
+
+surfel_nav_fuzzer(fuzz_map_build fuzz_map_build.cpp)
+surfel_nav_fuzzer(fuzz_pcd fuzz_cloud_file.cpp)
+surfel_nav_fuzzer(fuzz_ply fuzz_cloud_file.cpp)
+target_compile_definitions(fuzz_ply PRIVATE SURFEL_NAV_FUZZ_PLY)
+surfel_nav_fuzzer(fuzz_map_load fuzz_map_load.cpp)
+
+# The tools' YAML configuration loader lives in examples/common (surfel_nav_tools_common): fuzzed when the
+# examples are part of this build.
+if(TARGET surfel_nav_tools_common)
+  surfel_nav_fuzzer(fuzz_config fuzz_config.cpp)
+  target_link_libraries(fuzz_config PRIVATE surfel_nav_tools_common)
+else()
+  message(STATUS "surfel_nav: fuzz_config needs the examples (SURFEL_NAV_BUILD_EXAMPLES=ON); not built")
+endif()

@@ -1,0 +1,71 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// Arbitrary bytes as a saved map (SurfelMap::load from a file). The format ends in an FNV-1a 64 checksum;
+// to get past it, an input whose first byte is odd has its last 8 bytes replaced by the checksum of the
+// rest, so the fuzzer reaches the parser behind it (a hostile file with a valid checksum). Checks: only
+// surfel_nav::IoError; a map that loads answers queries, and saving and loading it again reproduces the
+// same file bytes.
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "fuzz_common.hpp"
+#include "surfel_nav/map/surfel_map.hpp"
+
+namespace {
+
+std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 1099511628211ull;
+  return h;
+}
+
+void exercise(const surfel_nav::SurfelMap& map) {
+  using surfel_nav::fuzz::fail;
+  const std::size_t n = map.size();
+  for (std::size_t k = 0; k < n && k < 64; ++k) {
+    const std::size_t i = (k * 7919) % n;
+    const Eigen::Vector3d e = map.elevatedPosition(i);
+    (void)map.surfaceNear(e, 0.5);
+    (void)map.layersAt(e.x(), e.y());
+    (void)map.snap(e, 1.0);
+    (void)map.occupant(e);
+    (void)map.nearestSurfels(e, 4, 1.0);
+    const double c = map.costAt(e);
+    if (std::isnan(c)) fail("NaN cost at an elevated surfel");
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = e;
+    (void)map.anyPointInBox(pose, {0.5, 0.3, 0.4});
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace surfel_nav;
+  std::vector<std::uint8_t> bytes(data, data + size);
+  if (size > 8 && (data[0] & 1u)) {
+    const std::uint64_t h = fnv1a(bytes.data(), size - 8);
+    std::memcpy(bytes.data() + size - 8, &h, 8);
+  }
+  static const std::string path = fuzz::scratchPath(".surfels");
+  static const std::string again = fuzz::scratchPath(".again.surfels");
+  fuzz::writeBytes(path, bytes.data(), bytes.size());
+  SurfelMap map;
+  if (!fuzz::expectOnlyErrors("SurfelMap::load", [&] { map = SurfelMap::load(path); })) return 0;
+  // A map that loaded is as good as a built one: queries, save, reload and save again must all work.
+  try {
+    exercise(map);
+    map.save(again);
+    const std::string first = fuzz::readBytes(again);
+    const SurfelMap back = SurfelMap::load(again);
+    if (back.size() != map.size() || back.pointCount() != map.pointCount()) fuzz::fail("load(save(map)) differs");
+    back.save(again);
+    if (fuzz::readBytes(again) != first) fuzz::fail("save(load(file)) is not stable");
+  } catch (const std::exception& e) {
+    fuzz::fail(std::string("a map that loaded fails to query, save or reload: ") + e.what());
+  }
+  return 0;
+}
