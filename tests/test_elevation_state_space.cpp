@@ -5,6 +5,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
 
 #include <cmath>
 
@@ -16,6 +17,13 @@ namespace ob = ompl::base;
 
 namespace surfel_nav {
 namespace {
+
+// OMPL's generators are seeded from one fixed seed (set before any RNG exists), so a run is repeatable: a
+// failure can be reproduced, and Debian OMPL's Dubins assertion cannot fire in one run and not the next.
+const bool kSeeded = [] {
+  ompl::RNG::setSeed(20261213);
+  return true;
+}();
 
 double hill(double x, double y) { return 0.9 * std::sin(x / 3.0) * std::cos(y / 4.0); }
 

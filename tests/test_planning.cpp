@@ -17,6 +17,13 @@
 namespace surfel_nav {
 namespace {
 
+// OMPL's generators are seeded from one fixed seed (set before any RNG exists), so a run is repeatable: a
+// failure can be reproduced, and Debian OMPL's Dubins assertion cannot fire in one run and not the next.
+const bool kSeeded = [] {
+  ompl::RNG::setSeed(20261213);
+  return true;
+}();
+
 std::shared_ptr<const SurfelMap> sceneMap(const std::string& name) {
   static std::mutex mutex;
   static std::map<std::string, std::shared_ptr<const SurfelMap>> cache;
