@@ -121,8 +121,9 @@ private:
   /// Sizes the grid for x in [0, xmax], y in [0, ymax]; throws CloudError beyond max_columns.
   void setExtent(float xmax, float ymax, float cell, std::size_t max_columns);
   std::uint32_t columnOf(const Eigen::Vector3f& p) const {
-    const int ix = std::min(nx_ - 1, std::max(0, static_cast<int>(p.x() * inv_cell_)));
-    const int iy = std::min(ny_ - 1, std::max(0, static_cast<int>(p.y() * inv_cell_)));
+    // Clamp in floating point before converting: a far coordinate must not overflow int.
+    const int ix = static_cast<int>(std::clamp(p.x() * inv_cell_, 0.f, static_cast<float>(nx_ - 1)));
+    const int iy = static_cast<int>(std::clamp(p.y() * inv_cell_, 0.f, static_cast<float>(ny_ - 1)));
     return static_cast<std::uint32_t>(static_cast<std::size_t>(iy) * nx_ + ix);
   }
   /// Sorts each column by z, stably (ties keep input order): the result does not depend on threads.

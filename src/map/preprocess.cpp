@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "map/surfel_map_impl.hpp"
+#include "surfel_nav/errors.hpp"
 
 namespace surfel_nav::detail {
 namespace {
@@ -23,6 +24,9 @@ std::vector<Eigen::Vector3d> voxelDownsample(const std::vector<Eigen::Vector3d>&
   std::vector<Key> keys(in.size());
   for (std::size_t i = 0; i < in.size(); ++i) {
     const Eigen::Vector3d q = ((in[i] - lo) / leaf).array().floor();
+    if (!(q.maxCoeff() < 0x1p62))  // the voxel index must fit int64
+      throw CloudError("voxel down-sampling: the cloud spans more than 2^62 voxels of " + std::to_string(leaf) +
+                       " m; crop it or remove far outliers");
     keys[i] = {static_cast<std::int64_t>(q.x()), static_cast<std::int64_t>(q.y()), static_cast<std::int64_t>(q.z())};
   }
   std::vector<std::uint32_t> order(in.size());

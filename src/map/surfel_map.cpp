@@ -47,8 +47,10 @@ private:
 std::size_t estimateBuildBytes(std::size_t n, const Eigen::Vector3d& extent, const SurfelMapParams& p) {
   // Dense grids: the point grid (columns of d_s) and the surfel grid (columns of surfaceReach()).
   const auto columns = [&](double cell) { return (extent.x() / cell + 2) * (extent.y() / cell + 2); };
-  const double cols = columns(p.sampling_voxel_m) + columns(p.surfaceReach());
-  return n * 140 + static_cast<std::size_t>(cols * 4.0);
+  const double bytes = static_cast<double>(n) * 140.0 + (columns(p.sampling_voxel_m) + columns(p.surfaceReach())) * 4.0;
+  // Saturate in double: a tiny voxel can make the column count infinite.
+  constexpr double kMax = static_cast<double>(std::numeric_limits<std::size_t>::max() / 2);
+  return bytes < kMax ? static_cast<std::size_t>(bytes) : static_cast<std::size_t>(kMax);
 }
 
 /// Refuses identical or collinear clouds: no surfel plane could be fitted anywhere.
