@@ -319,6 +319,7 @@ constexpr std::size_t kSamplingVoxelOffset = 32;
 constexpr std::size_t kSurfelCountOffset = 12 + 205 + 24 + 24;
 constexpr std::size_t kFirstSurfelOffset = kSurfelCountOffset + 8;
 constexpr std::size_t kSurfelBytes = 61;
+constexpr std::size_t kNormalOffset = kFirstSurfelOffset + 24;  // then tilt, roughness, hd, gc, cost (floats)
 
 TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
   const std::string good = scratch("good.surfels");
@@ -327,7 +328,8 @@ TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
   ASSERT_GT(bytes.size(), kFirstSurfelOffset + kSurfelBytes);
   ASSERT_EQ(SurfelMap::load(good).size(), smallMap().size());
   const std::uint32_t version = 99;
-  const double bad_ds = -0.2, nan = kNaN;
+  const double bad_ds = -0.2, nan = kNaN, far = 1e300;
+  const float two_up[3] = {0.f, 0.f, 2.f}, down[3] = {0.f, 0.f, -1.f}, minus_one = -1.f, cost_1000 = 1000.f;
   const std::uint64_t too_many = std::uint64_t{1} << 40;
   std::string trailing = bytes;
   trailing.insert(trailing.size() - 8, "xyz");
@@ -352,6 +354,13 @@ TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
       {"surfel count beyond the file", writeFile("count.surfels", forged(bytes, kSurfelCountOffset, &too_many, 8)),
        {"surfel count exceeds the file size"}},
       {"NaN surfel centre", writeFile("nan.surfels", forged(bytes, kFirstSurfelOffset, &nan, 8)), {"non-finite surfel"}},
+      // Finite but impossible surfels (what a built map never holds): a query on them would be meaningless.
+      {"surfel centre 1e300 m away", writeFile("far.surfels", forged(bytes, kFirstSurfelOffset, &far, 8)),
+       {"outside the map's local frame"}},
+      {"normal of length 2", writeFile("n2.surfels", forged(bytes, kNormalOffset, &two_up, 12)), {"normal"}},
+      {"normal pointing down", writeFile("ndown.surfels", forged(bytes, kNormalOffset, &down, 12)), {"normal"}},
+      {"negative tilt", writeFile("tilt.surfels", forged(bytes, kNormalOffset + 12, &minus_one, 4)), {"critic"}},
+      {"cost above M", writeFile("cost.surfels", forged(bytes, kNormalOffset + 28, &cost_1000, 4)), {"cost"}},
       {"trailing bytes", writeFile("trailing.surfels", trailing), {"trailing bytes"}},
   };
   for (const Case& c : cases) {

@@ -330,16 +330,77 @@ TEST(Robustness, OutlierRemovalOnStacksOfDuplicatesIsNotQuadratic) {
                                                << stacked.size() << " with 40000 duplicates: " << t_stacked << " s";
 }
 
-TEST(Robustness, TinyVoxelWithAMemoryLimitIsRefused) {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+TEST(Robustness, QueriesAtNonFinitePositionsFindNothing) {
+  // NaN or Inf in a query (a planner's uninitialised state, a user's bad input) answers "nothing here": no
+  // surface, no surfel, cost M, never an out-of-range column index.
+  const SurfelMap map = SurfelMap::build(test::flatPlane(2.0, 0.05));
+  const double M = map.params().critics.max_cost;
+  for (const Eigen::Vector3d p : {Eigen::Vector3d(kNaN, 0, 0.2), Eigen::Vector3d(0, kNaN, 0.2), Eigen::Vector3d(0, 0, kNaN),
+                                  Eigen::Vector3d(kInf, 0, 0.2), Eigen::Vector3d(0, -kInf, 0.2)}) {
+    SCOPED_TRACE(testing::Message() << p.transpose());
+    EXPECT_FALSE(map.surfaceNear(p, 1.0));
+    EXPECT_FALSE(map.snap(p, 1.0));
+    EXPECT_FALSE(map.occupant(p));
+    EXPECT_TRUE(map.nearestSurfels(p, 4, 1.0).empty());
+    EXPECT_EQ(map.costAt(p), M);
+    EXPECT_FALSE(map.traversableAt(p));
+    EXPECT_TRUE(map.layersAt(p.x(), p.y()).empty() || std::isfinite(p.x() + p.y()));
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = p;
+    EXPECT_FALSE(map.anyPointInBox(pose, {0.5, 0.5, 0.5}));
+  }
+  EXPECT_FALSE(map.surfaceNear({0, 0, 0.2}, kNaN));
+  EXPECT_FALSE(map.snap({0, 0, 0.2}, kNaN));
+}
+
+TEST(Robustness, SubMillimetreVoxelIsAParameterError) {
+  // Below 1 mm the float local frame cannot hold a voxel and the z voxel index can overflow an int.
   SurfelMapParams p;
-  p.sampling_voxel_m = 1e-300;  // valid (finite, > 0), absurd
-  p.neighbor_radius_m = 1e-300;
+  for (const double ds : {1e-300, 1e-9, 5e-5, 0.99e-3}) {
+    p.sampling_voxel_m = ds;
+    p.neighbor_radius_m = 3.0 * ds;
+    try {
+      SurfelMap::build(test::flatPlane(1.0, 0.05), p);
+      ADD_FAILURE() << "d_s = " << ds << " m was accepted";
+    } catch (const ParameterError& e) {
+      EXPECT_NE(std::string(e.what()).find("sampling_voxel_m"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Robustness, TinyVoxelOverAWideCloudWithAMemoryLimitIsRefused) {
+  // d_s = 1 mm is valid, but over a 200 m extent its dense grids would need hundreds of GB.
+  SurfelMapParams p;
+  p.sampling_voxel_m = 1e-3;
+  p.neighbor_radius_m = 3e-3;
   p.memory_limit_bytes = std::size_t{1} << 30;
+  auto pts = test::flatPlane(1.0, 0.05);
+  pts.emplace_back(200.0, 200.0, 0.0);
   try {
-    SurfelMap::build(test::flatPlane(1.0, 0.05), p);
-    ADD_FAILURE() << "a 1e-300 m voxel was accepted";
+    SurfelMap::build(pts, p);
+    ADD_FAILURE() << "a 1 mm voxel over 200 m was accepted under a 1 GiB limit";
   } catch (const CloudError& e) {
-    EXPECT_FALSE(std::string(e.what()).empty());
+    EXPECT_NE(std::string(e.what()).find("memory"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Robustness, OutlierRemovalDropsAPointWhoseDistancesOverflow) {
+  // A point at 1e300 m: its squared distances are Inf. It must go, and only it: the statistics of the others
+  // stay finite (they used to become NaN and remove every point).
+  SurfelMapParams p;
+  p.preprocess.sor_k = 8;
+  for (const double x : {1e300, -1e300, 1e200}) {
+    SCOPED_TRACE(x);
+    auto pts = test::flatPlane(2.0, 0.05);
+    const std::size_t plane = pts.size();
+    pts.emplace_back(x, 0.0, 0.0);
+    const SurfelMap map = SurfelMap::build(pts, p);
+    EXPECT_GE(map.stats().points_used, plane * 9 / 10);
+    EXPECT_LE(map.stats().points_used, plane);
+    expectFiniteMap(map, "outlier x = " + std::to_string(x));
   }
 }
 

@@ -53,7 +53,7 @@ public:
   /// caller tests the exact shape (and z).
   template <class F>
   void forEachRange(float x, float y, float r, float zlo, float zhi, F&& f) const {
-    if (nx_ == 0) return;
+    if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;  // a NaN query touches nothing
     // Clamp in floating point before converting: a huge radius must not overflow int.
     const auto col = [this](float v, int n) {
       return static_cast<int>(std::clamp(std::floor(v * inv_cell_), -1.f, static_cast<float>(n)));

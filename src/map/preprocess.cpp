@@ -2,6 +2,7 @@
 // Copyright (c) 2026, the surfel_nav developers
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nanoflann.hpp>
 #include <numeric>
 
@@ -95,20 +96,35 @@ std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& 
         sum += static_cast<double>(use) * std::sqrt(d2[j]);
         taken += use;
       }
-      mean_u[u] = taken > 0 ? sum / static_cast<double>(taken) : 0.0;
+      // Fewer than k neighbours found (the cloud has more than k points): the others are so far away that the
+      // k-d tree's squared distances overflowed, so the mean distance is infinite.
+      mean_u[u] = taken == static_cast<std::size_t>(k) ? sum / static_cast<double>(taken)
+                                                       : std::numeric_limits<double>::infinity();
     }
   }
-  double mu = 0.0;
-  for (std::size_t i = 0; i < in.size(); ++i) mu += mean_u[unique_of[i]];
-  mu /= static_cast<double>(in.size());
-  double var = 0.0;
-  for (std::size_t i = 0; i < in.size(); ++i) var += (mean_u[unique_of[i]] - mu) * (mean_u[unique_of[i]] - mu);
-  const double sigma = std::sqrt(var / static_cast<double>(in.size() > 1 ? in.size() - 1 : 1));
-  const double limit = mu + stddev * sigma;
+  // A point so far away that its distances overflow (a coordinate near 1e300) has an infinite mean distance:
+  // it is an outlier and stays out of the statistics, which would otherwise be Inf/NaN and drop every point.
+  // Squares of finite doubles fit long double (x87 extended: exponent up to 16383).
+  long double mu = 0.0L, var = 0.0L;
+  std::size_t n_finite = 0;
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (std::isfinite(mean_u[unique_of[i]])) {
+      mu += mean_u[unique_of[i]];
+      ++n_finite;
+    }
+  if (n_finite == 0) return {};
+  mu /= static_cast<long double>(n_finite);
+  for (std::size_t i = 0; i < in.size(); ++i)
+    if (std::isfinite(mean_u[unique_of[i]])) {
+      const long double d = mean_u[unique_of[i]] - mu;
+      var += d * d;
+    }
+  const long double sigma = std::sqrt(var / static_cast<long double>(n_finite > 1 ? n_finite - 1 : 1));
+  const long double limit = mu + static_cast<long double>(stddev) * sigma;
   std::vector<Eigen::Vector3d> out;
   out.reserve(in.size());
   for (std::size_t i = 0; i < in.size(); ++i)
-    if (mean_u[unique_of[i]] <= limit) out.push_back(in[i]);
+    if (std::isfinite(mean_u[unique_of[i]]) && mean_u[unique_of[i]] <= limit) out.push_back(in[i]);
   return out;
 }
 

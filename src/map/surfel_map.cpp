@@ -78,6 +78,13 @@ void checkNotDegenerate(std::size_t n, Get& get) {
 void SurfelMapParams::validate() const {
   requirePositive("sampling_voxel_m (d_s)", sampling_voxel_m);
   requirePositive("neighbor_radius_m (r_s)", neighbor_radius_m);
+  // Below a millimetre the float local frame (about 8 mm resolution 100 km from its origin) cannot hold
+  // the voxel, and the z voxel index of a 100 km tall cloud would not fit an int.
+  if (sampling_voxel_m < kMinSamplingVoxel) {
+    std::ostringstream m;
+    m << "parameter 'sampling_voxel_m (d_s)' must be >= " << kMinSamplingVoxel << " m, got " << sampling_voxel_m;
+    throw ParameterError(m.str());
+  }
   if (!std::isfinite(disc_radius_m)) throw ParameterError("parameter 'disc_radius_m' must be finite");
   if (!std::isfinite(surface_reach_m)) throw ParameterError("parameter 'surface_reach_m' must be finite");
   requireNonNegative("elevation_m (d_e)", elevation_m);
@@ -128,8 +135,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     throw CloudError("all " + std::to_string(points.size()) + " points of the cloud are NaN or Inf");
   if (used < 3)
     throw CloudError("the cloud has " + std::to_string(used) + " finite point(s) after preprocessing; a plane needs at least 3");
-  // The local frame is single precision: beyond 100 km its resolution would exceed a centimetre.
-  constexpr double kMaxExtent = 1e5;
+  constexpr double kMaxExtent = detail::kMaxLocalExtent;
   if (!((hi - lo).maxCoeff() <= kMaxExtent)) {
     std::ostringstream m;
     m << "the cloud spans " << (hi - lo).maxCoeff() << " m (x " << lo.x() << " .. " << hi.x() << ", y " << lo.y()
@@ -264,6 +270,13 @@ void finalize(SurfelMap::Impl& impl) {
   for (std::size_t i = 0; i < n; ++i) {
     const Surfel& s = impl.surfels[i];
     impl.elevated[i] = impl.toLocal(s.center) + static_cast<float>(p.elevation_m) * s.normal;  // eq. 7
+    if (!(impl.elevated[i].cwiseAbs().maxCoeff() <= 2.0 * kMaxLocalExtent)) {
+      std::ostringstream m;
+      m << "elevated surfel " << i << " lies " << impl.elevated[i].cwiseAbs().maxCoeff()
+        << " m from the map's origin, beyond the " << 2.0 * kMaxLocalExtent << " m of its local frame (elevation_m "
+        << p.elevation_m << ")";
+      throw CloudError(m.str());
+    }
     if (s.traversable()) impl.traversable.push_back(static_cast<std::uint32_t>(i));
     if (s.failed & kTooFewPoints) ++st.too_few_points;
   }

@@ -47,6 +47,9 @@ void finalize(SurfelMap::Impl& impl);
 /// from the grid (a voxel is a z-run of one column), and the columns a neighbourhood disc touches cover it
 /// tightly (corner columns are culled).
 inline float pointColumnSize(const SurfelMapParams& p) { return static_cast<float>(p.sampling_voxel_m); }
+/// Largest extent of a map [m]: the local frame is single precision, and beyond 100 km its resolution would
+/// exceed a centimetre.
+constexpr double kMaxLocalExtent = 1e5;
 /// Upper bound on dense grid columns any map may allocate.
 constexpr std::size_t kMaxColumns = std::size_t{1} << 28;
 /// Columns a grid of n items may allocate: 16 per item, at least 4 M (16 MB), at most kMaxColumns, so that

@@ -213,6 +213,15 @@ SurfelMap SurfelMap::load(const std::string& path) {
     s.num_neighbors = r.get<std::uint32_t>();
     s.failed = r.get<std::uint8_t>();
     if (!s.center.allFinite() || !s.normal.allFinite() || !std::isfinite(s.cost)) r.fail("non-finite surfel");
+    // What the builder guarantees, so that a loaded map is as good as a built one: a unit normal pointing up
+    // (n_z >= 0), finite non-negative critics, a cost in [0, M], a centre inside the local frame.
+    if (std::abs(s.normal.norm() - 1.0f) > 1e-3f || s.normal.z() < 0.0f) r.fail("surfel normal is not a unit up vector");
+    if (!(s.tilt_deg >= 0.0f && s.roughness_m >= 0.0f && s.height_diff_m >= 0.0f && s.clearance_m >= 0.0f) ||
+        !std::isfinite(s.tilt_deg + s.roughness_m + s.height_diff_m + s.clearance_m))
+      r.fail("surfel critic values are not finite and non-negative");
+    if (!(s.cost >= 0.0f && s.cost <= impl->params.critics.max_cost)) r.fail("surfel cost outside [0, max_cost]");
+    if (!((s.center - impl->origin).cwiseAbs().maxCoeff() <= detail::kMaxLocalExtent))
+      r.fail("surfel centre outside the map's local frame");
   }
   const auto np = r.get<std::uint64_t>();
   if (np > r.remaining() / 12) r.fail("point count exceeds the file size");

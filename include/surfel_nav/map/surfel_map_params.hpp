@@ -49,7 +49,9 @@ struct CriticParams {
 /// does) to get a ParameterError naming the first bad value.
 struct SurfelMapParams {
   PreprocessParams preprocess;
-  /// d_s: voxel size of the uniform sampling that gives the surfel centres [m].
+  /// Smallest accepted d_s [m].
+  static constexpr double kMinSamplingVoxel = 1e-3;
+  /// d_s: voxel size of the uniform sampling that gives the surfel centres [m]; at least kMinSamplingVoxel.
   double sampling_voxel_m = 0.2;
   /// r_s (neighbourhood): radius around each centre whose original points fit the surfel's plane [m].
   /// Default 0.6 m for d_s = 0.2 m, the published implementation's configuration.
