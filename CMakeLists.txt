@@ -38,6 +38,7 @@ add_library(surfel_nav SHARED
   src/scenes/scenes.cpp
   src/ompl/robot_model.cpp
   src/ompl/traversability.cpp
+  src/ompl/dubins_space.cpp
   src/ompl/elevation_state_space.cpp
   src/ompl/surfel_samplers.cpp
   src/ompl/surfel_validity.cpp

@@ -13,10 +13,11 @@
 // 3-D distance from the path's end to the goal.
 //
 // Each planner configuration runs in a fork()ed child process that reports every run through a pipe and writes
-// its own OMPL log; the parent merges the children's logs into the experiment's log. Debian's OMPL 1.5.2 is
-// built with assertions, and its Dubins distance (dubinsRSL / dubinsLSR, which take a float square root) can
-// fail an assertion and abort the process on long Dubins curves: a child that dies is restarted after the
-// problem it died on, which is recorded as a crash (status "Crash" in the log).
+// its own OMPL log; the parent merges the children's logs into the experiment's log. A child that dies is
+// restarted after the problem it died on, which is recorded as a crash (status "Crash" in the log). (Debian's
+// OMPL 1.5.2 is built with assertions, and its DubinsStateSpace aborted on some long curves; the elevation
+// space now computes Dubins curves itself, src/ompl/dubins_space.hpp, but an abort inside any planner would
+// still be contained here.)
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalState.h>

@@ -281,9 +281,11 @@ class Report:
                 if len(crashes) > 12:
                     self.add(f"- … and {len(crashes) - 12} more (all in the JSON files)")
                 self.add()
-                self.add("They are OMPL 1.5.2's own assertion in `DubinsStateSpace` (`dubinsRSL`/`dubinsLSR` compute a "
-                         "square root in single precision, `sqrtf`, then assert a double-precision identity to 2e-6, "
-                         "which fails for long curves); Debian builds libompl with assertions on, so the process aborts.")
+                self.add("Where the message names `DubinsStateSpace.cpp`, it is OMPL 1.5.2's own assertion: its `mod2pi` "
+                         "snaps an angle within 0.5e-6 rad of 2 pi to 0, which moves the end of a long word by more than "
+                         "the 2e-6 its closure assertions allow; Debian builds libompl with assertions on, so the process "
+                         "aborts. Since the elevation space computes Dubins curves itself (src/ompl/dubins_space.hpp) "
+                         "this cannot happen in runs made after that change.")
                 self.add()
             if any(c["planner"] == "BITstar" for c in configs):
                 self.add("BIT*'s `current free states` and `current graph vertices` progress properties are not recorded: "

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include <cmath>
+#include <random>
 
 #include "surfel_nav/ompl/planning.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
@@ -18,8 +20,8 @@ namespace ob = ompl::base;
 namespace surfel_nav {
 namespace {
 
-// OMPL's generators are seeded from one fixed seed (set before any RNG exists), so a run is repeatable: a
-// failure can be reproduced, and Debian OMPL's Dubins assertion cannot fire in one run and not the next.
+// OMPL's generators are seeded from one fixed seed (set before any RNG exists), so a run is repeatable and a
+// failure can be reproduced.
 const bool kSeeded = [] {
   ompl::RNG::setSeed(20261213);
   return true;
@@ -116,6 +118,89 @@ TEST_P(EveryModel, SerializationRoundTrips) {
 
 INSTANTIATE_TEST_SUITE_P(Models, EveryModel,
                          ::testing::Values(MotionModel::SE2, MotionModel::Dubins, MotionModel::ReedsShepp));
+
+// ---- the Dubins model: surfel_nav's own Dubins curve (OMPL 1.5's asserts abort the process) -----------------
+
+/// The SE2 part of a Dubins elevation space, and SE2 states of it.
+struct DubinsSe2 {
+  explicit DubinsSe2(double rho) : f(hillMap(), [rho] {
+                                      RobotModel r;
+                                      r.motion_model = MotionModel::Dubins;
+                                      r.turning_radius_m = rho;
+                                      return r;
+                                    }()),
+                                    se2(f.planner.space()->getSubspace(0)) {}
+  ob::ScopedState<ob::SE2StateSpace> state(double x, double y, double yaw) const {
+    ob::ScopedState<ob::SE2StateSpace> s(se2);
+    s->setXY(x, y);
+    s->setYaw(yaw);
+    return s;
+  }
+  Fixture f;
+  ob::StateSpacePtr se2;
+};
+
+/// Walks the curve from a to b in steps of about 1 cm: it must end at b, its length must be the distance, and
+/// its heading may turn by at most 1/rho per metre.
+void expectDubinsCurve(const DubinsSe2& d, const ob::State* a, const ob::State* b, double rho) {
+  const double length = d.se2->distance(a, b);
+  ASSERT_TRUE(std::isfinite(length));
+  const int steps = std::max(2, static_cast<int>(length / 0.01));
+  auto prev = d.state(0, 0, 0), cur = d.state(0, 0, 0);
+  d.se2->copyState(prev.get(), a);
+  double walked = 0.0;
+  for (int k = 1; k < steps; ++k) {  // t < 1: OMPL copies `to` at t = 1, which would hide a curve that misses it
+    d.se2->interpolate(a, b, static_cast<double>(k) / steps, cur.get());
+    const double ds = std::hypot(cur->getX() - prev->getX(), cur->getY() - prev->getY());
+    const double dyaw = std::abs(std::remainder(cur->getYaw() - prev->getYaw(), 2.0 * M_PI));
+    ASSERT_LE(dyaw, ds / rho * (1.0 + 1e-4) + 1e-9) << "step " << k;  // a chord is shorter than its arc
+    walked += ds;
+    d.se2->copyState(prev.get(), cur.get());
+  }
+  const auto* end = prev.get();
+  const auto* goal = b->as<ob::SE2StateSpace::StateType>();
+  walked += std::hypot(goal->getX() - end->getX(), goal->getY() - end->getY());
+  EXPECT_LT(std::hypot(goal->getX() - end->getX(), goal->getY() - end->getY()), 1.1 * length / steps + 1e-4);
+  EXPECT_LT(std::abs(std::remainder(goal->getYaw() - end->getYaw(), 2.0 * M_PI)), 1.1 * length / steps / rho + 1e-4);
+  EXPECT_NEAR(walked, length, 1e-3 * length + 1e-4);  // a chord polygon of arcs: shorter by O(step^2 / rho)
+}
+
+TEST(DubinsSpace, NearlyStraightLongCurvesDoNotAbort) {
+  // Straight for D, then a left arc of 1 rad, with the start heading 0.2-0.4 urad to the left: OMPL 1.5.2
+  // snaps the first turn (2 pi - delta) to 0 and its 2e-6 assertion then aborts the process for D >= 30 m.
+  const double rho = 1.5, q = 1.0;
+  const DubinsSe2 d(rho);
+  for (const double delta : {2e-7, 3e-7, 4e-7})
+    for (const double D : {30.0, 300.0}) {
+      SCOPED_TRACE(testing::Message() << "delta " << delta << ", D " << D);
+      const auto a = d.state(0.0, 0.0, delta), b = d.state(D + rho * std::sin(q), rho * (1.0 - std::cos(q)), q);
+      EXPECT_NEAR(d.se2->distance(a.get(), b.get()), D + rho * q, 1e-4 * D);
+      expectDubinsCurve(d, a.get(), b.get(), rho);
+    }
+}
+
+TEST(DubinsSpace, AgreesWithOmplsDubinsSpace) {
+  // Where OMPL's own space does not abort, the curves are OMPL's: same length, same states along them.
+  const double rho = 2.0;
+  const DubinsSe2 d(rho);
+  auto ompl_space = std::make_shared<ob::DubinsStateSpace>(rho, false);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> xy(-10.0, 10.0), yaw(-M_PI, M_PI);
+  ob::ScopedState<ob::SE2StateSpace> mine(d.se2);
+  ob::ScopedState<ob::DubinsStateSpace> theirs(ompl_space);
+  for (int i = 0; i < 500; ++i) {
+    const auto a = d.state(xy(rng), xy(rng), yaw(rng)), b = d.state(xy(rng), xy(rng), yaw(rng));
+    ASSERT_NEAR(d.se2->distance(a.get(), b.get()), ompl_space->distance(a.get(), b.get()), 1e-9) << i;
+    for (const double t : {0.25, 0.5, 0.9}) {
+      d.se2->interpolate(a.get(), b.get(), t, mine.get());
+      ompl_space->interpolate(a.get(), b.get(), t, theirs.get());
+      ASSERT_NEAR(mine->getX(), theirs->getX(), 1e-9) << i;
+      ASSERT_NEAR(mine->getY(), theirs->getY(), 1e-9) << i;
+      ASSERT_NEAR(std::remainder(mine->getYaw() - theirs->getYaw(), 2 * M_PI), 0.0, 1e-9) << i;
+    }
+    if (i < 50) expectDubinsCurve(d, a.get(), b.get(), rho);
+  }
+}
 
 TEST(ElevationStateSpace, DistanceAccountsForZ) {
   Fixture f(deckMap());

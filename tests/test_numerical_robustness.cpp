@@ -270,13 +270,8 @@ TEST_P(EveryPlannerStays, InsideTheBoundsAndOnTheSurface) {
 
 INSTANTIATE_TEST_SUITE_P(
     Planners, EveryPlannerStays,
-    ::testing::Combine(::testing::ValuesIn(plannerNames()), ::testing::Values(0, 1)),
-    [](const auto& info) { return std::get<0>(info.param) + (std::get<1>(info.param) == 0 ? "_hills" : "_road_under_deck"); });
-
-// Case 2 (a Dubins car on the hills) is not instantiated: Debian's OMPL 1.5.2 is built with assertions on,
-// and its DubinsStateSpace asserts on a single-precision square root for some long curves, aborting the
-// process (seen with SST here and in bench_planners). A double-precision Dubins space owned by surfel_nav is
-// the fix; until then a test that may abort inside OMPL would make the suite flaky.
+    ::testing::Combine(::testing::ValuesIn(plannerNames()), ::testing::Values(0, 1, 2)),
+    [](const auto& info) { return std::get<0>(info.param) + "_" + plannerScenes()[std::get<1>(info.param)].name; });
 
 // ---- huge and far-off coordinates: an error or a map, never undefined behaviour -----------------------------
 

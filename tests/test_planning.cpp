@@ -17,8 +17,8 @@
 namespace surfel_nav {
 namespace {
 
-// OMPL's generators are seeded from one fixed seed (set before any RNG exists), so a run is repeatable: a
-// failure can be reproduced, and Debian OMPL's Dubins assertion cannot fire in one run and not the next.
+// OMPL's generators are seeded from one fixed seed (set before any RNG exists), so a run is repeatable and a
+// failure can be reproduced.
 const bool kSeeded = [] {
   ompl::RNG::setSeed(20261213);
   return true;

@@ -3,13 +3,13 @@
 #include "surfel_nav/ompl/elevation_state_space.hpp"
 
 #include <ompl/base/ProjectionEvaluator.h>
-#include <ompl/base/spaces/DubinsStateSpace.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
 #include <cmath>
 #include <limits>
 
+#include "ompl/dubins_space.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
 
@@ -64,7 +64,7 @@ ElevationStateSpace::ElevationStateSpace(std::shared_ptr<const Traversability> t
   const double rho = trav_->robot().turning_radius_m;
   switch (model_) {
     case MotionModel::SE2: se2 = std::make_shared<ob::SE2StateSpace>(); break;
-    case MotionModel::Dubins: se2 = std::make_shared<ob::DubinsStateSpace>(rho, false); break;
+    case MotionModel::Dubins: se2 = std::make_shared<detail::DubinsSpace>(rho); break;  // no OMPL 1.5 asserts
     case MotionModel::ReedsShepp: se2 = std::make_shared<ob::ReedsSheppStateSpace>(rho); break;
   }
   // Bounds: the elevated surfels' box, grown by one surfel reach so that surfel states never touch them.
