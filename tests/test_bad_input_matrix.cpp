@@ -142,7 +142,7 @@ struct ParamCase {
 std::vector<ParamCase> badMapParams() {
   std::vector<ParamCase> cases;
   const auto lengths = [&](const std::string& name, std::function<double&(SurfelMapParams&)> ref, bool zero_ok) {
-    for (const double v : {-0.2, kNaN, kInf, -kInf})
+    for (const double v : {-0.2, kNaN, kInf, -kInf, 2e5, 1e300})  // 2e5, 1e300: beyond the 100 km map extent
       cases.push_back({name, [ref, v](SurfelMapParams& p) { ref(p) = v; }});
     if (!zero_ok) cases.push_back({name, [ref](SurfelMapParams& p) { ref(p) = 0.0; }});
   };
@@ -155,6 +155,8 @@ std::vector<ParamCase> badMapParams() {
   lengths("voxel_leaf_m", [](SurfelMapParams& p) -> double& { return p.preprocess.voxel_leaf_m; }, true);
   cases.push_back({"disc_radius_m", [](SurfelMapParams& p) { p.disc_radius_m = kNaN; }});
   cases.push_back({"surface_reach_m", [](SurfelMapParams& p) { p.surface_reach_m = kInf; }});
+  cases.push_back({"surface_reach_m", [](SurfelMapParams& p) { p.surface_reach_m = 1e300; }});  // an inf float cell
+  cases.push_back({"disc_radius_m", [](SurfelMapParams& p) { p.disc_radius_m = 1e300; }});
   cases.push_back({"min_neighbors", [](SurfelMapParams& p) { p.min_neighbors = 2; }});
   cases.push_back({"ransac_max_iterations", [](SurfelMapParams& p) { p.ransac_max_iterations = 0; }});
   for (const double c : {0.0, 1.0, -0.5, kNaN})

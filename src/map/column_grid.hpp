@@ -55,8 +55,10 @@ public:
   void forEachRange(float x, float y, float r, float zlo, float zhi, F&& f) const {
     if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;  // a NaN query touches nothing
     // Clamp in floating point before converting: a huge radius must not overflow int.
-    const auto col = [this](float v, int n) {
-      return static_cast<int>(std::clamp(std::floor(v * inv_cell_), -1.f, static_cast<float>(n)));
+    const auto col = [this](float v, int n) {  // NaN (inf * 0) goes to -1, like -inf
+      const float f = std::floor(v * inv_cell_);
+      if (!(f >= 0.f)) return -1;
+      return f < static_cast<float>(n) ? static_cast<int>(f) : n;
     };
     // Points beyond the grid were clamped into its border columns, so ranges are clamped the same way.
     const int ix0 = std::clamp(col(x - r, nx_), 0, nx_ - 1), ix1 = std::clamp(col(x + r, nx_), 0, nx_ - 1);

@@ -73,6 +73,16 @@ void checkNotDegenerate(std::size_t n, Get& get) {
     throw CloudError("all points of the cloud are collinear: no plane can be fitted to a line of points");
 }
 
+/// Lengths beyond the largest map extent (100 km) are refused: in the float local frame they would become
+/// infinite cells and NaN column indices.
+void requireAtMostMapExtent(const char* name, double v) {
+  if (v > detail::kMaxLocalExtent) {
+    std::ostringstream m;
+    m << "parameter '" << name << "' must be <= " << detail::kMaxLocalExtent << " m (the largest map extent), got " << v;
+    throw ParameterError(m.str());
+  }
+}
+
 }  // namespace
 
 void SurfelMapParams::validate() const {
@@ -102,6 +112,16 @@ void SurfelMapParams::validate() const {
   requireNonNegative("preprocess.voxel_leaf_m", preprocess.voxel_leaf_m);
   if (preprocess.sor_k < 0) throw ParameterError("parameter 'preprocess.sor_k' must be >= 0");
   if (preprocess.sor_k > 0) requirePositive("preprocess.sor_stddev", preprocess.sor_stddev);
+  for (const auto& [name, v] : {std::pair<const char*, double>{"sampling_voxel_m (d_s)", sampling_voxel_m},
+                                {"neighbor_radius_m (r_s)", neighbor_radius_m},
+                                {"disc_radius_m", disc_radius_m},
+                                {"surface_reach_m", surface_reach_m},
+                                {"elevation_m (d_e)", elevation_m},
+                                {"waffle_step_m (s_size)", waffle_step_m},
+                                {"volume_thickness_m", volume_thickness_m},
+                                {"ransac_threshold_m", ransac_threshold_m},
+                                {"preprocess.voxel_leaf_m", preprocess.voxel_leaf_m}})
+    requireAtMostMapExtent(name, v);
   CostCritics{critics};  // validates ranges and weights
 }
 
