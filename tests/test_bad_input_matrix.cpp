@@ -733,6 +733,13 @@ TEST(BadInputMatrix, NamesAreParsedStrictly) {
                                {"unknown planner 'RRTsharp'", "RRTConnect", "PRMstar"});
   for (const std::string& name : plannerNames()) EXPECT_NE(allocatePlanner(si, name), nullptr) << name;
   EXPECT_NE(allocatePlanner(si, "prm*"), nullptr);
+  EXPECT_EQ(canonicalPlannerName("rrt*"), "RRTstar");
+  EXPECT_EQ(canonicalPlannerName("Lazy_PRM-Star"), "LazyPRMstar");
+  EXPECT_EQ(canonicalPlannerName("kpiece"), "KPIECE1");
+  EXPECT_EQ(canonicalPlannerName("APS"), "AnytimePathShortening");
+  for (const std::string& name : plannerNames()) EXPECT_EQ(canonicalPlannerName(name), name);
+  expectThrows<ParameterError>("canonicalPlannerName", [] { canonicalPlannerName("A*"); },
+                               {"unknown planner 'A*'", "RRTConnect"});
   expectThrows<ParameterError>("scene name", [] { makeScene("moon"); }, {"'moon'", "flat"});
   expectThrows<ParameterError>("scene spacing", [] { makeScene("flat", 1, 0.0); }, {"spacing"});
   expectThrows<ParameterError>("scene spacing NaN", [] { makeScene("flat", 1, kNaN); }, {"spacing"});

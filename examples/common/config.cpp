@@ -168,18 +168,6 @@ std::string toLower(std::string s) {
   return s;
 }
 
-std::string plannerKey(const std::string& name) {  // the library's normalisation of planner names
-  std::string out;
-  for (char c : name) {
-    if (c == '*')
-      out += "star";
-    else if (c != '_' && c != '-' && c != ' ')
-      out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  }
-  if (out == "kpiece") out = "kpiece1";
-  if (out == "aps") out = "anytimepathshortening";
-  return out;
-}
 
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
@@ -494,13 +482,11 @@ void putJson(Json& root, const std::string& key, Json value) {
 }  // namespace
 
 std::string canonicalPlanner(const std::string& name) {
-  const std::string key = plannerKey(name);
-  std::string known;
-  for (const std::string& n : plannerNames()) {
-    if (plannerKey(n) == key) return n;
-    known += (known.empty() ? "" : ", ") + n;
+  try {
+    return canonicalPlannerName(name);
+  } catch (const ParameterError& e) {
+    throw UsageError(e.what());
   }
-  throw UsageError("unknown planner '" + name + "'; known planners: " + known);
 }
 
 ToolConfig loadConfig(const std::string& path) {

@@ -128,6 +128,12 @@ std::vector<std::string> plannerNames() {
   return names;
 }
 
+std::string canonicalPlannerName(const std::string& name) {
+  std::string canonical;
+  if (!findPlanner(name, &canonical)) throw ParameterError(unknownPlanner(name));
+  return canonical;
+}
+
 ob::PlannerPtr allocatePlanner(const ob::SpaceInformationPtr& si, const std::string& name) {
   const PlannerFactory* f = findPlanner(name);
   if (!f) throw ParameterError(unknownPlanner(name));
@@ -235,7 +241,9 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
     // objective does not get worse (it can, with SCOO), so that simplification never undoes the optimiser.
     og::PathGeometric simplified = path;
     og::PathSimplifier simplifier(si, ss_->getGoal(), objective);
-    simplifier.simplify(simplified, std::min(1.0, 0.2 * options_.time_s + 0.05));
+    // A fixed amount of work, not a time budget, so that the same seed gives the same path under any load:
+    // up to 6 rounds of vertex reduction, 6 of shortcutting and B-spline smoothing (OMPL's simplifyMax).
+    simplifier.simplifyMax(simplified);
     if (!objective->isCostBetterThan(path.cost(objective), simplified.cost(objective))) path = simplified;
   }
   r.objective_cost = path.cost(objective).value();

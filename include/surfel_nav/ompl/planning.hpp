@@ -31,7 +31,10 @@ struct PlannerOptions {
   bool restrict_to_start_region = false;  ///< sample only the region connected to the start
   double snap_tolerance_m = 1.0;     ///< start/goal must be within this of a traversable surface
   double goal_tolerance_m = 0.2;     ///< exact solution: goal gap under this (the paper's 0.2 m)
-  bool simplify = true;              ///< shortcut and smooth the solution (keeps it valid)
+  /// Shortcut and smooth an exact solution (keeps it valid; kept only if the objective does not get worse).
+  /// A fixed amount of work (OMPL's simplifyMax), not a time budget: the same seed gives the same path
+  /// under any machine load. It runs after, and is not counted in, `time_s`.
+  bool simplify = true;
 };
 
 /// @brief A start or goal pose put on the surface.
@@ -94,6 +97,11 @@ private:
 
 /// @brief Names accepted by PlannerOptions::planner (canonical spelling).
 std::vector<std::string> plannerNames();
+
+/// @brief The canonical spelling of a planner name, matched ignoring case, '_', '-' and ' ', with '*' read as
+/// "star" ("rrt*", "RRT_star" -> "RRTstar"; "KPIECE" -> "KPIECE1"; "APS" -> "AnytimePathShortening").
+/// @throws ParameterError for an unknown name, listing the known ones.
+std::string canonicalPlannerName(const std::string& name);
 
 /// @brief Allocates an OMPL geometric planner by name. @throws ParameterError for an unknown name.
 ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
