@@ -5,5 +5,7 @@
 set -euo pipefail
 fuzzer=$1 corpus=$2 work=$3
 shift 3
+# SURFEL_NAV_FUZZ_FRESH=1 (the ctest runs): start from an empty scratch corpus, so the run is repeatable.
+if [ "${SURFEL_NAV_FUZZ_FRESH:-0}" = 1 ]; then rm -rf "$work"; fi
 mkdir -p "$work/artifacts"
 exec "$fuzzer" -artifact_prefix="$work/artifacts/" -print_final_stats=1 "$@" "$work" "$corpus"
