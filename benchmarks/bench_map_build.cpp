@@ -24,7 +24,6 @@
 #include <pcl/sample_consensus/model_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
 #include <sys/resource.h>
-#include <sys/utsname.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -362,43 +361,10 @@ Measured runInChild(const std::function<PipelineResult()>& job) {
 // Machine description and output
 // ----------------------------------------------------------------------------------------------------------
 
-std::string compilerName() {
-#if defined(__clang__)
-  return std::string("Clang ") + __clang_version__;
-#elif defined(__GNUC__)
-  return std::string("GCC ") + __VERSION__;
-#else
-  return "unknown";
-#endif
-}
-
-std::string cpuModel() {
-  std::ifstream cpuinfo("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(cpuinfo, line)) {
-    if (line.rfind("model name", 0) == 0) {
-      const auto colon = line.find(':');
-      if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
-    }
-  }
-  return "unknown";
-}
-
+/// bench::machineJson() plus what this benchmark adds: the PCL version and the thread counts compared.
 nlohmann::json machineJson(int threads) {
-  struct utsname un {};
-  uname(&un);
-  nlohmann::json m;
-  m["cores"] = std::thread::hardware_concurrency();
-  m["cpu"] = cpuModel();
-  m["compiler"] = compilerName();
-#ifdef NDEBUG
-  m["build_type"] = "release (NDEBUG)";
-#else
-  m["build_type"] = "debug (assertions on)";
-#endif
-  m["os"] = std::string(un.sysname) + " " + un.release + " " + un.machine;
+  nlohmann::json m = surfel_nav::bench::machineJson();
   m["pcl"] = PCL_VERSION_PRETTY;
-  m["surfel_nav"] = SURFEL_NAV_VERSION_STRING;
   m["library_threads"] = threads;  // 0 = all cores
   m["reference_threads"] = 1;
   return m;
@@ -576,7 +542,7 @@ int main(int argc, char** argv) {
 
   const nlohmann::json machine = machineJson(opt.threads);
   std::printf("bench_map_build: surfel_nav %s, %s, %u cores, library threads %s, reference 1 thread\n",
-              SURFEL_NAV_VERSION_STRING, compilerName().c_str(), std::thread::hardware_concurrency(),
+              SURFEL_NAV_VERSION_STRING, machine.value("compiler", "unknown").c_str(), std::thread::hardware_concurrency(),
               opt.threads == 0 ? "all" : std::to_string(opt.threads).c_str());
   std::printf("d_s 0.2 m, r_s 0.6 m; MB = 2^20 bytes; rss_MB, ref_MB = peak RSS (ru_maxrss) of the pipeline's own\n"
               "child process, which inherits the cloud; cloud_MB = parent RSS after generating the cloud, shared\n"
