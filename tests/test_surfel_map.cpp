@@ -3,10 +3,13 @@
 // SurfelMap: layers, queries, occupancy volume, determinism, large coordinates, save/load and export.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <thread>
 #include <unistd.h>
 
 #include "surfel_nav/errors.hpp"
@@ -181,6 +184,57 @@ TEST(SurfelMap, DeterministicWithOneAndTwoThreads) {
   const SurfelMap a = SurfelMap::build(pts, one), b = SurfelMap::build(pts, two), c = SurfelMap::build(pts, two);
   expectSameSurfels(a, b);
   expectSameSurfels(b, c);
+}
+
+TEST(SurfelMap, ReportsProgressInOrderOnTheCallingThread) {
+  // A plane of 40 000 surfels: several fitting slices. Phases in build order, fractions non-decreasing in
+  // [0, 1] ending at 1, every call on this thread, and the same map as without a callback.
+  const auto pts = test::flatPlane(20.0, 0.1);
+  SurfelMapParams p;
+  p.num_threads = 2;
+  const std::vector<std::string> order = {"preprocessing", "gridding", "sampling", "fitting", "finalizing"};
+  std::vector<std::pair<std::string, double>> calls;
+  const auto caller = std::this_thread::get_id();
+  bool other_thread = false;
+  const SurfelMap with = SurfelMap::build(pts, p, [&](const char* phase, double f) {
+    calls.emplace_back(phase, f);
+    other_thread |= std::this_thread::get_id() != caller;
+  });
+  EXPECT_FALSE(other_thread);
+  ASSERT_GE(calls.size(), 8u);
+  std::size_t phase_index = 0, fitting_calls = 0;
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    const auto it = std::find(order.begin(), order.end(), calls[k].first);
+    ASSERT_NE(it, order.end()) << calls[k].first;
+    const std::size_t idx = static_cast<std::size_t>(it - order.begin());
+    EXPECT_GE(idx, phase_index) << calls[k].first << " after " << order[phase_index];
+    phase_index = idx;
+    fitting_calls += calls[k].first == "fitting";
+    EXPECT_GE(calls[k].second, 0.0);
+    EXPECT_LE(calls[k].second, 1.0);
+    if (k > 0) EXPECT_GE(calls[k].second, calls[k - 1].second) << k;
+  }
+  EXPECT_GE(fitting_calls, 5u);  // the long phase moves the bar
+  EXPECT_EQ(calls.back().second, 1.0);
+  expectSameSurfels(with, SurfelMap::build(pts, p));
+}
+
+TEST(SurfelMap, AThrowingProgressCallbackCancelsTheBuild) {
+  struct Cancelled {};
+  const auto pts = test::flatPlane(20.0, 0.1);
+  int calls_after_cancel = 0;
+  bool cancelled = false;
+  EXPECT_THROW(SurfelMap::build(pts, {},
+                                [&](const char* phase, double) {
+                                  if (cancelled) ++calls_after_cancel;
+                                  if (std::string(phase) == "fitting") {
+                                    cancelled = true;
+                                    throw Cancelled{};
+                                  }
+                                }),
+               Cancelled);
+  EXPECT_EQ(calls_after_cancel, 0);
+  EXPECT_GT(SurfelMap::build(pts).size(), 0u);  // nothing left behind: the next build is normal
 }
 
 TEST(SurfelMap, LargeCoordinatesGiveTheSameCritics) {

@@ -45,8 +45,13 @@ BuiltMap buildMapFromCloud(const std::string& cloud_path, const SurfelMapParams&
   std::vector<Eigen::Vector3d> points = loadCloud(cloud_path);
   out.read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.enable(terminal && points.size() > kProgressPoints);
-  progress.phase("building");
-  out.map = std::make_shared<const SurfelMap>(SurfelMap::build(points, params));
+  std::string phase;
+  out.map = std::make_shared<const SurfelMap>(SurfelMap::build(points, params, [&](const char* name, double f) {
+    if (phase != name)
+      progress.phase(phase = name, f);  // one line per phase of the build, with its time
+    else
+      progress.fraction(f);
+  }));
   progress.finish();
   out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -4,6 +4,8 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace surfel_nav::tools {
@@ -26,12 +28,18 @@ void PhaseDisplay::enable(bool on) {
   if (on && !thread_.joinable()) thread_ = std::thread([this] { loop(); });
 }
 
-void PhaseDisplay::phase(const std::string& name) {
+void PhaseDisplay::phase(const std::string& name, double fraction) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!phase_.empty()) draw(true);
   phase_ = name;
+  fraction_ = fraction;
   phase_start_ = std::chrono::steady_clock::now();
   draw(false);
+}
+
+void PhaseDisplay::fraction(double f) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  fraction_ = f;
 }
 
 void PhaseDisplay::finish() {
@@ -44,14 +52,18 @@ void PhaseDisplay::draw(bool final_line) {
   if (!enabled_ || phase_.empty()) return;
   const auto now = std::chrono::steady_clock::now();
   const double t = std::chrono::duration<double>(now - phase_start_).count();
-  // A bouncing block: the library reports no fraction done (see docs/TOOLS.md).
-  static const char* frames[] = {"[=     ]", "[ =    ]", "[  =   ]", "[   =  ]", "[    = ]", "[     =]",
-                                 "[    = ]", "[   =  ]", "[  =   ]", "[ =    ]"};
-  const int f = static_cast<int>(t * 8.0) % 10;
-  if (final_line)
-    std::fprintf(stderr, "\r\033[K%-10s done  %6.1f s\n", phase_.c_str(), t);
-  else
-    std::fprintf(stderr, "\r\033[K%-10s %s %6.1f s", phase_.c_str(), frames[f], t);
+  if (final_line) {
+    std::fprintf(stderr, "\r\033[K%-13s done  %6.1f s\n", phase_.c_str(), t);
+  } else if (fraction_ >= 0.0) {  // a bar of the fraction done
+    const int filled = static_cast<int>(std::clamp(fraction_, 0.0, 1.0) * 20.0);
+    std::fprintf(stderr, "\r\033[K%-13s [%.*s%*s] %3d%% %6.1f s", phase_.c_str(), filled, "####################",
+                 20 - filled, "", static_cast<int>(std::lround(100.0 * std::clamp(fraction_, 0.0, 1.0))), t);
+  } else {  // a bouncing block: no fraction known (reading, writing)
+    static const char* frames[] = {"[=     ]", "[ =    ]", "[  =   ]", "[   =  ]", "[    = ]", "[     =]",
+                                   "[    = ]", "[   =  ]", "[  =   ]", "[ =    ]"};
+    const int f = static_cast<int>(t * 8.0) % 10;
+    std::fprintf(stderr, "\r\033[K%-13s %s %6.1f s", phase_.c_str(), frames[f], t);
+  }
   std::fflush(stderr);
 }
 

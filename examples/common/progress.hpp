@@ -24,8 +24,11 @@ public:
 
   bool enabled() const { return enabled_; }
   void enable(bool on);
-  /// Starts a phase ("reading", "building", "writing"); the previous one is closed with its time.
-  void phase(const std::string& name);
+  /// Starts a phase ("reading", "fitting", "writing"); the previous one is closed with its time.
+  /// `fraction` < 0: unknown (until fraction() is called).
+  void phase(const std::string& name, double fraction = -1.0);
+  /// The fraction of the work done, in [0, 1], drawn as a bar (the library's BuildProgress estimate).
+  void fraction(double f);
   /// Closes the current phase and clears the line.
   void finish();
 
@@ -37,6 +40,7 @@ private:
   std::atomic<bool> stop_{false};
   std::mutex mutex_;
   std::string phase_;
+  double fraction_ = -1.0;  ///< < 0: unknown, a bouncing block is drawn instead of a bar
   std::chrono::steady_clock::time_point start_, phase_start_;
   std::thread thread_;
 };

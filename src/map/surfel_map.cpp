@@ -128,8 +128,13 @@ void SurfelMapParams::validate() const {
 SurfelMap::SurfelMap() : impl_(std::make_shared<Impl>()) {}
 SurfelMap::SurfelMap(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
 
-SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params) {
+SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params,
+                           const BuildProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
+  // Fractions at the start of each phase: rough shares of a 1 M-point build's time.
+  const auto report = [&](const char* phase, double fraction) {
+    if (progress) progress(phase, fraction);
+  };
   params.validate();
   const CostCritics critics(params.critics);
   if (points.empty()) throw CloudError("the cloud is empty: no point to build a map from");
@@ -140,6 +145,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   std::size_t finite = 0;
   std::vector<Eigen::Vector3d> filtered;
   const bool filtering = params.preprocess.voxel_leaf_m > 0.0 || params.preprocess.sor_k > 0;
+  report("preprocessing", 0.0);
   if (filtering) filtered = detail::preprocess(points, params.preprocess, &finite);
   const std::vector<Eigen::Vector3d>& src = filtering ? filtered : points;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
@@ -188,6 +194,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     return ((finite_index.empty() ? src[i] : src[finite_index[i]]) - origin).cast<float>();
   };
   checkNotDegenerate(used, local);
+  report("gridding", 0.05);
 
   const float ds = static_cast<float>(params.sampling_voxel_m);
   const float rs = static_cast<float>(params.neighbor_radius_m);
@@ -196,6 +203,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   std::vector<std::uint32_t>().swap(finite_index);
 
   // Uniform sampling (d_s voxels): in each voxel the point nearest the voxel centre is a surfel centre.
+  report("sampling", 0.2);
   std::vector<Eigen::Vector3f> centres;
   {
     const detail::ColumnGrid& sampling = impl->points;  // columns of d_s: voxel runs are contiguous in z
@@ -225,49 +233,61 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   impl->surfels.resize(centres.size());
   const float r2 = rs * rs;
   const std::int64_t m = static_cast<std::int64_t>(centres.size());
+  // In slices, with progress reported between them (outside any parallel region, so that an exception
+  // thrown by the callback cannot cross OpenMP). Each surfel depends on its index only: same map.
+  constexpr double kFitStart = 0.25, kFitEnd = 0.95;
+  constexpr std::int64_t kSlices = 50;
+  const std::int64_t slice =
+      progress ? std::max<std::int64_t>(4096, (m + kSlices - 1) / kSlices) : std::max<std::int64_t>(m, 1);
+  for (std::int64_t lo_i = 0; lo_i < m; lo_i += slice) {
+    const std::int64_t hi_i = std::min(m, lo_i + slice);
+    report("fitting", kFitStart + (kFitEnd - kFitStart) * static_cast<double>(lo_i) / static_cast<double>(m));
 #pragma omp parallel
-  {
-    detail::Neighborhood nb;
-    std::vector<float> scratch;
-    const float *px = impl->points.xs(), *py = impl->points.ys(), *pz = impl->points.zs();
+    {
+      detail::Neighborhood nb;
+      std::vector<float> scratch;
+      const float *px = impl->points.xs(), *py = impl->points.ys(), *pz = impl->points.zs();
 #pragma omp for schedule(dynamic, 512)
-    for (std::int64_t i = 0; i < m; ++i) {
-      const Eigen::Vector3f& c = centres[i];
-      nb.clear();
-      // Surfel-local coordinates keep float precision.
-      impl->points.forEachRange(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t b, std::uint32_t e) {
-        nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
-      });
-      Surfel& s = impl->surfels[i];
-      s.center = c.cast<double>() + impl->origin;
-      s.num_neighbors = static_cast<std::uint32_t>(nb.size());
-      detail::Plane plane;
-      if (nb.size() >= static_cast<std::size_t>(params.min_neighbors)) {
-        plane = params.plane_fit == PlaneFit::Ransac
-                    ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch)
-                    : detail::fitPlanePca(nb);
+      for (std::int64_t i = lo_i; i < hi_i; ++i) {
+        const Eigen::Vector3f& c = centres[i];
+        nb.clear();
+        // Surfel-local coordinates keep float precision.
+        impl->points.forEachRange(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t b, std::uint32_t e) {
+          nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
+        });
+        Surfel& s = impl->surfels[i];
+        s.center = c.cast<double>() + impl->origin;
+        s.num_neighbors = static_cast<std::uint32_t>(nb.size());
+        detail::Plane plane;
+        if (nb.size() >= static_cast<std::size_t>(params.min_neighbors)) {
+          plane = params.plane_fit == PlaneFit::Ransac
+                      ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch)
+                      : detail::fitPlanePca(nb);
+        }
+        if (!plane.ok) {
+          s.failed = kTooFewPoints;
+          s.cost = static_cast<float>(params.critics.max_cost);
+          continue;
+        }
+        const CriticValues v =
+            CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size());
+        s.normal = plane.normal;
+        s.tilt_deg = static_cast<float>(v.tilt_deg);
+        s.roughness_m = static_cast<float>(v.roughness_m);
+        s.height_diff_m = static_cast<float>(v.height_diff_m);
+        s.clearance_m = static_cast<float>(v.clearance_m);
+        s.failed = critics.failedCritics(v);
+        s.cost = static_cast<float>(critics.cost(v));
       }
-      if (!plane.ok) {
-        s.failed = kTooFewPoints;
-        s.cost = static_cast<float>(params.critics.max_cost);
-        continue;
-      }
-      const CriticValues v =
-          CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size());
-      s.normal = plane.normal;
-      s.tilt_deg = static_cast<float>(v.tilt_deg);
-      s.roughness_m = static_cast<float>(v.roughness_m);
-      s.height_diff_m = static_cast<float>(v.height_diff_m);
-      s.clearance_m = static_cast<float>(v.clearance_m);
-      s.failed = critics.failedCritics(v);
-      s.cost = static_cast<float>(critics.cost(v));
     }
   }
 
   impl->stats.points_in = points.size();
   impl->stats.points_used = used;
+  report("finalizing", kFitEnd);
   detail::finalize(*impl);
   impl->stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  report("finalizing", 1.0);
   return SurfelMap(std::move(impl));
 }
 

@@ -28,6 +28,12 @@ struct MapStats {
   double build_seconds = 0.0;      ///< Wall time of the build; 0 for a map read by load().
 };
 
+/// @brief Progress of SurfelMap::build: the current phase ("preprocessing", "gridding", "sampling",
+/// "fitting", "finalizing") and an estimate of the fraction of the whole build done, in [0, 1],
+/// non-decreasing, 1 last. Called on the thread that called build(), never concurrently, about 60 times per
+/// build. To cancel a build, throw from it: build() stops at once and rethrows, with nothing left behind.
+using BuildProgress = std::function<void(const char* phase, double fraction)>;
+
 /// @brief Where a query met the elevated surfel layer.
 struct SurfacePoint {
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
@@ -59,8 +65,10 @@ public:
 
   /// @brief Builds the map of `points` (world frame, z up).
   /// @throws ParameterError for invalid parameters; CloudError for an empty cloud, no finite point, fewer
-  /// than 3 points, collinear or identical points, or a cloud beyond `memory_limit_bytes`.
-  static SurfelMap build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params = {});
+  /// than 3 points, collinear or identical points, or a cloud beyond `memory_limit_bytes`; whatever
+  /// `progress` throws. `progress` (optional) is told how far the build is.
+  static SurfelMap build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params = {},
+                         const BuildProgress& progress = {});
 
   /// @brief Reads a PCD or PLY cloud (by extension; fields x, y, z as float or double) and builds its map.
   /// @throws IoError for a missing, unreadable or malformed file, plus everything build() throws.
