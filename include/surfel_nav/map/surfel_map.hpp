@@ -30,8 +30,9 @@ struct MapStats {
 
 /// @brief Progress of SurfelMap::build: the current phase ("preprocessing", "gridding", "sampling",
 /// "fitting", "finalizing") and an estimate of the fraction of the whole build done, in [0, 1],
-/// non-decreasing, 1 last. Called on the thread that called build(), never concurrently, about 60 times per
-/// build. To cancel a build, throw from it: build() stops at once and rethrows, with nothing left behind.
+/// non-decreasing, 1 last. Called on the thread that called build(), never concurrently, at most about 60
+/// times per build (the fitting phase in up to 50 steps). To cancel a build, throw from it: build() stops
+/// there and rethrows, with nothing left behind.
 using BuildProgress = std::function<void(const char* phase, double fraction)>;
 
 /// @brief Where a query met the elevated surfel layer.
