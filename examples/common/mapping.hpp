@@ -22,7 +22,7 @@ struct BuiltMap {
   double total_s = 0.0;  ///< reading and building
 };
 
-/// @brief Reads a PCD or PLY cloud and builds its map. Shows "reading" / "building" on stderr for clouds of
+/// @brief Reads a PCD or PLY cloud and builds its map. Shows "reading" and the build's phases on stderr for clouds of
 /// more than kProgressPoints points when stderr is a terminal. @throws IoError, CloudError, ParameterError.
 BuiltMap buildMapFromCloud(const std::string& cloud_path, const SurfelMapParams& params);
 

@@ -55,9 +55,10 @@ void PhaseDisplay::draw(bool final_line) {
   if (final_line) {
     std::fprintf(stderr, "\r\033[K%-13s done  %6.1f s\n", phase_.c_str(), t);
   } else if (fraction_ >= 0.0) {  // a bar of the fraction done
-    const int filled = static_cast<int>(std::clamp(fraction_, 0.0, 1.0) * 20.0);
+    const double done = std::min(fraction_, 1.0);
+    const int filled = static_cast<int>(done * 20.0);
     std::fprintf(stderr, "\r\033[K%-13s [%.*s%*s] %3d%% %6.1f s", phase_.c_str(), filled, "####################",
-                 20 - filled, "", static_cast<int>(std::lround(100.0 * std::clamp(fraction_, 0.0, 1.0))), t);
+                 20 - filled, "", static_cast<int>(std::lround(100.0 * done)), t);
   } else {  // a bouncing block: no fraction known (reading, writing)
     static const char* frames[] = {"[=     ]", "[ =    ]", "[  =   ]", "[   =  ]", "[    = ]", "[     =]",
                                    "[    = ]", "[   =  ]", "[  =   ]", "[ =    ]"};
