@@ -491,11 +491,7 @@ int main(int argc, char** argv) {
     }
     const std::string base = out_dir + "/baselines_" + slug(m.name);
     writeText(base + "_runs.csv", csv);
-    nlohmann::json out;
-    out["benchmark"] = "bench_baselines";
-    out["command"] = commandLine(argc, argv);
-    out["machine"] = machineJson();
-    out["map"] = m.describe();
+    nlohmann::json out = experimentJson("bench_baselines", argc, argv, m);
     out["planner"] = planner;
     out["time_budget_s"] = time_s;
     out["model"] = toString(model);
@@ -506,10 +502,7 @@ int main(int argc, char** argv) {
                    {"build_s", grid_build_s}};
     out["scene_queries"] = !no_queries && m.is_scene;
     if (prob_opt.count > 0) {
-      nlohmann::json pj = random.toJson();
-      pj.erase("problems");
-      pj["count"] = random.problems.size();
-      out["random_problems"] = pj;
+      out["random_problems"] = problemSummary(random, random.problems.size());
     }
     out["skipped_problems"] = skipped;
     out["seed"] = seed;

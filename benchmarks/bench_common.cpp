@@ -540,6 +540,22 @@ nlohmann::json machineJson() {
   return m;
 }
 
+nlohmann::json experimentJson(const std::string& benchmark, int argc, char** argv, const LoadedMap& m) {
+  nlohmann::json out;
+  out["benchmark"] = benchmark;
+  out["command"] = commandLine(argc, argv);
+  out["machine"] = machineJson();
+  out["map"] = m.describe();
+  return out;
+}
+
+nlohmann::json problemSummary(const ProblemSet& problems, std::size_t count) {
+  nlohmann::json pj = problems.toJson();
+  pj.erase("problems");
+  pj["count"] = count;
+  return pj;
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
   std::sort(v.begin(), v.end());

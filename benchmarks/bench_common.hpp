@@ -175,6 +175,13 @@ PhysicalCheck checkPhysical(const SurfelPlanner& planner, const std::vector<Eige
 /// Machine, compiler and library versions.
 nlohmann::json machineJson();
 
+/// The fields every experiment's result JSON starts with: benchmark, command, machine, map.
+nlohmann::json experimentJson(const std::string& benchmark, int argc, char** argv, const LoadedMap& m);
+
+/// A problem set as a result file records it: its generation record without the problem list, and the
+/// number of problems used (`count`).
+nlohmann::json problemSummary(const ProblemSet& problems, std::size_t count);
+
 /// Median of v (NaN for an empty vector; the mean of the middle two for an even count).
 double median(std::vector<double> v);
 

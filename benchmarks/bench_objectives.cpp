@@ -301,15 +301,8 @@ int main(int argc, char** argv) {
     writeJson(base + "_example.json", picture);
     writeText(base + "_runs.csv", csv);
 
-    nlohmann::json out;
-    out["benchmark"] = "bench_objectives";
-    out["command"] = commandLine(argc, argv);
-    out["machine"] = machineJson();
-    out["map"] = m.describe();
-    nlohmann::json pj = problems.toJson();
-    pj.erase("problems");
-    pj["count"] = n;
-    out["problems"] = pj;
+    nlohmann::json out = experimentJson("bench_objectives", argc, argv, m);
+    out["problems"] = problemSummary(problems, n);
     out["cost_weight"] = cost_weight;
     out["planner"] = planner;
     out["time_budget_s"] = time_s;

@@ -570,14 +570,8 @@ int main(int argc, char** argv) {
     }
     writeText(base + "_runs.csv", runs_csv);
     writeText(base + ".csv", summary_csv);
-    nlohmann::json out;
-    out["benchmark"] = "bench_planners";
-    out["command"] = commandLine(argc, argv);
-    out["machine"] = machineJson();
-    out["map"] = m.describe();
-    nlohmann::json pj = problems.toJson();
-    pj.erase("problems");
-    pj["count"] = n;
+    nlohmann::json out = experimentJson("bench_planners", argc, argv, m);
+    nlohmann::json pj = problemSummary(problems, n);
     std::vector<double> d;
     for (const Problem& p : problems.problems) d.push_back(p.distance_m);
     pj["median_distance_m"] = median(d);
