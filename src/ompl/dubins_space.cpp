@@ -12,12 +12,13 @@ namespace {
 
 using Path = ob::DubinsStateSpace::DubinsPath;
 constexpr double kTwoPi = 2.0 * M_PI;
+constexpr double kEps = 1e-6;    ///< OMPL's DUBINS_EPS: a zero-length curve, the 2 pi snapping band
+constexpr double kZero = -1e-7;  ///< OMPL's DUBINS_ZERO: rounding below 0 still counted as 0
 
 /// Angle in [0, 2 pi) as OMPL 1.5 computes it: tiny negatives and values within 0.5e-6 of 2 pi become 0.
 /// That snapping moves an end by up to 0.5e-6 rad * rho * p, which OMPL's own 2e-6 assertions then refuse
 /// on long words: the abort this class exists to avoid.
 double mod2pi(double x) {
-  constexpr double kEps = 1e-6, kZero = -1e-7;
   if (x < 0.0 && x > kZero) return 0.0;
   const double xm = x - kTwoPi * std::floor(x / kTwoPi);
   return (kTwoPi - xm < 0.5 * kEps || xm < 0.0) ? 0.0 : xm;
@@ -30,7 +31,6 @@ Path word(int type, double t, double p, double q) {
 /// The six candidate words for a goal at distance d (in rho) along the x axis, start heading alpha, goal
 /// heading beta (Shkel & Lumelsky 2001, the formulas OMPL uses); an infeasible word has infinite length.
 Path shortest(double d, double alpha, double beta) {
-  constexpr double kEps = 1e-6;
   if (d < kEps && std::fabs(alpha - beta) < kEps) return Path(ob::DubinsStateSpace::dubinsPathType[0], 0.0, d, 0.0);
   const double ca = std::cos(alpha), sa = std::sin(alpha), cb = std::cos(beta), sb = std::sin(beta);
   const double cab = ca * cb + sa * sb;
@@ -49,12 +49,12 @@ Path shortest(double d, double alpha, double beta) {
     const double theta = std::atan2(ca - cb, d - sa + sb);
     keep(word(1, mod2pi(alpha - theta), std::sqrt(std::max(0.0, tmp)), mod2pi(-beta + theta)));
   }
-  if (const double tmp = d * d - 2.0 + 2.0 * (cab - d * (sa + sb)); tmp >= -1e-7) {  // RSL
+  if (const double tmp = d * d - 2.0 + 2.0 * (cab - d * (sa + sb)); tmp >= kZero) {  // RSL
     const double p = std::sqrt(std::max(0.0, tmp));
     const double theta = std::atan2(ca + cb, d - sa - sb) - std::atan2(2.0, p);
     keep(word(2, mod2pi(alpha - theta), p, mod2pi(beta - theta)));
   }
-  if (const double tmp = -2.0 + d * d + 2.0 * (cab + d * (sa + sb)); tmp >= -1e-7) {  // LSR
+  if (const double tmp = -2.0 + d * d + 2.0 * (cab + d * (sa + sb)); tmp >= kZero) {  // LSR
     const double p = std::sqrt(std::max(0.0, tmp));
     const double theta = std::atan2(-ca - cb, d + sa + sb) - std::atan2(-2.0, p);
     keep(word(3, mod2pi(-alpha + theta), p, mod2pi(-beta + theta)));
