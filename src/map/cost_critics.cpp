@@ -80,6 +80,7 @@ CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const 
   const float nx = normal.x() * inv_len, ny = normal.y() * inv_len, nz = normal.z() * inv_len, dd = d * inv_len;
   float sum_abs = 0.f, max_above = -std::numeric_limits<float>::infinity();
   float zmin = z[0], zmax = z[0];
+#pragma omp simd reduction(+ : sum_abs) reduction(max : max_above, zmax) reduction(min : zmin)
   for (std::size_t i = 0; i < n; ++i) {
     const float dist = nx * x[i] + ny * y[i] + nz * z[i] + dd;
     sum_abs += std::abs(dist);

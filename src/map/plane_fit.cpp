@@ -35,22 +35,30 @@ Plane fitPlanePca(const Neighborhood& nb, const float* use) {
   Plane plane;
   const std::size_t n = nb.size();
   const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
-  // One pass of moments in float (surfel-local coordinates are within r_s), solved in double.
+  // One pass of moments in float (surfel-local coordinates are within r_s), solved in double. The sums are
+  // vectorised (a fixed lane order: the same result on every run of the same binary, any thread count).
   float w = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const float u = use ? use[i] : 1.f;
-    const float ux = u * x[i], uy = u * y[i], uz = u * z[i];
-    w += u;
-    sx += ux;
-    sy += uy;
-    sz += uz;
-    sxx += ux * x[i];
-    sxy += ux * y[i];
-    sxz += ux * z[i];
-    syy += uy * y[i];
-    syz += uy * z[i];
-    szz += uz * z[i];
-  }
+  const auto accumulate = [&](const auto weight) {
+#pragma omp simd reduction(+ : w, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz)
+    for (std::size_t i = 0; i < n; ++i) {
+      const float u = weight(i);
+      const float ux = u * x[i], uy = u * y[i], uz = u * z[i];
+      w += u;
+      sx += ux;
+      sy += uy;
+      sz += uz;
+      sxx += ux * x[i];
+      sxy += ux * y[i];
+      sxz += ux * z[i];
+      syy += uy * y[i];
+      syz += uy * z[i];
+      szz += uz * z[i];
+    }
+  };
+  if (use)
+    accumulate([use](std::size_t i) { return use[i]; });
+  else
+    accumulate([](std::size_t) { return 1.f; });
   if (w < 3.f) return plane;
   const double m = w;
   const Eigen::Vector3d mean(sx / m, sy / m, sz / m);
@@ -93,7 +101,8 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
     if (!(len > 1e-9f)) continue;
     nrm /= len;
     const float nx = nrm.x(), ny = nrm.y(), nz = nrm.z(), d = -nrm.dot(pa);
-    std::size_t inl = 0;
+    std::uint32_t inl = 0;
+#pragma omp simd reduction(+ : inl)
     for (std::size_t i = 0; i < n; ++i) inl += std::abs(nx * x[i] + ny * y[i] + nz * z[i] + d) <= thr;
     if (inl > best_inliers) {
       best_inliers = inl;
