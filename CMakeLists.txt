@@ -24,6 +24,7 @@ find_package(OpenMP REQUIRED)
 
 add_library(surfel_nav SHARED
   src/map/column_grid.cpp
+  src/map/large_buffer.cpp
   src/map/plane_fit.cpp
   src/map/cost_critics.cpp
   src/map/surfel_map.cpp

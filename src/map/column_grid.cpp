@@ -22,7 +22,10 @@ void ColumnGrid::setExtent(float xmax, float ymax, float cell, std::size_t max_c
   }
   nx_ = static_cast<int>(nxd);
   ny_ = static_cast<int>(nyd);
-  begin_.assign(static_cast<std::size_t>(nx_) * ny_ + 1, 0);
+  const std::size_t slots = static_cast<std::size_t>(nx_) * ny_ + 1;
+  begin_.clear();
+  reserveLarge(begin_, slots);
+  begin_.assign(slots, 0);
   x_.clear();
   y_.clear();
   z_.clear();

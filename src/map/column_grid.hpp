@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "map/large_buffer.hpp"
+
 namespace surfel_nav::detail {
 
 /// @brief Points binned into a dense 2-D grid of square columns (local frame, x and y >= 0), each column
@@ -30,10 +32,14 @@ public:
     // Counting sort by column: histogram, prefix sum, stable scatter (input order within a column).
     for (std::size_t i = 0; i < n; ++i) ++begin_[columnOf(get(i)) + 1];
     for (std::size_t c = 0; c < ncols; ++c) begin_[c + 1] += begin_[c];
-    x_.resize(n);
-    y_.resize(n);
-    z_.resize(n);
-    if (keep_ids) ids_.resize(n);
+    for (std::vector<float>* a : {&x_, &y_, &z_}) {
+      reserveLarge(*a, n);
+      a->resize(n);
+    }
+    if (keep_ids) {
+      reserveLarge(ids_, n);
+      ids_.resize(n);
+    }
     {
       std::vector<std::uint32_t> fill(begin_.begin(), begin_.end() - 1);
       for (std::size_t i = 0; i < n; ++i) {

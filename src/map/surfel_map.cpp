@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "map/large_buffer.hpp"
 #include "map/plane_fit.hpp"
 #include "map/surfel_map_impl.hpp"
 #include "surfel_nav/errors.hpp"
@@ -207,17 +208,26 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   std::vector<Eigen::Vector3f> centres;
   {
     const detail::ColumnGrid& sampling = impl->points;  // columns of d_s: voxel runs are contiguous in z
+    const float* zs = sampling.zs();
+    const auto voxelOf = [&](std::uint32_t s) { return static_cast<int>(std::floor(zs[s] / ds)); };
+    // Counted first, so that the centres and the surfels are allocated (and prepared) once, at their size.
+    std::size_t voxels = 0;
+    for (std::size_t c = 0; c < sampling.columns(); ++c)
+      for (std::uint32_t s = sampling.columnBegin(c), e = sampling.columnEnd(c); s < e; ++s)
+        voxels += s == sampling.columnBegin(c) || voxelOf(s) != voxelOf(s - 1);
+    detail::reserveLarge(centres, voxels);
+    detail::reserveLarge(impl->surfels, voxels);
     for (std::size_t c = 0; c < sampling.columns(); ++c) {
       const float cx = (static_cast<float>(c % sampling.nx()) + 0.5f) * ds;
       const float cy = (static_cast<float>(c / sampling.nx()) + 0.5f) * ds;
       std::uint32_t s = sampling.columnBegin(c);
       const std::uint32_t e = sampling.columnEnd(c);
       while (s < e) {
-        const int iz = static_cast<int>(std::floor(sampling.point(s).z() / ds));
+        const int iz = voxelOf(s);
         const float cz = (static_cast<float>(iz) + 0.5f) * ds;
         std::uint32_t best = s;
         float best_d = std::numeric_limits<float>::infinity();
-        for (; s < e && static_cast<int>(std::floor(sampling.point(s).z() / ds)) == iz; ++s) {
+        for (; s < e && voxelOf(s) == iz; ++s) {
           const float d = (sampling.point(s) - Eigen::Vector3f(cx, cy, cz)).squaredNorm();
           if (d < best_d) {  // slots are in (z, index) order: ties keep the first, deterministically
             best_d = d;
@@ -301,6 +311,7 @@ void finalize(SurfelMap::Impl& impl) {
       static_cast<float>((std::floor(0.5 * p.volume_thickness_m / p.waffle_step_m) + 0.5) * p.waffle_step_m);
   impl.layer_gap = static_cast<float>(p.neighbor_radius_m);
   const std::size_t n = impl.surfels.size();
+  reserveLarge(impl.elevated, n);
   impl.elevated.resize(n);
   impl.traversable.clear();
   MapStats& st = impl.stats;

@@ -201,6 +201,7 @@ SurfelMap SurfelMap::load(const std::string& path) {
   const auto ns = r.get<std::uint64_t>();
   constexpr std::size_t kSurfelBytes = 3 * 8 + 3 * 4 + 5 * 4 + 4 + 1;
   if (ns > r.remaining() / kSurfelBytes) r.fail("surfel count exceeds the file size");
+  detail::reserveLarge(impl->surfels, ns);
   impl->surfels.resize(ns);
   for (Surfel& s : impl->surfels) {
     for (int k = 0; k < 3; ++k) s.center[k] = r.get<double>();
