@@ -106,7 +106,8 @@ struct Row {
   std::size_t points = 0;
   double baseline_rss_mb = 0.0;  ///< Parent RSS before the cloud was generated (program and shared libraries).
   double cloud_rss_mb = 0.0;     ///< Parent RSS right after the cloud was generated.
-  Measured library;
+  Measured library;                   ///< The run with the median build time of the --repeat runs.
+  std::vector<double> library_runs_s; ///< Build time of every library run, in run order.
   std::optional<Measured> reference;  ///< Empty when skipped.
   std::string reference_note;         ///< Why the reference was skipped or failed.
 };
@@ -393,6 +394,7 @@ nlohmann::json rowJson(const Row& r) {
   j["points"] = r.points;
   j["surfels"] = r.library.result.ok ? nlohmann::json(r.library.result.surfels) : nlohmann::json(nullptr);
   j["build_s"] = orNull(lib, [](const Measured& m) { return m.result.seconds; });
+  j["build_s_runs"] = r.library_runs_s;
   j["reference_s"] = orNull(r.reference, [](const Measured& m) { return m.result.seconds; });
   j["speedup_vs_reference"] = (r.library.result.ok && r.reference && r.reference->result.ok)
                                   ? nlohmann::json(r.reference->result.seconds / r.library.result.seconds)
@@ -457,6 +459,7 @@ struct Options {
   bool reference = true;
   std::size_t reference_max_points = 1000000;
   int threads = 0;
+  int repeat = 3;  ///< library runs per cloud; the median is reported
   std::uint64_t seed = 20260101;
   std::string json_path;
 };
@@ -485,7 +488,22 @@ Row benchmarkSize(std::size_t n, const Options& opt, const std::string& cloud_pa
   row.points = n;
   row.cloud_rss_mb = currentRssMb();
 
-  row.library = runInChild([&] { return runLibrary(cloud, opt.threads); });
+  // A build takes a fraction of a second, so one run on a shared machine is noisy: the library runs --repeat
+  // times, each in a fresh child, and the median run is reported (with its peak RSS). The reference, which
+  // takes seconds, runs once.
+  std::vector<Measured> runs;
+  for (int k = 0; k < opt.repeat; ++k) {
+    runs.push_back(runInChild([&] { return runLibrary(cloud, opt.threads); }));
+    if (!runs.back().result.ok) break;  // a failed build is reported as it is
+    row.library_runs_s.push_back(runs.back().result.seconds);
+  }
+  if (runs.back().result.ok) {
+    std::sort(runs.begin(), runs.end(),
+              [](const Measured& a, const Measured& b) { return a.result.seconds < b.result.seconds; });
+    row.library = runs[runs.size() / 2];
+  } else {
+    row.library = runs.back();
+  }
   if (!row.library.result.ok) std::fprintf(stderr, "library build failed at %zu points: %s\n", n, row.library.result.error);
 
   if (!opt.reference) {
@@ -533,6 +551,9 @@ int main(int argc, char** argv) {
   app.add_option("--threads", opt.threads, "Library worker threads, 0 = all cores")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
+  app.add_option("--repeat", opt.repeat, "Library builds per cloud, each in its own child process; the median is reported")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   app.add_option("--seed", opt.seed, "Seed of the terrain noise")->capture_default_str();
   app.add_option("--json", opt.json_path, "Also write the results to this JSON file");
   CLI11_PARSE(app, argc, argv);
@@ -544,6 +565,7 @@ int main(int argc, char** argv) {
   std::printf("bench_map_build: surfel_nav %s, %s, %u cores, library threads %s, reference 1 thread\n",
               SURFEL_NAV_VERSION_STRING, machine.value("compiler", "unknown").c_str(), std::thread::hardware_concurrency(),
               opt.threads == 0 ? "all" : std::to_string(opt.threads).c_str());
+  std::printf("build_s = median of %d library runs (fresh child processes); the reference runs once\n", opt.repeat);
   std::printf("d_s 0.2 m, r_s 0.6 m; MB = 2^20 bytes; rss_MB, ref_MB = peak RSS (ru_maxrss) of the pipeline's own\n"
               "child process, which inherits the cloud; cloud_MB = parent RSS after generating the cloud, shared\n"
               "library pages included (a child counts only the library pages it touches itself);\n"

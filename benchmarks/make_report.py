@@ -441,7 +441,8 @@ class Report:
         self.add("`bench_map_build`: `SurfelMap::build()` (all cores) against a single-threaded reference written with "
                  "plain PCL calls the way the published implementation builds its surfels (per centre "
                  "`KdTreeFLANN::radiusSearch`, copy, `SACSegmentation` RANSAC, critics), each in its own child process "
-                 "(peak RSS from `wait4`). Synthetic terrain on a 0.1 m grid (d_s 0.2 m, r_s 0.6 m) and the real clouds "
+                 "(peak RSS from `wait4`); the library's build time is the median of its runs (`build_s_runs` in the "
+                 "JSON), each in a fresh child, the reference runs once. Synthetic terrain on a 0.1 m grid (d_s 0.2 m, r_s 0.6 m) and the real clouds "
                  "(parameters from their density). The reference is skipped above the configured size.")
         self.add()
         rows = []
