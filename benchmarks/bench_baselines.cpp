@@ -7,8 +7,8 @@
 //  - grid_2d: a 2-D occupancy grid as 2-D navigation stacks build it from a cloud: a cell is an obstacle when one
 //    of its points lies between floor height and robot height above the lowest point of the cell; a cell with no
 //    point is unknown, free by default as for Navigation2's planners (allow_unknown), or an obstacle
-//    (--unknown obstacle). Planned in OMPL's SE2 (or Dubins) space; the robot's footprint rectangle must cover
-//    free cells only.
+//    (--unknown obstacle). Planned in the elevation space's planar model (makePlanarSpace: SE2, Dubins or
+//    Reeds-Shepp); the robot's footprint rectangle must cover free cells only.
 //  - grid_2d_flat: the same grid with one floor for the whole map, the ground height at the start (a 2-D stack
 //    that assumes the world is flat at the robot's height, as Navigation2's costmaps do): terrain rising more
 //    than floor height above the start is an obstacle.
@@ -29,8 +29,6 @@
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/spaces/DubinsStateSpace.h>
-#include <ompl/base/spaces/ReedsSheppStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
@@ -47,6 +45,7 @@
 
 #include "bench_common.hpp"
 #include "surfel_nav/errors.hpp"
+#include "surfel_nav/ompl/elevation_state_space.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -237,13 +236,8 @@ struct Outcome {
 Outcome planGrid(const Grid& g, const std::vector<std::uint8_t>& ok, bool use_zmax, const RobotModel& robot,
                  const std::string& planner, double time_s, const Eigen::Vector4d& start, const Eigen::Vector4d& goal) {
   Outcome out;
-  std::shared_ptr<ob::SE2StateSpace> space;
-  if (robot.motion_model == MotionModel::Dubins)
-    space = std::make_shared<ob::DubinsStateSpace>(robot.turning_radius_m);
-  else if (robot.motion_model == MotionModel::ReedsShepp)
-    space = std::make_shared<ob::ReedsSheppStateSpace>(robot.turning_radius_m);
-  else
-    space = std::make_shared<ob::SE2StateSpace>();
+  // The elevation space's planar model: the same curves, and no OMPL 1.5.2 Dubins assertion to abort on.
+  const std::shared_ptr<ob::SE2StateSpace> space = makePlanarSpace(robot.motion_model, robot.turning_radius_m);
   ob::RealVectorBounds bounds(2);
   bounds.setLow(0, g.x0);
   bounds.setLow(1, g.y0);

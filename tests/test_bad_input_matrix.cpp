@@ -745,6 +745,14 @@ TEST(BadInputMatrix, NamesAreParsedStrictly) {
   expectThrows<ParameterError>("scene spacing NaN", [] { makeScene("flat", 1, kNaN); }, {"spacing"});
 }
 
+TEST(BadInputMatrix, PlanarSpaceRefusesBadTurningRadii) {
+  for (const MotionModel m : {MotionModel::Dubins, MotionModel::ReedsShepp})
+    for (const double rho : {0.0, -1.0, kNaN, std::numeric_limits<double>::infinity()})
+      expectThrows<ParameterError>("makePlanarSpace", [&] { makePlanarSpace(m, rho); },
+                                   {"turning radius", toString(m), "finite and > 0"});
+  EXPECT_NE(makePlanarSpace(MotionModel::SE2, kNaN), nullptr);  // SE2 has no turning radius to check
+}
+
 TEST(BadInputMatrix, SnapAndPlanRefuseImpossibleQueriesSayingWhy) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const auto map = groundWithCeiling();

@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <random>
+#include <typeinfo>
 
 #include "surfel_nav/ompl/planning.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
@@ -200,6 +201,39 @@ TEST(DubinsSpace, AgreesWithOmplsDubinsSpace) {
     }
     if (i < 50) expectDubinsCurve(d, a.get(), b.get(), rho);
   }
+}
+
+TEST(PlanarSpace, EachMotionModelDrivesItsOwnCurves) {
+  const double rho = 1.5;
+  const auto state = [](const ob::StateSpacePtr& space, double x, double y, double yaw) {
+    ob::ScopedState<ob::SE2StateSpace> s(space);
+    s->setXY(x, y);
+    s->setYaw(yaw);
+    return s;
+  };
+  const ob::StateSpacePtr se2 = makePlanarSpace(MotionModel::SE2, 0.0);  // SE2 has no turning radius
+  const ob::StateSpacePtr dubins = makePlanarSpace(MotionModel::Dubins, rho);
+  const ob::StateSpacePtr rs = makePlanarSpace(MotionModel::ReedsShepp, rho);
+  // 3 m straight back, same heading: SE2 slides, Reeds-Shepp reverses, a Dubins car must turn a full circle
+  // (heading 0 -> pi -> 0) before it can get there.
+  const auto origin = state(se2, 0, 0, 0), back = state(se2, -3, 0, 0);
+  EXPECT_NEAR(se2->distance(origin.get(), back.get()), 3.0, 1e-9);
+  EXPECT_NEAR(rs->distance(origin.get(), back.get()), 3.0, 1e-9);
+  EXPECT_GE(dubins->distance(origin.get(), back.get()), 2.0 * M_PI * rho - 1e-9);
+  // A half circle to the left: pi rho for both cars.
+  const auto turned = state(se2, 0, 2 * rho, M_PI - 1e-12);
+  EXPECT_NEAR(dubins->distance(origin.get(), turned.get()), M_PI * rho, 1e-6);
+  EXPECT_NEAR(rs->distance(origin.get(), turned.get()), M_PI * rho, 1e-6);
+  // The elevation space composes exactly this planar model.
+  Fixture f(hillMap(), [rho] {
+    RobotModel r;
+    r.motion_model = MotionModel::Dubins;
+    r.turning_radius_m = rho;
+    return r;
+  }());
+  const ob::StateSpacePtr composed = f.planner.space()->getSubspace(0);
+  EXPECT_EQ(typeid(*composed), typeid(*dubins));
+  EXPECT_NEAR(composed->distance(origin.get(), turned.get()), M_PI * rho, 1e-6);
 }
 
 TEST(ElevationStateSpace, DistanceAccountsForZ) {

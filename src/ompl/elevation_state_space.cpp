@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 #include "ompl/dubins_space.hpp"
 #include "surfel_nav/errors.hpp"
@@ -37,6 +38,20 @@ public:
 
 }  // namespace
 
+std::shared_ptr<ob::SE2StateSpace> makePlanarSpace(MotionModel model, double turning_radius_m) {
+  if (model != MotionModel::SE2 && !(std::isfinite(turning_radius_m) && turning_radius_m > 0.0)) {
+    std::ostringstream m;
+    m << "the turning radius of a " << toString(model) << " space must be finite and > 0, got " << turning_radius_m;
+    throw ParameterError(m.str());
+  }
+  switch (model) {
+    case MotionModel::SE2: return std::make_shared<ob::SE2StateSpace>();
+    case MotionModel::Dubins: return std::make_shared<detail::DubinsSpace>(turning_radius_m);
+    case MotionModel::ReedsShepp: return std::make_shared<ob::ReedsSheppStateSpace>(turning_radius_m);
+  }
+  throw ParameterError("unknown motion model " + std::to_string(static_cast<int>(model)));
+}
+
 double ElevationStateSpace::StateType::getZ() const {
   return as<ob::RealVectorStateSpace::StateType>(1)->values[0];
 }
@@ -60,13 +75,7 @@ ElevationStateSpace::ElevationStateSpace(std::shared_ptr<const Traversability> t
   setName("Elevation" + getName());
   type_ = ob::STATE_SPACE_TYPE_COUNT + 17;
 
-  std::shared_ptr<ob::SE2StateSpace> se2;
-  const double rho = trav_->robot().turning_radius_m;
-  switch (model_) {
-    case MotionModel::SE2: se2 = std::make_shared<ob::SE2StateSpace>(); break;
-    case MotionModel::Dubins: se2 = std::make_shared<detail::DubinsSpace>(rho); break;  // no OMPL 1.5 asserts
-    case MotionModel::ReedsShepp: se2 = std::make_shared<ob::ReedsSheppStateSpace>(rho); break;
-  }
+  const std::shared_ptr<ob::SE2StateSpace> se2 = makePlanarSpace(model_, trav_->robot().turning_radius_m);
   // Bounds: the elevated surfels' box, grown by one surfel reach so that surfel states never touch them.
   const Eigen::AlignedBox3d box = map.bounds();
   const double margin = map.params().surfaceReach();

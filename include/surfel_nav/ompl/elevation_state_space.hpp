@@ -15,6 +15,13 @@
 
 namespace surfel_nav {
 
+/// @brief The planar (x, y, yaw) space of a motion model, without bounds: OMPL's SE2StateSpace, a Dubins
+/// space of turning radius `turning_radius_m` (surfel_nav's own curves, because OMPL 1.5.2's
+/// DubinsStateSpace can abort the process on an internal assertion), or OMPL's ReedsSheppStateSpace.
+/// ElevationStateSpace composes it with z; a planner on another map (a 2-D grid, say) gets the same curves.
+/// @throws ParameterError when a Dubins or Reeds-Shepp radius is not finite and > 0.
+std::shared_ptr<ompl::base::SE2StateSpace> makePlanarSpace(MotionModel model, double turning_radius_m);
+
 /// @brief The paper's elevation state space: SE2 (plain, Dubins or Reeds-Shepp) composed with z
 /// (Sec. III-B). Bounds come from the map. Interpolation follows the terrain: the SE2 part is interpolated
 /// by the SE2 model and z is put on the elevated surfel layer under the interpolated x, y (the layer
