@@ -637,7 +637,7 @@ class Report:
                      "terrain-following).")
             self.add("- Dubins: *exact* needs the path's end within 0.2 m of the goal in the space's distance, which for "
                      "Dubins includes turning to the goal's heading; that is why exact rates are low and approximate ones "
-                     "(3-D gap < 10 m) higher. Crashed runs (OMPL's Dubins assertion, section 1) count as failures.")
+                     "(3-D gap < 10 m) higher. Crashed runs (a benchmark child process that died; listed under each table) count as failures.")
             self.add("- SCOO on the hills scene changes little because the surfel costs there vary little (every slope is "
                      "under 10°, the surface smooth); on the real cloud the cost varies a lot. `SurfelPlanner::plan()` "
                      "simplifies solutions by default with OMPL's `PathSimplifier`, whose vertex reduction and B-spline "
