@@ -9,7 +9,7 @@ namespace surfel_nav::detail {
 
 /// Asks the kernel to back [p, p + bytes) with transparent huge pages and to map it now, in one system call,
 /// instead of taking a page fault on the first write of every 4 KiB page (Linux: madvise MADV_HUGEPAGE and
-/// MADV_POPULATE_WRITE; elsewhere, and for buffers under a few MiB, nothing). Only an optimisation: the
+/// MADV_POPULATE_WRITE; elsewhere, and for buffers under 1 MiB, nothing). Only an optimisation: the
 /// memory's contents and the program's results do not change, and a refusal by the kernel is ignored.
 void prepareLargeBuffer(void* p, std::size_t bytes);
 
