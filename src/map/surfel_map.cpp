@@ -210,33 +210,36 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     const detail::ColumnGrid& sampling = impl->points;  // columns of d_s: voxel runs are contiguous in z
     const float* zs = sampling.zs();
     const auto voxelOf = [&](std::uint32_t s) { return static_cast<int>(std::floor(zs[s] / ds)); };
+    // Calls f(column, iz, begin, end) for each voxel: a run of slots of one column with the same z index.
+    const auto forEachVoxel = [&](auto&& f) {
+      for (std::size_t c = 0; c < sampling.columns(); ++c)
+        for (std::uint32_t s = sampling.columnBegin(c), e = sampling.columnEnd(c); s < e;) {
+          const std::uint32_t b = s;
+          const int iz = voxelOf(s);
+          while (s < e && voxelOf(s) == iz) ++s;
+          f(c, iz, b, s);
+        }
+    };
     // Counted first, so that the centres and the surfels are allocated (and prepared) once, at their size.
     std::size_t voxels = 0;
-    for (std::size_t c = 0; c < sampling.columns(); ++c)
-      for (std::uint32_t s = sampling.columnBegin(c), e = sampling.columnEnd(c); s < e; ++s)
-        voxels += s == sampling.columnBegin(c) || voxelOf(s) != voxelOf(s - 1);
+    forEachVoxel([&](std::size_t, int, std::uint32_t, std::uint32_t) { ++voxels; });
     detail::reserveLarge(centres, voxels);
     detail::reserveLarge(impl->surfels, voxels);
-    for (std::size_t c = 0; c < sampling.columns(); ++c) {
-      const float cx = (static_cast<float>(c % sampling.nx()) + 0.5f) * ds;
-      const float cy = (static_cast<float>(c / sampling.nx()) + 0.5f) * ds;
-      std::uint32_t s = sampling.columnBegin(c);
-      const std::uint32_t e = sampling.columnEnd(c);
-      while (s < e) {
-        const int iz = voxelOf(s);
-        const float cz = (static_cast<float>(iz) + 0.5f) * ds;
-        std::uint32_t best = s;
-        float best_d = std::numeric_limits<float>::infinity();
-        for (; s < e && voxelOf(s) == iz; ++s) {
-          const float d = (sampling.point(s) - Eigen::Vector3f(cx, cy, cz)).squaredNorm();
-          if (d < best_d) {  // slots are in (z, index) order: ties keep the first, deterministically
-            best_d = d;
-            best = s;
-          }
+    forEachVoxel([&](std::size_t c, int iz, std::uint32_t b, std::uint32_t e) {
+      const Eigen::Vector3f centre((static_cast<float>(c % sampling.nx()) + 0.5f) * ds,
+                                   (static_cast<float>(c / sampling.nx()) + 0.5f) * ds,
+                                   (static_cast<float>(iz) + 0.5f) * ds);
+      std::uint32_t best = b;
+      float best_d = std::numeric_limits<float>::infinity();
+      for (std::uint32_t s = b; s < e; ++s) {
+        const float d = (sampling.point(s) - centre).squaredNorm();
+        if (d < best_d) {  // slots are in (z, index) order: ties keep the first, deterministically
+          best_d = d;
+          best = s;
         }
-        centres.push_back(sampling.point(best));
       }
-    }
+      centres.push_back(sampling.point(best));
+    });
   }
 
   // Surfels: plane fit on the r_s-neighbourhood from the original cloud, then the critics (eqs. 1-6).
