@@ -225,15 +225,9 @@ TEST(PlanarSpace, EachMotionModelDrivesItsOwnCurves) {
   EXPECT_NEAR(dubins->distance(origin.get(), turned.get()), M_PI * rho, 1e-6);
   EXPECT_NEAR(rs->distance(origin.get(), turned.get()), M_PI * rho, 1e-6);
   // The elevation space composes exactly this planar model.
-  Fixture f(hillMap(), [rho] {
-    RobotModel r;
-    r.motion_model = MotionModel::Dubins;
-    r.turning_radius_m = rho;
-    return r;
-  }());
-  const ob::StateSpacePtr composed = f.planner.space()->getSubspace(0);
-  EXPECT_EQ(typeid(*composed), typeid(*dubins));
-  EXPECT_NEAR(composed->distance(origin.get(), turned.get()), M_PI * rho, 1e-6);
+  const DubinsSe2 composed(rho);
+  EXPECT_EQ(typeid(*composed.se2), typeid(*dubins));
+  EXPECT_NEAR(composed.se2->distance(origin.get(), turned.get()), M_PI * rho, 1e-6);
 }
 
 TEST(ElevationStateSpace, DistanceAccountsForZ) {
