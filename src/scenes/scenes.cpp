@@ -140,6 +140,76 @@ public:
   void wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, double zlo, double zhi) {
     wall(a, b, step, [zlo](double, double) { return zlo; }, [zhi](double, double) { return zhi; });
   }
+
+  /// Wall as above, leaving out the samples where !keep(x, y, z) (e.g. where a slab joins it).
+  template <class Lo, class Hi, class Keep>
+  void wallWhere(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, Lo&& zlo, Hi&& zhi, Keep&& keep) {
+    const Eigen::Vector2d d = b - a;
+    const double length = d.norm();
+    if (!(length > 0.0)) return;
+    const Eigen::Vector2d normal(-d.y() / length, d.x() / length);
+    const long ns = std::max(1L, static_cast<long>(std::ceil(length / step - 1e-9)));
+    for (long s = 0; s <= ns; ++s) {
+      const Eigen::Vector2d p = a + d * (static_cast<double>(s) / static_cast<double>(ns));
+      const double lo = zlo(p.x(), p.y());
+      const double hi = zhi(p.x(), p.y());
+      const long nz = static_cast<long>(std::ceil((hi - lo) / step - 1e-9));
+      for (long k = 1; k < nz; ++k) {
+        const double z = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(nz);
+        if (!keep(p.x(), p.y(), z)) continue;
+        const Eigen::Vector2d q = p + normal * (kSurfaceNoiseM * rng.gaussian());
+        points.emplace_back(q.x(), q.y(), z);
+      }
+    }
+  }
+
+  /// Vertical wall on the circle of radius r about the origin, angles t0..t1 (t1 > t0; `closed`: a full circle,
+  /// t1 not sampled again), from zlo(t) to zhi(t) (both ends left out), where keep(t, z). Noise is radial.
+  template <class Lo, class Hi, class Keep>
+  void arcWall(double r, double t0, double t1, bool closed, double step, Lo&& zlo, Hi&& zhi, Keep&& keep) {
+    const long ns = std::max(1L, static_cast<long>(std::ceil(r * (t1 - t0) / step - 1e-9)));
+    for (long s = 0; s <= (closed ? ns - 1 : ns); ++s) {
+      const double t = t0 + (t1 - t0) * static_cast<double>(s) / static_cast<double>(ns);
+      const double lo = zlo(t);
+      const double hi = zhi(t);
+      const long nz = static_cast<long>(std::ceil((hi - lo) / step - 1e-9));
+      for (long k = 1; k < nz; ++k) {
+        const double z = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(nz);
+        if (!keep(t, z)) continue;
+        const double rr = r + kSurfaceNoiseM * rng.gaussian();
+        points.emplace_back(rr * std::cos(t), rr * std::sin(t), z);
+      }
+    }
+  }
+
+  /// Horizontal line of points at height z from a to b (a rail), noise along the horizontal normal.
+  void line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, double z) {
+    const Eigen::Vector2d d = b - a;
+    const double length = d.norm();
+    if (!(length > 0.0)) return;
+    const Eigen::Vector2d normal(-d.y() / length, d.x() / length);
+    const long ns = std::max(1L, static_cast<long>(std::ceil(length / step - 1e-9)));
+    for (long s = 0; s <= ns; ++s) {
+      const Eigen::Vector2d q = a + d * (static_cast<double>(s) / static_cast<double>(ns)) +
+                                normal * (kSurfaceNoiseM * rng.gaussian());
+      points.emplace_back(q.x(), q.y(), z);
+    }
+  }
+
+  /// Closed box standing on z0 over `r`, `height` tall: its top (at the spacing) and its four sides (walls). The
+  /// surface under it is the caller's to leave out.
+  void box(const Rect& r, double z0, double height) {
+    plane(r, spacing, z0 + height);
+    const Eigen::Vector2d c[4] = {{r.x0, r.y0}, {r.x1, r.y0}, {r.x1, r.y1}, {r.x0, r.y1}};
+    for (int i = 0; i < 4; ++i) wall(c[i], c[(i + 1) % 4], wallStep(), z0, z0 + height);
+  }
+
+  /// Square column of side `side` centred at (cx, cy) from z0 to z1: its four faces only.
+  void column(double cx, double cy, double side, double z0, double z1) {
+    const double h = side / 2.0;
+    const Eigen::Vector2d c[4] = {{cx - h, cy - h}, {cx + h, cy - h}, {cx + h, cy + h}, {cx - h, cy + h}};
+    for (int i = 0; i < 4; ++i) wall(c[i], c[(i + 1) % 4], wallStep(), z0, z1);
+  }
 };
 
 auto always() {
@@ -500,6 +570,371 @@ Scene rocksScene(std::uint64_t seed, double s) {
                        "Rocks block the straight line; the path weaves through >= 3 m gaps or over small rocks.")});
 }
 
+
+// ---- Multi-level structures: every slab is scanned on both faces (top at the spacing, underside at three times,
+// at the slab's real thickness below) and on its edge faces (walls); parapets and railings are walls too. ----------
+
+/// True if (x, y) lies in one of the rectangles.
+bool inAny(const std::vector<Rect>& rects, double x, double y) {
+  for (const Rect& r : rects)
+    if (r.contains(x, y)) return true;
+  return false;
+}
+
+/// An open-sided two-level car park. Ground floor z = 0 over x in [-30, 50], y in [-20, 20]; deck 1 over x in
+/// [-20, 20], y in [-12, 12], top z = 3.0, a 0.25 m slab (underside z = 2.75, 2.75 m headroom) on fifteen 0.45 m
+/// square columns on an 8 m grid (x in {-16, -8, 0, 8, 16}, y in {-8, 0, 8}); 1.0 m parapets on every deck edge
+/// except the lane where a straight external ramp joins it: 3.5 m wide (y in [-12, -8.5]), 12 % gradient, from
+/// z = 3.0 at x = 20 down to the ground at x = 45, a 0.25 m slab with 1.0 m parapets on both sides, suspended (ground
+/// and underside scanned beneath it) while its underside is at least 1.0 m up (x <= 34.58), a solid fill below
+/// that. Four parked cars (4.5 x 1.8 x 1.5 m boxes): two under the deck, one beside the ramp, one on the deck.
+Scene carParkScene(std::uint64_t seed, double s) {
+  constexpr double kDeckZ = 3.0, kSlab = 0.25, kUnderZ = kDeckZ - kSlab, kParapet = 1.0, kGrade = 0.12;
+  constexpr double kColumn = 0.45, kCarH = 1.5;
+  const Rect deck{-20.0, 20.0, -12.0, 12.0};
+  const double foot = deck.x1 + kDeckZ / kGrade;             // 45: the ramp meets the ground
+  const double fill_x = foot - (1.0 + kSlab) / kGrade;       // 34.58: underside 1.0 m up
+  const Rect lane{deck.x1, foot, -12.0, -8.5};               // the ramp
+  const auto ramp_z = [=](double x, double) { return kGrade * (foot - x); };
+  const auto ramp_under = [=](double x, double y) { return ramp_z(x, y) - kSlab; };
+  const auto in_fill = [=](double x, double y) {
+    return x > fill_x + 1e-9 && x <= foot + 1e-9 && y >= lane.y0 - 1e-9 && y <= lane.y1 + 1e-9;
+  };
+  std::vector<Rect> columns;
+  for (const double cx : {-16.0, -8.0, 0.0, 8.0, 16.0})
+    for (const double cy : {-8.0, 0.0, 8.0})
+      columns.push_back({cx - kColumn / 2, cx + kColumn / 2, cy - kColumn / 2, cy + kColumn / 2});
+  // Cars, long axis along y (bays) or x (kerb-side).
+  const std::vector<Rect> ground_cars = {{-12.9, -11.1, 1.75, 6.25}, {3.1, 4.9, -6.25, -1.75}, {27.75, 32.25, 7.1, 8.9}};
+  const Rect deck_car{-4.9, -3.1, 3.75, 8.25};
+  const auto zero = [](double, double) { return 0.0; };
+
+  CloudBuilder b(seed, s);
+  // Ground floor (not inside columns, under cars or under the ramp's fill).
+  b.heightField({-30.0, 50.0, -20.0, 20.0}, s, zero, [&](double x, double y) {
+    return !inAny(columns, x, y) && !inAny(ground_cars, x, y) && !in_fill(x, y);
+  });
+  // Deck 1: top, underside (columns stand under it), parapets / edge faces.
+  b.heightField(deck, s, [](double, double) { return kDeckZ; },
+                [&](double x, double y) { return !deck_car.contains(x, y); });
+  b.heightField(deck, b.undersideStep(), [](double, double) { return kUnderZ; },
+                [&](double x, double y) { return !inAny(columns, x, y); });
+  const auto parapet = [&](Eigen::Vector2d a, Eigen::Vector2d c) { b.wall(a, c, b.wallStep(), kUnderZ, kDeckZ + kParapet); };
+  parapet({deck.x0, deck.y0}, {deck.x1, deck.y0});
+  parapet({deck.x1, lane.y1}, {deck.x1, deck.y1});  // east edge, open over the lane
+  parapet({deck.x1, deck.y1}, {deck.x0, deck.y1});
+  parapet({deck.x0, deck.y1}, {deck.x0, deck.y0});
+  // Ramp: top, underside where suspended, side faces + parapets, the fill's end face.
+  b.heightField(lane, s, ramp_z, [&](double x, double) { return x > deck.x1 + 1e-9; });
+  b.heightField({deck.x1, fill_x, lane.y0, lane.y1}, b.undersideStep(), ramp_under,
+                [&](double x, double) { return x > deck.x1 + 1e-9; });
+  const auto ramp_top = [&](double x, double y) { return ramp_z(x, y) + kParapet; };
+  for (const double side : {lane.y0, lane.y1}) {
+    b.wall({deck.x1, side}, {fill_x, side}, b.wallStep(), ramp_under, ramp_top);
+    b.wall({fill_x, side}, {foot, side}, b.wallStep(), zero, ramp_top);
+  }
+  b.wall({fill_x, lane.y0}, {fill_x, lane.y1}, b.wallStep(), 0.0, 1.0);
+  // Columns from the floor to the deck's underside.
+  for (const Rect& c : columns) b.column((c.x0 + c.x1) / 2, (c.y0 + c.y1) / 2, kColumn, 0.0, kUnderZ);
+  // Parked cars.
+  for (const Rect& c : ground_cars) b.box(c, 0.0, kCarH);
+  b.box(deck_car, kDeckZ, kCarH);
+
+  return finish(
+      "car_park",
+      "Open car park: ground z = 0 (x in [-30, 50], y in [-20, 20]); deck x in [-20, 20], y in [-12, 12], top "
+      "z = 3.0, 0.25 m slab (underside 2.75), 0.45 m columns on an 8 m grid, 1 m parapets; one 12 % ramp, 3.5 m "
+      "wide (y in [-12, -8.5]), from the deck at x = 20 down to the ground at x = 45 (suspended to x = 34.58, solid "
+      "fill beyond), 1 m parapets; four 4.5 x 1.8 x 1.5 m cars.",
+      b,
+      {query("floor_to_deck", -12.0, -4.0, 0.0, 0.0, -12.0, 4.0, kDeckZ, kPi, true,
+             "Start under the deck, goal on it 8 m away: out from under, round to x = 45, up the 12 % ramp, back "
+             "along the deck."),
+       query("ramp_foot_to_deck", 48.0, -10.25, 0.0, kPi, 10.0, -10.25, kDeckZ, kPi, true,
+             "Straight up the 12 % (6.8 deg) ramp between its parapets onto the deck."),
+       query("under_deck_across", -18.0, -10.0, 0.0, 0.0, 18.0, 10.0, 0.0, 0.0, true,
+             "Across the ground floor under the deck: 2.75 m headroom, weaving between columns and parked cars."),
+       query("goal_on_car_roof", 40.0, 5.0, 0.0, kPi, 30.0, 8.0, kCarH, 0.0, false,
+             "The goal is on a parked car's roof: 1.5 m vertical sides, ten times the 0.15 m step limit.")});
+}
+
+/// A gorge crossed by one footbridge. Plateaus z = 0 over x in [-30, -5] and [5, 30], y in [-25, 25]; between them
+/// a 10 m wide gorge along y with vertical rock walls at x = +-5 down to a flat floor z = -6 (x in (-5, 5), the full
+/// 50 m of y, open only at the scene's ends). The footbridge along x: deck |y| <= 1.25 (2.5 m), top z = 0 flush with
+/// the plateaus over x in (-5, 5), a 0.35 m slab (underside z = -0.35, 5.65 m above the gorge floor) resting on the
+/// walls (which stop at the underside there); railings at y = +-1.2: 0.06 m posts every 1.25 m, a knee rail at
+/// 0.5 m and a 0.1 m handrail at 1.0-1.1 m (2.3 m clear between them).
+Scene footbridgeScene(std::uint64_t seed, double s) {
+  constexpr double kHalfGorge = 5.0, kFloorZ = -6.0, kSlab = 0.35, kHalfWidth = 1.25, kRailY = 1.2;
+  constexpr double kHalfY = 25.0, kPost = 0.06, kPostPitch = 1.25;
+  const auto zero = [](double, double) { return 0.0; };
+  const auto in_gap = [](double x, double) { return std::abs(x) < kHalfGorge - 1e-9; };
+
+  CloudBuilder b(seed, s);
+  // Plateaus and the gorge floor.
+  b.heightField({-30.0, 30.0, -kHalfY, kHalfY}, s, zero, [&](double x, double y) { return !in_gap(x, y); });
+  b.heightField({-kHalfGorge, kHalfGorge, -kHalfY, kHalfY}, s, [](double, double) { return kFloorZ; }, in_gap);
+  // Rock walls; under the bridge's ends they stop at its underside (the bearings).
+  for (const double side : {-kHalfGorge, kHalfGorge}) {
+    b.wall({side, -kHalfY}, {side, -kHalfWidth}, b.wallStep(), kFloorZ, 0.0);
+    b.wall({side, -kHalfWidth}, {side, kHalfWidth}, b.wallStep(), kFloorZ, -kSlab);
+    b.wall({side, kHalfWidth}, {side, kHalfY}, b.wallStep(), kFloorZ, 0.0);
+  }
+  // Deck: top, underside, edge faces.
+  const Rect deck{-kHalfGorge, kHalfGorge, -kHalfWidth, kHalfWidth};
+  b.heightField(deck, s, zero, in_gap);
+  b.heightField(deck, b.undersideStep(), [](double, double) { return -kSlab; }, in_gap);
+  for (const double side : {-kHalfWidth, kHalfWidth})
+    b.wall({-kHalfGorge, side}, {kHalfGorge, side}, b.wallStep(), -kSlab, 0.0);
+  // Railings: posts, knee rail, handrail (top and bottom of the 0.1 m rail).
+  for (const double side : {-kRailY, kRailY}) {
+    for (double x = -kHalfGorge; x <= kHalfGorge + 1e-9; x += kPostPitch)
+      b.wall({x - kPost / 2, side}, {x + kPost / 2, side}, s, 0.0, 1.1);
+    for (const double z : {0.5, 1.0, 1.1}) b.line({-kHalfGorge, side}, {kHalfGorge, side}, s, z);
+  }
+
+  return finish(
+      "footbridge",
+      "Plateaus z = 0 (x in [-30, -5] and [5, 30], y in [-25, 25]); gorge x in (-5, 5) along y, vertical walls, "
+      "floor z = -6; the only crossing: a footbridge |y| <= 1.25, deck top z = 0, 0.35 m slab (underside -0.35), "
+      "railings at |y| = 1.2 (posts, rails at 0.5 and 1.0-1.1 m).",
+      b,
+      {query("plateau_to_plateau", -20.0, 5.0, 0.0, 0.0, 20.0, -5.0, 0.0, 0.0, true,
+             "The 2.3 m between the railings is the only way over the 6 m deep gorge."),
+       query("gorge_floor_under_bridge", 0.0, -20.0, kFloorZ, kPi / 2.0, 0.0, 20.0, kFloorZ, kPi / 2.0, true,
+             "Along the gorge floor under the deck: 5.65 m headroom; the deck layer must not block the floor layer."),
+       query("gorge_floor_to_plateau", 0.0, -15.0, kFloorZ, 0.0, 20.0, 0.0, 0.0, 0.0, false,
+             "The gorge floor is walled in by 6 m vertical rock on both sides: no way up to the plateau.")});
+}
+
+/// An indoor hall with a U-shaped gallery. Floor z = 0 over x in [-15, 15], y in [-10, 10], walls 8 m high all
+/// round (no roof). Gallery top z = 5.0, a 0.3 m slab (underside 4.7) along three walls: north band y in [6, 10]
+/// (full width), west arm x in [-15, -11], y in [-4, 6], east arm x in [11, 15], y in [-7.5, 6]; a 1.1 m parapet
+/// on every inner edge. One ramp, 2 m wide, 12 % on both flights, a dog-leg along the south wall: flight 1
+/// y in [-10, -8] rises westwards from the floor at x = 11 to a landing z = 2.5 (x in [-12.83, -9.83],
+/// y in [-10, -5.5]); flight 2 y in [-7.5, -5.5] rises eastwards from the landing to the east arm at x = 11, z = 5.0.
+/// Both flights and the landing are 0.3 m slabs with 1.1 m parapets, suspended (floor and underside scanned)
+/// except flight 1's low end x > 0.17 (underside under 1.0 m), a solid fill. A solid staircase x in [-1, 1] from
+/// the floor at y = -1.84 to the north band at y = 6: 29 risers of 0.172 m, 28 treads of 0.28 m (31.6 deg).
+/// Clutter: three tables (1.6 x 0.8 m, top z = 0.75, 0.04 m thick, on four legs), three boxes.
+Scene galleryScene(std::uint64_t seed, double s) {
+  constexpr double kTopZ = 5.0, kSlab = 0.3, kUnderZ = kTopZ - kSlab, kWallZ = 8.0, kParapet = 1.1;
+  constexpr double kGrade = 0.12, kFlightRise = 2.5, kLandingZ = 2.5, kArmX = 11.0;
+  constexpr int kRisers = 29;
+  constexpr double kTread = 0.28, kRiser = kTopZ / kRisers;
+  const Rect hall{-15.0, 15.0, -10.0, 10.0};
+  const std::vector<Rect> gallery = {{-15.0, 15.0, 6.0, 10.0}, {-15.0, -11.0, -4.0, 6.0}, {11.0, 15.0, -7.5, 6.0}};
+  const double run = kFlightRise / kGrade;        // 20.83 m per flight
+  const double x_turn = kArmX - run;              // -9.83: flights meet the landing
+  const Rect flight1{x_turn, kArmX, -10.0, -8.0}, flight2{x_turn, kArmX, -7.5, -5.5};
+  const Rect landing{x_turn - 3.0, x_turn, -10.0, -5.5};
+  const auto z1 = [=](double x, double) { return kGrade * (kArmX - x); };               // flight 1 top
+  const auto z2 = [=](double x, double) { return kTopZ - kGrade * (kArmX - x); };       // flight 2 top
+  const double fill_x = kArmX - (1.0 + kSlab) / kGrade;  // 0.17: flight 1's underside 1.0 m up
+  const Rect fill{fill_x, kArmX, flight1.y0, flight1.y1};
+  const double stair_y0 = 6.0 - (kRisers - 1) * kTread;  // -1.84
+  const Rect stairs{-1.0, 1.0, stair_y0, 6.0};
+  const auto stair_z = [=](double, double y) {
+    const long k = std::clamp(static_cast<long>(std::floor((y - stair_y0) / kTread + 1e-9)), 0L, long{kRisers - 2});
+    return static_cast<double>(k + 1) * kRiser;
+  };
+  const std::vector<Rect> tables = {{-6.8, -5.2, 1.6, 2.4}, {5.2, 6.8, 1.6, 2.4}, {-6.8, -5.2, -2.4, -1.6}};
+  struct Box { Rect r; double h; };
+  const std::vector<Box> boxes = {{{5.4, 6.6, -2.4, -1.6}, 0.8}, {{-8.6, -7.4, 7.4, 8.6}, 1.0}, {{12.6, 13.4, 0.4, 1.6}, 0.8}};
+  const auto in_box = [&](double x, double y) {
+    for (const Box& bx : boxes)
+      if (bx.r.contains(x, y)) return true;
+    return false;
+  };
+  const auto open_in = [](const Rect& r, double x, double y) {  // strictly inside in x, inclusive in y
+    return x > r.x0 + 1e-9 && x < r.x1 - 1e-9 && y >= r.y0 - 1e-9 && y <= r.y1 + 1e-9;
+  };
+  // Solid matter at (x, y, z): slabs, the fill and the stairs (for leaving wall samples out where they join).
+  const auto solid = [&](double x, double y, double z) {
+    const auto within = [z](double lo, double hi) { return z > lo - 1e-6 && z < hi + 1e-6; };
+    if (inAny(gallery, x, y) && within(kUnderZ, kTopZ)) return true;
+    if (landing.contains(x, y) && within(kLandingZ - kSlab, kLandingZ)) return true;
+    if (fill.contains(x, y) && within(0.0, z1(x, y))) return true;
+    if (flight1.contains(x, y) && within(z1(x, y) - kSlab, z1(x, y))) return true;
+    if (flight2.contains(x, y) && within(z2(x, y) - kSlab, z2(x, y))) return true;
+    return stairs.contains(x, y) && within(0.0, stair_z(x, y));
+  };
+  const auto zero = [](double, double) { return 0.0; };
+  const auto constant = [](double z) { return [z](double, double) { return z; }; };
+
+  CloudBuilder b(seed, s);
+  // Floor: everywhere but under the fill, the stairs and the boxes (open under the tables and slabs).
+  b.heightField(hall, s, zero, [&](double x, double y) {
+    return !(x > fill_x + 1e-9 && flight1.contains(x, y)) && !(stairs.contains(x, y) && y < 6.0 - 1e-9) &&
+           !in_box(x, y);
+  });
+  // Hall walls, except where slabs join them.
+  const auto keep = [&](double x, double y, double z) { return !solid(x, y, z); };
+  const Eigen::Vector2d corner[4] = {{hall.x0, hall.y0}, {hall.x1, hall.y0}, {hall.x1, hall.y1}, {hall.x0, hall.y1}};
+  for (int i = 0; i < 4; ++i) b.wallWhere(corner[i], corner[(i + 1) % 4], b.wallStep(), zero, constant(kWallZ), keep);
+  // Gallery: top, underside, inner edge faces + parapets (open where the stairs and flight 2 arrive).
+  for (std::size_t i = 0; i < gallery.size(); ++i) {
+    const auto first = [&](double x, double y) {  // each point once where the parts meet
+      for (std::size_t j = 0; j < i; ++j)
+        if (gallery[j].contains(x, y)) return false;
+      return true;
+    };
+    b.heightField(gallery[i], s, constant(kTopZ), first);
+    b.heightField(gallery[i], b.undersideStep(), constant(kUnderZ), first);
+  }
+  const auto gallery_edge = [&](Eigen::Vector2d a, Eigen::Vector2d c) {
+    b.wall(a, c, b.wallStep(), kUnderZ, kTopZ + kParapet);
+  };
+  gallery_edge({-kArmX, 6.0}, {stairs.x0, 6.0});
+  gallery_edge({stairs.x1, 6.0}, {kArmX, 6.0});
+  gallery_edge({-kArmX, -4.0}, {-kArmX, 6.0});
+  gallery_edge({hall.x0, -4.0}, {-kArmX, -4.0});
+  gallery_edge({kArmX, flight2.y1}, {kArmX, 6.0});
+  gallery_edge({kArmX, flight2.y0}, {hall.x1, flight2.y0});
+  // Ramp: tops, undersides, side faces + parapets, the fill's end face.
+  b.heightField(flight1, s, z1, always());
+  b.heightField(flight2, s, z2, [](double x, double) { return x < kArmX - 1e-9; });  // the arm starts at x = 11
+  b.heightField(landing, s, constant(kLandingZ), [&](double x, double) { return x < landing.x1 - 1e-9; });
+  b.heightField({x_turn, fill_x, flight1.y0, flight1.y1}, b.undersideStep(),
+                [&](double x, double y) { return z1(x, y) - kSlab; }, [&](double x, double y) { return open_in(flight1, x, y); });
+  b.heightField(flight2, b.undersideStep(), [&](double x, double y) { return z2(x, y) - kSlab; },
+                [&](double x, double y) { return open_in(flight2, x, y); });
+  b.heightField(landing, b.undersideStep(), constant(kLandingZ - kSlab), always());
+  const auto rail1 = [&](double x, double y) { return z1(x, y) + kParapet; };
+  const auto rail2 = [&](double x, double y) { return z2(x, y) + kParapet; };
+  b.wall({x_turn, flight1.y1}, {fill_x, flight1.y1}, b.wallStep(), [&](double x, double y) { return z1(x, y) - kSlab; }, rail1);
+  b.wall({fill_x, flight1.y1}, {kArmX, flight1.y1}, b.wallStep(), zero, rail1);
+  b.wall({fill_x, flight1.y0}, {fill_x, flight1.y1}, b.wallStep(), 0.0, 1.0);
+  for (const double side : {flight2.y0, flight2.y1})
+    b.wall({x_turn, side}, {kArmX, side}, b.wallStep(), [&](double x, double y) { return z2(x, y) - kSlab; }, rail2);
+  const double landing_rail = kLandingZ + kParapet;
+  b.wall({landing.x0, landing.y0}, {landing.x0, landing.y1}, b.wallStep(), kLandingZ - kSlab, landing_rail);
+  b.wall({landing.x0, landing.y1}, {landing.x1, landing.y1}, b.wallStep(), kLandingZ - kSlab, landing_rail);
+  b.wall({x_turn, flight1.y1}, {x_turn, flight2.y0}, b.wallStep(), kLandingZ - kSlab, landing_rail);  // across the gap
+  // Staircase: treads, risers (at the spacing: they are short), side faces.
+  b.heightField(stairs, s, stair_z, [](double, double y) { return y < 6.0 - 1e-9; });
+  for (int k = 0; k < kRisers; ++k) {
+    const double y = stair_y0 + k * kTread;
+    b.wall({stairs.x0, y}, {stairs.x1, y}, s, k * kRiser, (k + 1) * kRiser);
+  }
+  for (const double side : {stairs.x0, stairs.x1})
+    b.wall({side, stairs.y0}, {side, stairs.y1}, b.wallStep(), zero, stair_z);
+  // Tables: top, underside, four legs. Boxes.
+  constexpr double kTableZ = 0.75, kTableUnder = 0.71, kLeg = 0.04;
+  for (const Rect& t : tables) {
+    b.plane(t, s, kTableZ);
+    b.plane(t, b.undersideStep(), kTableUnder);
+    for (const double lx : {t.x0 + 0.05, t.x1 - 0.05})
+      for (const double ly : {t.y0 + 0.05, t.y1 - 0.05})
+        b.wall({lx - kLeg / 2, ly}, {lx + kLeg / 2, ly}, s, 0.0, kTableUnder);
+  }
+  for (const Box& bx : boxes) b.box(bx.r, 0.0, bx.h);
+
+  return finish(
+      "gallery",
+      "Hall x in [-15, 15], y in [-10, 10], floor z = 0, 8 m walls; U-shaped gallery z = 5.0 (0.3 m slab) on the "
+      "north (y >= 6), west (x <= -11, y >= -4) and east (x >= 11, y >= -7.5) walls, 1.1 m parapets; one 2 m, 12 % "
+      "dog-leg ramp: floor at x = 11, y in [-10, -8] west to a landing z = 2.5 at x in [-12.83, -9.83], back east "
+      "along y in [-7.5, -5.5] to the east arm at x = 11; stairs x in [-1, 1], y in [-1.84, 6] (0.172 m risers); "
+      "tables (top 0.75 m), boxes.",
+      b,
+      {query("floor_to_gallery", 0.0, -3.0, 0.0, kPi / 2.0, 0.0, 8.0, kTopZ, kPi / 2.0, true,
+             "Straight ahead are stairs (0.172 m risers, 31.6 deg): refused; the path takes both 12 % flights of the "
+             "ramp and the east arm."),
+       query("under_gallery_to_floor", -13.0, 8.0, 0.0, 0.0, 13.0, -2.0, 0.0, -kPi / 2.0, true,
+             "From under the north gallery (4.7 m headroom) to under the east arm, round a box."),
+       query("goal_on_table", 4.0, 0.0, 0.0, kPi, -6.0, 2.0, kTableZ, 0.0, false,
+             "The goal is on a table top 0.75 m up on legs: no ramp, five times the step limit.")});
+}
+
+/// A helical ramp round a solid cylindrical core, as in a spiral car park. Ground z = 0 over x, y in [-20, 20];
+/// core radius 5.5 m, solid, up to z = 12; the ramp is the annulus r in [5.5, 9.5] (4 m wide), rising
+/// counter-clockwise from the ground at angle 0 (the +x axis, heading +y) by 4.0 m per turn: z = 4 theta / (2 pi),
+/// three turns to z = 12; 8.49 % along its centre line (r = 7.5), 11.6 % at the core, 6.7 % at the outer edge. A
+/// 0.3 m slab (turns 3.7 m clear of each other) with a 1.0 m parapet on its outer edge; open beneath the slab, so
+/// the ground under the first turn is reachable from outside where the underside is high enough; the first 117 deg
+/// (underside under 1.0 m) is a solid fill. Top deck z = 12, a 0.3 m slab: the core's roof (r < 5.5) and the
+/// annulus half theta in [0, 180] deg over the third turn, 1 m parapets on its outer and cut edges and on the core's
+/// edge over the opening where the ramp's last half turn comes up.
+Scene spiralScene(std::uint64_t seed, double s) {
+  constexpr double kCore = 5.5, kOuter = 9.5, kPitch = 4.0, kSlab = 0.3, kParapet = 1.0, kTopZ = 12.0;
+  constexpr int kTurns = 3;
+  const double fill_theta = (1.0 + kSlab) / kPitch * 2.0 * kPi;  // 117 deg: underside 1.0 m up
+  const auto angle = [](double x, double y) {  // [0, 2 pi)
+    const double a = std::atan2(y, x);
+    return a < 0.0 ? a + 2.0 * kPi : a;
+  };
+  const auto ramp_z = [=](double theta) { return kPitch * theta / (2.0 * kPi); };
+  const auto in_annulus = [=](double x, double y) {
+    const double r = std::hypot(x, y);
+    return r >= kCore - 1e-9 && r <= kOuter + 1e-9;
+  };
+  const auto in_fill = [&](double x, double y) { return in_annulus(x, y) && angle(x, y) < fill_theta; };
+  const auto under_deck = [&](double t) { return t <= kPi + 1e-9; };  // the deck's annulus half
+  // Solid matter at angle t (in [0, 2 pi)), height z, on the core's face.
+  const auto solid = [&](double t, double z) {
+    const auto within = [z](double lo, double hi) { return z > lo - 1e-6 && z < hi + 1e-6; };
+    for (int k = 0; k < kTurns; ++k) {
+      const double top = ramp_z(t + 2.0 * kPi * k);
+      if (within(k == 0 && t < fill_theta ? 0.0 : top - kSlab, top)) return true;
+    }
+    return under_deck(t) && within(kTopZ - kSlab, kTopZ);
+  };
+  const Rect square{-kOuter, kOuter, -kOuter, kOuter};
+
+  CloudBuilder b(seed, s);
+  // Ground: outside the core, not under the fill.
+  b.heightField({-20.0, 20.0, -20.0, 20.0}, s, [](double, double) { return 0.0; },
+                [&](double x, double y) { return std::hypot(x, y) > kCore + 1e-9 && !in_fill(x, y); });
+  // The ramp's turns: tops, and undersides where suspended.
+  for (int k = 0; k < kTurns; ++k) {
+    const auto top = [&, k](double x, double y) { return ramp_z(angle(x, y) + 2.0 * kPi * k); };
+    b.heightField(square, s, top, in_annulus);
+    b.heightField(square, b.undersideStep(), [&](double x, double y) { return top(x, y) - kSlab; },
+                  [&, k](double x, double y) { return in_annulus(x, y) && (k > 0 || !in_fill(x, y)); });
+  }
+  // Top deck: the core's roof and the annulus half, its underside over the third turn.
+  b.heightField({-kCore, kCore, -kCore, kCore}, s, [](double, double) { return kTopZ; },
+                [=](double x, double y) { return std::hypot(x, y) < kCore - 1e-9; });
+  b.heightField(square, s, [](double, double) { return kTopZ; },
+                [&](double x, double y) { return in_annulus(x, y) && under_deck(angle(x, y)); });
+  b.heightField(square, b.undersideStep(), [](double, double) { return kTopZ - kSlab; },
+                [&](double x, double y) { return in_annulus(x, y) && under_deck(angle(x, y)); });
+  // The ramp's outer edge face + parapet (down to the ground along the fill).
+  const auto yes = [](double, double) { return true; };
+  b.arcWall(kOuter, 0.0, 2.0 * kPi * kTurns, false, b.wallStep(),
+            [&](double t) { return t < fill_theta ? 0.0 : ramp_z(t) - kSlab; },
+            [&](double t) { return ramp_z(t) + kParapet; }, yes);
+  // The fill's end face.
+  b.wall({kCore * std::cos(fill_theta), kCore * std::sin(fill_theta)},
+         {kOuter * std::cos(fill_theta), kOuter * std::sin(fill_theta)}, b.wallStep(), 0.0, 1.0);
+  // The core's face from the ground to its roof (to its parapet over the opening), except inside the slabs.
+  b.arcWall(kCore, 0.0, 2.0 * kPi, true, b.wallStep(), [](double) { return 0.0; },
+            [&](double t) { return under_deck(t) ? kTopZ : kTopZ + kParapet; },
+            [&](double t, double z) { return !solid(t, z); });
+  // The top deck's outer edge and its cut edge at 180 deg: edge faces + parapets.
+  b.arcWall(kOuter, 0.0, kPi, false, b.wallStep(), [](double) { return kTopZ - kSlab; },
+            [](double) { return kTopZ + kParapet; }, yes);
+  b.wall({-kCore, 0.0}, {-kOuter, 0.0}, b.wallStep(), kTopZ - kSlab, kTopZ + kParapet);
+
+  const double gradient = kPitch / (2.0 * kPi * (kCore + kOuter) / 2.0);
+  return finish(
+      "spiral",
+      "Ground z = 0 (x, y in [-20, 20]); solid core r < 5.5 up to z = 12; helical ramp r in [5.5, 9.5] from the "
+      "ground at +x counter-clockwise, 4.0 m per turn (" + fmt(100.0 * gradient, 2) + " % on r = 7.5), 3 turns to "
+      "a top deck z = 12 (core roof + annulus half 0-180 deg); 0.3 m slabs, 1 m outer parapets; solid fill over the "
+      "first 117 deg, open under the slab beyond.",
+      b,
+      {query("ground_to_top_deck", 15.0, -12.0, 0.0, kPi / 2.0, 0.0, 7.5, kTopZ, kPi, true,
+             "12 m up: the only way is three turns of the 8.5 % helix; the goal is above three turns of it."),
+       query("ground_to_upper_turn", 15.0, -12.0, 0.0, kPi / 2.0, 0.0, -7.5, 11.0, 0.0, true,
+             "The goal is on the third turn at 270 deg (z = 11) directly above the second (7) and first (3): up the "
+             "helix, not to the nearest layer below."),
+       query("ground_under_first_turn", 15.0, -12.0, 0.0, kPi / 2.0, 0.0, -7.5, 0.0, 0.0, true,
+             "On the ground under the first turn at 270 deg (underside 2.7 m up): in from outside under the slab's "
+             "open edge, with all three turns and the deck overhead.")});
+}
+
 // ----------------------------------------------------------------------------------------------------------------
 
 using SceneFactory = Scene (*)(std::uint64_t, double);
@@ -513,7 +948,8 @@ const SceneEntry kScenes[] = {
     {"flat", flatScene},         {"ramp_gentle", rampGentleScene}, {"ramp_steep", rampSteepScene},
     {"hills", hillsScene},       {"pit", pitScene},                {"bridge", bridgeScene},
     {"pier", pierScene},         {"tunnel", tunnelScene},          {"rough_patch", roughPatchScene},
-    {"rocks", rocksScene},
+    {"rocks", rocksScene},       {"car_park", carParkScene},       {"footbridge", footbridgeScene},
+    {"gallery", galleryScene},   {"spiral", spiralScene},
 };
 
 }  // namespace

@@ -27,7 +27,8 @@ struct Scene {
 };
 
 /// @brief Names of the built-in scenes: flat, ramp_gentle, ramp_steep, hills, pit, bridge, pier, tunnel,
-/// rough_patch, rocks.
+/// rough_patch, rocks, and the multi-level structures car_park, footbridge, gallery, spiral (every slab scanned on
+/// both faces at its real thickness).
 std::vector<std::string> sceneNames();
 
 /// @brief Generates scene `name`; the same name, seed and spacing give the same points bit for bit.
