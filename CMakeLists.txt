@@ -31,6 +31,7 @@ add_library(surfel_nav SHARED
   src/map/surfel_map_queries.cpp
   src/map/surfel_map_io.cpp
   src/map/preprocess.cpp
+  src/map/preprocess_api.cpp
   src/io/atomic_file.cpp
   src/io/cloud_io.cpp
   src/io/pcd_reader.cpp

@@ -11,6 +11,15 @@ surfel_nav_test(test_cost_critics test_cost_critics.cpp)
 surfel_nav_test(test_surfel_map test_surfel_map.cpp)
 surfel_nav_test(test_bad_input test_bad_input.cpp)
 surfel_nav_test(test_cloud_readers test_cloud_readers.cpp)
+# The scenes' geometry, the public voxel filter / z quantisation, and surfel_nav_scene --voxel / --quantize-z.
+surfel_nav_test(test_scenes test_scenes.cpp)
+if(TARGET surfel_nav_scene)
+  target_compile_definitions(test_scenes PRIVATE
+    SURFEL_NAV_SCENE_TOOL="$<TARGET_FILE:surfel_nav_scene>"
+    SURFEL_NAV_SCENES_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/scenes_work")
+  add_dependencies(test_scenes surfel_nav_scene)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/scenes_work)
+endif()
 
 # PCL adapter and file reading: the only test that needs PCL headers.
 surfel_nav_test(test_pcl_adapter test_pcl_adapter.cpp)

@@ -7,6 +7,7 @@
 #include "surfel_nav/io/atomic_file.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
+#include "surfel_nav/map/preprocess.hpp"
 #include "surfel_nav/map/surfel.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
 #include "surfel_nav/map/surfel_map_params.hpp"
