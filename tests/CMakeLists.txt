@@ -39,6 +39,19 @@ set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 900)
 
 surfel_nav_test(test_elevation_state_space test_elevation_state_space.cpp)
 surfel_nav_test(test_planning test_planning.cpp)
+# Approximate solutions begin at the start, for every planner; with the tools built, also path.csv's first row.
+surfel_nav_test(test_approximate_paths test_approximate_paths.cpp)
+if(TARGET surfel_nav_plan)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(test_approximate_paths PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_approximate_paths PRIVATE
+    SURFEL_NAV_SCENE_TOOL="$<TARGET_FILE:surfel_nav_scene>"
+    SURFEL_NAV_MAP_TOOL="$<TARGET_FILE:surfel_nav_map>"
+    SURFEL_NAV_PLAN_TOOL="$<TARGET_FILE:surfel_nav_plan>"
+    SURFEL_NAV_APPROX_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/approx_work")
+  add_dependencies(test_approximate_paths surfel_nav_scene surfel_nav_map surfel_nav_plan)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/approx_work)
+endif()
 
 # ---- Reliability (issue 6): bad-input matrix, numerical robustness, thread safety, determinism -------------
 surfel_nav_test(test_bad_input_matrix test_bad_input_matrix.cpp)

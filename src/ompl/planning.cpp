@@ -2,6 +2,7 @@
 // Copyright (c) 2026, the surfel_nav developers
 #include "surfel_nav/ompl/planning.hpp"
 
+#include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
 #include <ompl/geometric/planners/AnytimePathShortening.h>
 #include <ompl/geometric/planners/est/EST.h>
@@ -26,6 +27,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -120,6 +122,45 @@ std::string fmt(const Eigen::Vector3d& p) {
   return o.str();
 }
 
+/// `s` is the start state `start` (a copy of it: the planners copy the problem's start into their trees).
+bool isState(const ob::State* s, const ob::State* start) {
+  const Eigen::Vector4d a = poseOf(s), b = poseOf(start);
+  return (a.head<3>() - b.head<3>()).norm() <= 1e-9 && std::abs(std::remainder(a[3] - b[3], 2.0 * M_PI)) <= 1e-9;
+}
+
+/// RRTConnect's start tree as its PlannerData gives it (RRTConnect::getPlannerData: start-tree vertices tagged
+/// 1 with edges parent -> child, goal-tree vertices tagged 2): the path from the start to the start-tree node
+/// nearest (3-D) to `goal`. Its motions were all checked from parent to child when the tree grew. Empty when
+/// that node is the start itself.
+og::PathGeometric startTreePath(const og::SimpleSetup& ss, const Eigen::Vector3d& goal) {
+  const ob::SpaceInformationPtr& si = ss.getSpaceInformation();
+  ob::PlannerData data(si);
+  ss.getPlanner()->getPlannerData(data);
+  unsigned int best = ob::PlannerData::INVALID_INDEX;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (unsigned int i = 0; i < data.numVertices(); ++i) {
+    if (data.getVertex(i).getTag() != 1) continue;
+    const double d = (poseOf(data.getVertex(i).getState()).head<3>() - goal).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  og::PathGeometric path(si);
+  if (best == ob::PlannerData::INVALID_INDEX || data.isStartVertex(best)) return path;
+  std::vector<unsigned int> chain{best}, parents;
+  while (!data.isStartVertex(chain.back())) {
+    data.getIncomingEdges(chain.back(), parents);
+    // The one parent in the start tree (a goal-tree vertex only ever has a start-tree vertex as its source
+    // through the connection edge of a solved query).
+    auto it = std::find_if(parents.begin(), parents.end(), [&](unsigned int v) { return data.getVertex(v).getTag() == 1; });
+    if (it == parents.end() || chain.size() > data.numVertices()) return og::PathGeometric(si);  // not a tree
+    chain.push_back(*it);
+  }
+  for (auto v = chain.rbegin(); v != chain.rend(); ++v) path.append(data.getVertex(*v).getState());
+  return path;
+}
+
 }  // namespace
 
 std::vector<std::string> plannerNames() {
@@ -205,6 +246,54 @@ double SurfelPlanner::pathCost(const std::vector<Eigen::Vector4d>& states) const
   return total;
 }
 
+bool SurfelPlanner::solutionFromStart(const ob::State* start, const Eigen::Vector3d& goal, bool* exact,
+                                      og::PathGeometric* path, std::string* message) const {
+  const ob::ProblemDefinitionPtr& pdef = ss_->getProblemDefinition();
+  *path = ss_->getSolutionPath();
+  const std::size_t n = path->getStateCount();
+  bool changed = false;
+  // A path that runs goal to start is turned round, if its motions are valid that way (Dubins curves are not).
+  if (n > 0 && !isState(path->getState(0), start) && isState(path->getState(n - 1), start)) {
+    og::PathGeometric reversed(*path);
+    reversed.reverse();
+    if (reversed.check()) {
+      *path = reversed;
+      changed = true;
+    }
+  }
+  const bool from_start = n > 0 && isState(path->getState(0), start);
+  // RRTConnect (OMPL 1.5.2, RRTConnect::solve) can report as its approximate solution a goal-tree motion, with
+  // the path from the goal to it; it also measures its approximate solutions in the state space's distance,
+  // not the 3-D goal gap that PlanResult reports. Its approximate result is therefore always rebuilt from the
+  // start tree: the path to the start-tree node nearest the goal.
+  const bool rrt_connect = dynamic_cast<const og::RRTConnect*>(ss_->getPlanner().get()) != nullptr;
+  if (rrt_connect && (!*exact || !from_start)) {
+    *path = startTreePath(*ss_, goal);
+    *exact = false;
+    changed = true;
+  } else if (!from_start) {
+    pdef->clearSolutionPaths();
+    *message = "no solution: " + options_.planner + " returned a path that does not begin at the start (" +
+               (n > 0 ? "but at " + fmt(poseOf(path->getState(0)).head<3>()) : std::string("an empty one")) +
+               "); it was discarded";
+    return false;
+  }
+  if (!*exact && path->getStateCount() < 2) {  // an approximate "path" that stays at the start
+    pdef->clearSolutionPaths();
+    *message = "no solution: no state that " + options_.planner +
+               " reached from the start is nearer to the goal than the start itself";
+    return false;
+  }
+  if (changed) {  // OMPL's record of the solution is the path returned, for simpleSetup() users
+    double difference = 0.0;
+    ss_->getGoal()->isSatisfied(path->getState(path->getStateCount() - 1), &difference);
+    pdef->clearSolutionPaths();
+    pdef->addSolutionPath(std::make_shared<og::PathGeometric>(*path), !*exact, *exact ? 0.0 : difference,
+                          ss_->getPlanner()->getName());
+  }
+  return true;
+}
+
 PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector4d& goal) {
   PlanResult r;
   r.planner = options_.planner;
@@ -234,9 +323,11 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
     r.message = std::string("no solution: ") + status.asString();
     return r;
   }
-  og::PathGeometric path = ss_->getSolutionPath();
+  bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
+  og::PathGeometric path(si);
+  if (!solutionFromStart(s.get(), r.goal.pose.head<3>(), &exact, &path, &r.message)) return r;
   const ob::OptimizationObjectivePtr& objective = ss_->getOptimizationObjective();
-  if (options_.simplify && status == ob::PlannerStatus::EXACT_SOLUTION) {
+  if (options_.simplify && exact) {
     // OMPL's vertex reduction and smoothing ignore the objective: keep the simplified path only if the
     // objective does not get worse (it can, with SCOO), so that simplification never undoes the optimiser.
     og::PathGeometric simplified = path;
@@ -269,7 +360,7 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
   r.cost = pathCost(r.states);
   r.goal_gap_m = (r.states.back().head<3>() - r.goal.pose.head<3>()).norm();
   r.solved = true;
-  r.exact = status == ob::PlannerStatus::EXACT_SOLUTION && r.goal_gap_m < options_.goal_tolerance_m + 1e-9;
+  r.exact = exact && r.goal_gap_m < options_.goal_tolerance_m + 1e-9;
   if (!r.exact) r.message = "approximate solution: the path ends " + std::to_string(r.goal_gap_m) + " m from the goal";
   return r;
 }

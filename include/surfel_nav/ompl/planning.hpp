@@ -45,8 +45,20 @@ struct SnappedPose {
 };
 
 /// @brief The outcome of a plan.
+///
+/// `states` is empty or begins at the snapped start (`start.pose`), for every planner; an approximate solution
+/// is a path from the start towards the goal, never one from the goal:
+/// - a planner's path that runs from the goal to the start is reversed (when its motions are valid that way);
+/// - RRTConnect's approximate solution is the path through its start tree to the start-tree node nearest (3-D)
+///   to the goal. (OMPL 1.5.2's RRTConnect can report a goal-tree node instead, with the path from the goal to
+///   it.);
+/// - any other path that does not begin at the start is discarded: `solved` is false, `states` empty, and
+///   `message` says why;
+/// - so is an approximate solution that does not leave the start (for RRTConnect: no start-tree node is nearer
+///   to the goal than the start itself): no path at all rather than a one-state "path".
+/// `goal_gap_m` is always that of the path returned, and simpleSetup()'s solution path is that path too.
 struct PlanResult {
-  bool solved = false;        ///< a path was returned (exact or approximate)
+  bool solved = false;        ///< a path was returned (exact, or approximate with at least two states)
   bool exact = false;         ///< its end is within goal_tolerance_m of the goal
   double goal_gap_m = 0.0;    ///< 3-D distance from the path's end to the goal
   double length_m = 0.0;      ///< 3-D length of the densely interpolated path
@@ -55,7 +67,7 @@ struct PlanResult {
   double time_s = 0.0;        ///< planning time
   std::string planner;
   SnappedPose start, goal;
-  std::vector<Eigen::Vector4d> states;  ///< x, y, z, yaw, at most motion_resolution_m apart
+  std::vector<Eigen::Vector4d> states;  ///< x, y, z, yaw from the start, at most motion_resolution_m apart
   std::string message;        ///< why nothing was found, when not solved
 };
 
@@ -87,6 +99,11 @@ public:
   double pathCost(const std::vector<Eigen::Vector4d>& states) const;
 
 private:
+  /// The solved problem's path, made to begin at `start` (see PlanResult::states); it replaces OMPL's record
+  /// of the solution when it differs. False, with the reason in `message`, when there is none.
+  bool solutionFromStart(const ompl::base::State* start, const Eigen::Vector3d& goal, bool* exact,
+                         ompl::geometric::PathGeometric* path, std::string* message) const;
+
   std::shared_ptr<const Traversability> trav_;
   RobotModel robot_;
   PlannerOptions options_;
