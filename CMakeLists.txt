@@ -26,6 +26,7 @@ add_library(surfel_nav SHARED
   src/map/column_grid.cpp
   src/map/large_buffer.cpp
   src/map/plane_fit.cpp
+  src/map/surface_layers.cpp
   src/map/cost_critics.cpp
   src/map/surfel_map.cpp
   src/map/surfel_map_queries.cpp

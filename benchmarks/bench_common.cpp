@@ -101,7 +101,7 @@ AutoParams autoParams(const std::vector<Eigen::Vector3d>& points) {
   return a;
 }
 
-RobotModel robotFor(const std::string& map_name, double radius_m, double robot_height_m, std::string* note) {
+RobotModel robotFor(const std::string& map_name, double robot_height_m, std::string* note) {
   RobotModel robot;
   std::ostringstream n;
   if (robot_height_m > 0.0) {
@@ -115,11 +115,8 @@ RobotModel robotFor(const std::string& map_name, double radius_m, double robot_h
   } else {
     n << "RobotModel defaults (body 1.0 m, no body check)";
   }
-  if (radius_m > kDefaultRadius + 1e-9) {
-    const double scale = radius_m / kDefaultRadius;
-    robot.critics.height_diff_m.max *= scale;
-    n << "; height-difference range 0.5 m x r_s / 0.6 m = " << robot.critics.height_diff_m.max << " m";
-  }
+  // No critic is rescaled for a larger r_s: the height difference is the step across the fitted plane
+  // (HeightDiff::PlaneStep), which means the same at any r_s.
   if (note) *note = n.str();
   return robot;
 }
@@ -171,7 +168,7 @@ LoadedMap loadMap(const MapOptions& opt) {
   const double radius = opt.radius_m > 0.0 ? opt.radius_m : m.automatic.radius_m;
   m.voxel_overridden = opt.voxel_m > 0.0;
   m.radius_overridden = opt.radius_m > 0.0;
-  m.robot = robotFor(m.name, radius, opt.robot_height_m, &m.robot_note);
+  m.robot = robotFor(m.name, opt.robot_height_m, &m.robot_note);
   SurfelMapParams params = m.robot.mapParams();
   params.sampling_voxel_m = voxel;
   params.neighbor_radius_m = radius;

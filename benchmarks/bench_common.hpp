@@ -76,10 +76,9 @@ struct LoadedMap {
 };
 
 /// The robot used on a map: RobotModel defaults; on "tunnel" and "pier" a 0.5 m body with the body check on (the
-/// scenes' queries are built for it); --robot-height overrides. When r_s exceeds 0.6 m the height-difference
-/// range grows with r_s (the critic is max - min height over a disc of radius r_s, so the same slope gives a
-/// proportionally larger value).
-RobotModel robotFor(const std::string& map_name, double radius_m, double robot_height_m, std::string* note);
+/// scenes' queries are built for it); --robot-height overrides. The critic ranges are the defaults at any r_s
+/// (the height difference is the step across the fitted plane, HeightDiff::PlaneStep).
+RobotModel robotFor(const std::string& map_name, double robot_height_m, std::string* note);
 
 /// Loads or generates the cloud, picks parameters, builds the map. Prints one line to stderr.
 LoadedMap loadMap(const MapOptions& opt);

@@ -84,6 +84,7 @@ int run(int argc, char** argv) {
   look.max_panel_px = image_px;
   look.cost = [&](std::uint32_t i) { return static_cast<double>(map.surfel(i).cost); };
   look.traversable = [&](std::uint32_t i) { return map.surfel(i).traversable(); };
+  look.failed = [&](std::uint32_t i) { return map.surfel(i).failed; };
   char title[256];
   std::snprintf(title, sizeof title, "%s: %zu surfels, %zu traversable, %zu layers",
                 std::filesystem::path(cloud).filename().string().c_str(), s.surfels, s.traversable, s.max_layers);

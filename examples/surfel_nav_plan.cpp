@@ -215,6 +215,7 @@ int run(int argc, char** argv) {
   look.max_panel_px = image_px;
   look.cost = [&](std::uint32_t i) { return static_cast<double>(trav.cost(i)); };  // judged by this robot's critics
   look.traversable = [&](std::uint32_t i) { return trav.traversable(i); };
+  look.failed = [&](std::uint32_t i) { return trav.failed(i); };
   char title[256];
   if (r.solved)
     std::snprintf(title, sizeof title, "%s path: %.1f m, cost %.0f, %s %s, %.2f s", r.exact ? "exact" : "approximate",

@@ -9,6 +9,7 @@ endfunction()
 
 surfel_nav_test(test_cost_critics test_cost_critics.cpp)
 surfel_nav_test(test_surfel_map test_surfel_map.cpp)
+surfel_nav_test(test_surface_layers test_surface_layers.cpp)
 surfel_nav_test(test_bad_input test_bad_input.cpp)
 surfel_nav_test(test_cloud_readers test_cloud_readers.cpp)
 # The scenes' geometry, the public voxel filter / z quantisation, and surfel_nav_scene --voxel / --quantize-z.

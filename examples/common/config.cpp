@@ -200,6 +200,27 @@ const std::vector<Field>& fields() {
             throw std::runtime_error("expected ransac or pca, got '" + s + "'");
         },
         true));
+    f.push_back(num("map.layer_gap_m", "m",
+                    "Vertical gap that separates two surfaces over the same x, y [m]: points under a surfel's own "
+                    "surface across a wider empty gap (a slab's underside, the road under a deck) leave its fit and "
+                    "critics; material above it across such a gap is a ceiling (robot.height_m). Default 0.08.",
+                    [](ToolConfig& c) -> double& { return c.map.layer_gap_m; }, Check::Positive, true));
+    f.push_back(choice(
+        "map.height_diff",
+        "What the height-difference critic measures: plane_step (the step across the fitted plane, the same at any "
+        "r_s and slope) or z_range (the paper's eq. 4, max z - min z, which grows with r_s on a slope). Default "
+        "plane_step.",
+        [](ToolConfig& c) { return std::string(c.map.height_diff == HeightDiff::ZRange ? "z_range" : "plane_step"); },
+        [](ToolConfig& c, const std::string& s) {
+          const std::string l = toLower(s);
+          if (l == "plane_step")
+            c.map.height_diff = HeightDiff::PlaneStep;
+          else if (l == "z_range")
+            c.map.height_diff = HeightDiff::ZRange;
+          else
+            throw std::runtime_error("expected plane_step or z_range, got '" + s + "'");
+        },
+        true));
     f.push_back(num("map.ransac_threshold_m", "m", "RANSAC inlier threshold, point-to-plane distance [m]. Default 0.05.",
                     [](ToolConfig& c) -> double& { return c.map.ransac_threshold_m; }, Check::Positive, true));
     f.push_back(integer("map.ransac_max_iterations",
@@ -251,7 +272,8 @@ const std::vector<Field>& fields() {
     f.push_back(num("robot.width_m", "m", "Footprint across the heading [m] (body check). Default 0.6.",
                     [](ToolConfig& c) -> double& { return c.robot.width_m; }, Check::Positive, false));
     f.push_back(num("robot.height_m", "m",
-                    "Top of the body above the ground [m] (body check: headroom under bridges, tunnels). Default 1.",
+                    "Top of the body above the ground [m]: a surface with material directly above it closer than this is a "
+                    "ceiling (no headroom); the body check also uses it. Default 1.",
                     [](ToolConfig& c) -> double& { return c.robot.height_m; }, Check::Positive, false));
     f.push_back(num("robot.elevation_m", "m",
                     "d_e [m]: height of the robot's reference point (its state, the path's z) above the ground along "
@@ -568,6 +590,7 @@ nlohmann::ordered_json mapParamsJson(const SurfelMapParams& params) {
   cfg.map = params;
   cfg.robot.critics = params.critics;
   cfg.robot.elevation_m = params.elevation_m;
+  cfg.robot.height_m = params.min_headroom_m;
   return configJson(cfg, true);
 }
 

@@ -92,25 +92,30 @@ std::vector<std::string> checkMap(const SurfelMap& map, const Traversability* tr
     w.push_back(m.str());
   }
   std::size_t traversable = 0;
-  std::size_t fails[4] = {0, 0, 0, 0};
+  // The four critics, then the headroom (CriticFlag bits 0-3 and 5).
+  constexpr int kReasons = 5;
+  const std::uint8_t bits[kReasons] = {kTiltFailed, kRoughnessFailed, kHeightDiffFailed, kClearanceFailed, kNoHeadroom};
+  std::size_t fails[kReasons] = {0, 0, 0, 0, 0};
   for (std::uint32_t i = 0; i < n; ++i) {
     const std::uint8_t f = trav ? trav->failed(i) : map.surfel(i).failed;
     if (f == 0) ++traversable;
     if (f & kTooFewPoints) continue;
-    for (int b = 0; b < 4; ++b) fails[b] += (f >> b) & 1u;
+    for (int b = 0; b < kReasons; ++b) fails[b] += (f & bits[b]) ? 1u : 0u;
   }
   const CriticParams& c = trav ? trav->robot().critics : p.critics;
   if (traversable * 20 < n) {  // under 5 %
     std::ostringstream m;
     m << (traversable == 0 ? std::string("no surfel is traversable")
                            : "only " + pct(static_cast<double>(traversable) / n) + " of the surfels are traversable");
-    const char* names[4] = {"tilt", "roughness", "height difference", "ground clearance"};
-    const std::string keys[4] = {"robot.critics.tilt_deg.max = " + num(c.tilt_deg.max, 1) + " deg",
-                                 "robot.critics.roughness_m.max = " + num(c.roughness_m.max, 3) + " m",
-                                 "robot.critics.height_diff_m.max = " + num(c.height_diff_m.max, 2) + " m",
-                                 "robot.critics.clearance_m.max = " + num(c.clearance_m.max, 2) + " m"};
+    const char* names[kReasons] = {"tilt", "roughness", "height difference", "ground clearance", "headroom"};
+    const double height = trav ? trav->robot().height_m : p.min_headroom_m;
+    const std::string keys[kReasons] = {"robot.critics.tilt_deg.max = " + num(c.tilt_deg.max, 1) + " deg",
+                                        "robot.critics.roughness_m.max = " + num(c.roughness_m.max, 3) + " m",
+                                        "robot.critics.height_diff_m.max = " + num(c.height_diff_m.max, 2) + " m",
+                                        "robot.critics.clearance_m.max = " + num(c.clearance_m.max, 2) + " m",
+                                        "robot.height_m = " + num(height, 2) + " m"};
     std::string why;
-    for (int b = 0; b < 4; ++b)
+    for (int b = 0; b < kReasons; ++b)
       if (fails[b] * 10 >= n)
         why += (why.empty() ? "" : ", ") + pct(static_cast<double>(fails[b]) / n) + " fail " + names[b] + " (" + keys[b] + ")";
     if (!why.empty()) m << ": " << why << "; relax those ranges in a --config file only if the robot can take such ground";

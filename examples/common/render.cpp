@@ -13,6 +13,7 @@ constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kInk{40, 40, 40};
 constexpr Rgb kFrame{120, 120, 120};
 constexpr Rgb kNoSurface{222, 222, 222};
+constexpr Rgb kNoHeadroomRgb{140, 80, 200};  // ceilings: non-traversable for want of headroom (violet)
 constexpr Rgb kPath{20, 70, 230};
 constexpr Rgb kStart{0, 150, 255};
 constexpr Rgb kGoal{200, 0, 200};
@@ -261,6 +262,7 @@ void drawLegend(Image& img, int x, int y, double max_cost, bool with_path, bool 
     ly += 18;
   };
   swatch(costRgb(max_cost, max_cost, false), "non-traversable");
+  swatch(kNoHeadroomRgb, "no headroom");
   swatch(kNoSurface, "no surface");
   if (hatched) {
     for (int j = 0; j <= 9; ++j)
@@ -312,7 +314,7 @@ Image renderMap(const SurfelMap& map, const MapLook& look, const PathOverlay* ov
   const int panels_h = (two && stacked) ? 2 * r.h + gap_y : r.h;
   const bool profile = overlay != nullptr;
   const int profile_h = 150, profile_top = top + panels_h + 54;
-  const int legend_h = overlay ? 310 : 256;
+  const int legend_h = overlay ? 328 : 274;
   const int title_scale = Image::textWidth(look.title, 2) <= panels_w + legend_w ? 2 : 1;
   const int width = std::max(left + panels_w + 24 + legend_w, left + Image::textWidth(look.title, title_scale) + 10);
   const int height = std::max(top + legend_h, profile ? profile_top + profile_h + 30 : top + panels_h + 30);
@@ -320,6 +322,7 @@ Image renderMap(const SurfelMap& map, const MapLook& look, const PathOverlay* ov
   // Costs in 64 steps: the eye cannot tell finer ones apart, and the picture compresses far better.
   const double step = look.max_cost / 64.0;
   const auto color = [&](std::uint32_t i) {
+    if (look.failed && (look.failed(i) & kNoHeadroom)) return kNoHeadroomRgb;
     return costRgb(std::round(look.cost(i) / step) * step, look.max_cost, !look.traversable || look.traversable(i));
   };
   img.text(left, title_scale == 2 ? 10 : 14, look.title, kInk, title_scale);

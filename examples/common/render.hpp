@@ -25,6 +25,8 @@ Rgb costRgb(double cost, double max_cost, bool traversable);
 struct MapLook {
   std::function<double(std::uint32_t)> cost;
   std::function<bool(std::uint32_t)> traversable;
+  /// CriticFlag bits of each surfel (optional): ceilings (kNoHeadroom) get a colour of their own.
+  std::function<std::uint8_t(std::uint32_t)> failed;
   double max_cost = 255.0;
   std::string title;
   int max_panel_px = 900;  ///< the longer side of a panel, in pixels

@@ -72,25 +72,34 @@ double CostCritics::tiltDeg(const Eigen::Vector3f& n) {
 }
 
 CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const float* x, const float* y,
-                                  const float* z, std::size_t n) {
+                                  const float* z, std::size_t n, HeightDiff height_diff, float z_quantum) {
   CriticValues c;
   c.tilt_deg = tiltDeg(normal);
   if (n == 0) return c;
   const float inv_len = 1.f / normal.norm();  // eqs. 3 and 5 divide by sqrt(A^2 + B^2 + C^2)
   const float nx = normal.x() * inv_len, ny = normal.y() * inv_len, nz = normal.z() * inv_len, dd = d * inv_len;
   float sum_abs = 0.f, max_above = -std::numeric_limits<float>::infinity();
+  float min_below = std::numeric_limits<float>::infinity();
+  // A quantised height is anywhere within half a step of the true one: that much of each distance is the
+  // grid's, not the ground's.
+  const float half_q = 0.5f * z_quantum;
   float zmin = z[0], zmax = z[0];
-#pragma omp simd reduction(+ : sum_abs) reduction(max : max_above, zmax) reduction(min : zmin)
+#pragma omp simd reduction(+ : sum_abs) reduction(max : max_above, zmax) reduction(min : zmin, min_below)
   for (std::size_t i = 0; i < n; ++i) {
     const float dist = nx * x[i] + ny * y[i] + nz * z[i] + dd;
-    sum_abs += std::abs(dist);
+    sum_abs += std::max(0.f, std::abs(dist) - half_q);
     max_above = std::max(max_above, dist);
+    min_below = std::min(min_below, dist);
     zmin = std::min(zmin, z[i]);
     zmax = std::max(zmax, z[i]);
   }
   c.roughness_m = static_cast<double>(sum_abs) / static_cast<double>(n);  // eq. 3: mean |point-to-plane distance|
-  c.height_diff_m = static_cast<double>(zmax) - zmin;                    // eq. 4: max z - min z
-  c.clearance_m = std::max(0.0, static_cast<double>(max_above));         // eq. 5: farthest point above the plane
+  // eq. 4 measures max z - min z, which on a plain slope is 2 r_s tan(tilt): the tilt counted twice. The step
+  // across the fitted plane means the same at any r_s and on any slope.
+  c.height_diff_m = std::max(0.0, (height_diff == HeightDiff::ZRange ? static_cast<double>(zmax) - zmin
+                                                                      : static_cast<double>(max_above) - min_below) -
+                                          2.0 * half_q);
+  c.clearance_m = std::max(0.0, static_cast<double>(max_above) - half_q);  // eq. 5: farthest point above the plane
   return c;
 }
 
@@ -124,6 +133,7 @@ std::string CostCritics::describe(std::uint8_t flags) {
   add(kHeightDiffFailed, "height difference");
   add(kClearanceFailed, "ground clearance");
   add(kTooFewPoints, "too few points");
+  add(kNoHeadroom, "no headroom");
   return s;
 }
 

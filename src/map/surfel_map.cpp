@@ -9,6 +9,7 @@
 
 #include "map/large_buffer.hpp"
 #include "map/plane_fit.hpp"
+#include "map/surface_layers.hpp"
 #include "map/surfel_map_impl.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
@@ -102,6 +103,10 @@ void SurfelMapParams::validate() const {
   requirePositive("waffle_step_m (s_size)", waffle_step_m);
   requirePositive("volume_thickness_m", volume_thickness_m);
   requirePositive("ransac_threshold_m", ransac_threshold_m);
+  requirePositive("layer_gap_m", layer_gap_m);
+  requireNonNegative("min_headroom_m", min_headroom_m);
+  if (static_cast<std::uint8_t>(height_diff) > static_cast<std::uint8_t>(HeightDiff::ZRange))
+    throw ParameterError("parameter 'height_diff' is not a HeightDiff value");
   if (ransac_max_iterations < 1)
     throw ParameterError("parameter 'ransac_max_iterations' must be >= 1, got " + std::to_string(ransac_max_iterations));
   if (!(ransac_confidence > 0.0 && ransac_confidence < 1.0))
@@ -121,6 +126,8 @@ void SurfelMapParams::validate() const {
                                 {"waffle_step_m (s_size)", waffle_step_m},
                                 {"volume_thickness_m", volume_thickness_m},
                                 {"ransac_threshold_m", ransac_threshold_m},
+                                {"layer_gap_m", layer_gap_m},
+                                {"min_headroom_m", min_headroom_m},
                                 {"preprocess.voxel_leaf_m", preprocess.voxel_leaf_m}})
     requireAtMostMapExtent(name, v);
   CostCritics{critics};  // validates ranges and weights
@@ -242,10 +249,26 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     });
   }
 
-  // Surfels: plane fit on the r_s-neighbourhood from the original cloud, then the critics (eqs. 1-6).
+  // Surfels: plane fit on the r_s-neighbourhood from the original cloud, then the critics (eqs. 1-6), on the
+  // points of the surfel's own surface only (surface_layers.hpp), and the headroom above it.
   impl->surfels.resize(centres.size());
   const float r2 = rs * rs;
   const std::int64_t m = static_cast<std::int64_t>(centres.size());
+  // A cloud stored on a height grid has terraces of one height step q. When q is coarser than the RANSAC band
+  // (0.75 q > ransac_threshold_m), RANSAC fits one terrace's flat top; least squares over the staircase follows
+  // the ramp it steps along.
+  impl->stats.z_quantum_m = detail::detectZQuantum(impl->points.zs(), impl->points.size());
+  const float z_quantum = static_cast<float>(impl->stats.z_quantum_m);
+  const bool ransac = params.plane_fit == PlaneFit::Ransac && 0.75 * impl->stats.z_quantum_m <= params.ransac_threshold_m;
+  // On a height grid, one step q between neighbouring points is the grid's: surfaces are a wider gap apart.
+  const float gap = static_cast<float>(params.layer_gap_m + impl->stats.z_quantum_m);
+  const float inlier_band =
+      ransac ? static_cast<float>(params.ransac_threshold_m) : std::numeric_limits<float>::infinity();
+  const float headroom_search = static_cast<float>(params.headroomSearch());
+  const float headroom_radius = static_cast<float>(0.5 * std::sqrt(2.0) * params.sampling_voxel_m);  // the d_s cell
+  const auto fit = [&](const detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
+    return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch) : detail::fitPlanePca(nb);
+  };
   // In slices, with progress reported between them (outside any parallel region, so that an exception
   // thrown by the callback cannot cross OpenMP). Each surfel depends on its index only: same map.
   constexpr double kFitStart = 0.25, kFitEnd = 0.95;
@@ -259,38 +282,50 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     {
       detail::Neighborhood nb;
       std::vector<float> scratch;
+      std::vector<std::uint32_t> column_start;
+      detail::LayerScratch layers;
       const float *px = impl->points.xs(), *py = impl->points.ys(), *pz = impl->points.zs();
 #pragma omp for schedule(dynamic, 512)
       for (std::int64_t i = lo_i; i < hi_i; ++i) {
         const Eigen::Vector3f& c = centres[i];
         nb.clear();
-        // Surfel-local coordinates keep float precision.
+        column_start.clear();
+        // Surfel-local coordinates keep float precision; one run of nb per point-grid column.
         impl->points.forEachRange(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t b, std::uint32_t e) {
+          column_start.push_back(static_cast<std::uint32_t>(nb.size()));
           nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
         });
+        column_start.push_back(static_cast<std::uint32_t>(nb.size()));
         Surfel& s = impl->surfels[i];
         s.center = c.cast<double>() + impl->origin;
-        s.num_neighbors = static_cast<std::uint32_t>(nb.size());
+        s.headroom_m = headroom_search;
+        const auto enough = [&] { return nb.size() >= static_cast<std::size_t>(params.min_neighbors); };
         detail::Plane plane;
-        if (nb.size() >= static_cast<std::size_t>(params.min_neighbors)) {
-          plane = params.plane_fit == PlaneFit::Ransac
-                      ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch)
-                      : detail::fitPlanePca(nb);
+        if (enough()) plane = fit(nb, i, scratch);
+        // Other surfaces under this one leave the neighbourhood; the plane is fitted again without them if they
+        // shaped it (RANSAC: some were inliers; least squares: always), twice at most: the second fit can
+        // reveal a column the first mixed up.
+        for (int pass = 0; pass < 2 && plane.ok; ++pass) {
+          const detail::LayerDrop drop = detail::dropLowerLayers(nb, column_start, plane, gap, inlier_band, layers);
+          if (drop.dropped_inliers == 0) break;
+          plane = enough() ? fit(nb, i, scratch) : detail::Plane{};
         }
+        s.num_neighbors = static_cast<std::uint32_t>(nb.size());
         if (!plane.ok) {
           s.failed = kTooFewPoints;
           s.cost = static_cast<float>(params.critics.max_cost);
           continue;
         }
-        const CriticValues v =
-            CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size());
+        const CriticValues v = CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(),
+                                                    nb.size(), params.height_diff, z_quantum);
         s.normal = plane.normal;
         s.tilt_deg = static_cast<float>(v.tilt_deg);
         s.roughness_m = static_cast<float>(v.roughness_m);
         s.height_diff_m = static_cast<float>(v.height_diff_m);
         s.clearance_m = static_cast<float>(v.clearance_m);
-        s.failed = critics.failedCritics(v);
-        s.cost = static_cast<float>(critics.cost(v));
+        s.headroom_m = detail::measureHeadroom(impl->points, c, plane.normal, headroom_radius, gap, headroom_search, layers);
+        s.failed = static_cast<std::uint8_t>(critics.failedCritics(v) | headroomFlag(s.headroom_m, params.min_headroom_m));
+        s.cost = s.failed ? static_cast<float>(params.critics.max_cost) : static_cast<float>(critics.cost(v));
       }
     }
   }
@@ -312,7 +347,9 @@ void finalize(SurfelMap::Impl& impl) {
   impl.half_thickness = static_cast<float>(0.5 * p.volume_thickness_m);
   impl.waffle_half =
       static_cast<float>((std::floor(0.5 * p.volume_thickness_m / p.waffle_step_m) + 0.5) * p.waffle_step_m);
-  impl.layer_gap = static_cast<float>(p.neighbor_radius_m);
+  // Two layers over one x, y are at least a slab apart: the build separates surfaces at empty gaps wider than
+  // layer_gap_m between their points, and their fitted planes are that far apart plus the points' spread.
+  impl.layer_gap = static_cast<float>(1.5 * (p.layer_gap_m + impl.stats.z_quantum_m));
   const std::size_t n = impl.surfels.size();
   reserveLarge(impl.elevated, n);
   impl.elevated.resize(n);

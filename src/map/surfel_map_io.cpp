@@ -22,7 +22,7 @@ namespace surfel_nav {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'N', 'A', 'V', 'M', 'A', 'P', '1'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: layer gap, headroom, height-difference mode, z quantum
 
 std::uint64_t fnv1a(const char* data, std::size_t n) {
   std::uint64_t h = 1469598103934665603ull;
@@ -99,6 +99,9 @@ void putParams(Writer& w, const SurfelMapParams& p) {
   w.put(p.waffle_step_m);
   w.put(p.volume_thickness_m);
   w.put(p.surface_reach_m);
+  w.put(static_cast<std::uint8_t>(p.height_diff));
+  w.put(p.layer_gap_m);
+  w.put(p.min_headroom_m);
 }
 
 SurfelMapParams getParams(Reader& r) {
@@ -129,6 +132,11 @@ SurfelMapParams getParams(Reader& r) {
   p.waffle_step_m = r.get<double>();
   p.volume_thickness_m = r.get<double>();
   p.surface_reach_m = r.get<double>();
+  const auto hd = r.get<std::uint8_t>();
+  if (hd > static_cast<std::uint8_t>(HeightDiff::ZRange)) r.fail("unknown height-difference mode " + std::to_string(hd));
+  p.height_diff = static_cast<HeightDiff>(hd);
+  p.layer_gap_m = r.get<double>();
+  p.min_headroom_m = r.get<double>();
   return p;
 }
 
@@ -144,6 +152,7 @@ void SurfelMap::save(const std::string& path) const {
   w.put(static_cast<std::uint64_t>(m.stats.points_in));
   w.put(static_cast<std::uint64_t>(m.stats.points_used));
   w.put(0.0);  // build_seconds is a property of a build, not of the map: identical maps give identical files
+  w.put(m.stats.z_quantum_m);
   w.put(static_cast<std::uint64_t>(m.surfels.size()));
   for (const Surfel& s : m.surfels) {
     for (int k = 0; k < 3; ++k) w.put(s.center[k]);
@@ -155,6 +164,7 @@ void SurfelMap::save(const std::string& path) const {
     w.put(s.cost);
     w.put(s.num_neighbors);
     w.put(s.failed);
+    w.put(s.headroom_m);
   }
   w.put(static_cast<std::uint64_t>(m.points.size()));
   for (std::uint32_t s = 0; s < m.points.size(); ++s)
@@ -198,8 +208,11 @@ SurfelMap SurfelMap::load(const std::string& path) {
   impl->stats.points_in = r.get<std::uint64_t>();
   impl->stats.points_used = r.get<std::uint64_t>();
   impl->stats.build_seconds = r.get<double>();
+  impl->stats.z_quantum_m = r.get<double>();
+  if (!(impl->stats.z_quantum_m >= 0.0 && impl->stats.z_quantum_m <= detail::kMaxLocalExtent))
+    r.fail("invalid z quantum");
   const auto ns = r.get<std::uint64_t>();
-  constexpr std::size_t kSurfelBytes = 3 * 8 + 3 * 4 + 5 * 4 + 4 + 1;
+  constexpr std::size_t kSurfelBytes = 3 * 8 + 3 * 4 + 5 * 4 + 4 + 1 + 4;
   if (ns > r.remaining() / kSurfelBytes) r.fail("surfel count exceeds the file size");
   detail::reserveLarge(impl->surfels, ns);
   impl->surfels.resize(ns);
@@ -213,6 +226,7 @@ SurfelMap SurfelMap::load(const std::string& path) {
     s.cost = r.get<float>();
     s.num_neighbors = r.get<std::uint32_t>();
     s.failed = r.get<std::uint8_t>();
+    s.headroom_m = r.get<float>();
     if (!s.center.allFinite() || !s.normal.allFinite() || !std::isfinite(s.cost)) r.fail("non-finite surfel");
     // What the builder guarantees, so that a loaded map is as good as a built one: a unit normal pointing up
     // (n_z >= 0), finite non-negative critics, a cost in [0, M], a centre inside the local frame.
@@ -221,6 +235,9 @@ SurfelMap SurfelMap::load(const std::string& path) {
         !std::isfinite(s.tilt_deg + s.roughness_m + s.height_diff_m + s.clearance_m))
       r.fail("surfel critic values are not finite and non-negative");
     if (!(s.cost >= 0.0f && s.cost <= impl->params.critics.max_cost)) r.fail("surfel cost outside [0, max_cost]");
+    if (!(s.headroom_m >= 0.0f && s.headroom_m <= impl->params.headroomSearch() * (1 + 1e-6)))
+      r.fail("surfel headroom outside [0, the map's headroom search height]");
+    if (s.failed >= 2 * kNoHeadroom) r.fail("unknown surfel critic flags " + std::to_string(s.failed));
     if (!((s.center - impl->origin).cwiseAbs().maxCoeff() <= detail::kMaxLocalExtent))
       r.fail("surfel centre outside the map's local frame");
   }
@@ -276,13 +293,15 @@ void SurfelMap::exportCostCloud(const std::string& path) const {
   writeFileAtomically(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\n"
         << "comment surfel_nav cost-coloured surfels; cost in [0, " << m.params.critics.max_cost
-        << "], traversable 0/1\n"
+        << "], traversable 0/1; failed: CriticFlag bits (1 tilt, 2 roughness, 4 height difference, 8 ground "
+           "clearance, 16 too few points, 32 no headroom)\n"
         << "element vertex " << m.surfels.size() << "\n"
         << "property double x\nproperty double y\nproperty double z\n"
         << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
         << "property float nx\nproperty float ny\nproperty float nz\n"
         << "property float cost\nproperty float tilt_deg\nproperty float roughness_m\n"
         << "property float height_diff_m\nproperty float clearance_m\nproperty uchar traversable\n"
+        << "property float headroom_m\nproperty uchar failed\n"
         << "end_header\n";
     Writer w;
     for (const Surfel& s : m.surfels) {
@@ -296,6 +315,8 @@ void SurfelMap::exportCostCloud(const std::string& path) const {
       w.put(s.height_diff_m);
       w.put(s.clearance_m);
       w.put(static_cast<std::uint8_t>(s.traversable()));
+      w.put(s.headroom_m);
+      w.put(s.failed);
     }
     out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size()));
   });

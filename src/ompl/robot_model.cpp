@@ -29,6 +29,7 @@ MotionModel parseMotionModel(const std::string& name) {
 SurfelMapParams RobotModel::mapParams(SurfelMapParams base) const {
   base.critics = critics;
   base.elevation_m = elevation_m;
+  base.min_headroom_m = height_m;
   return base;
 }
 

@@ -17,14 +17,20 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
     throw ParameterError("the map's elevation d_e (" + std::to_string(map_->params().elevation_m) +
                          " m) differs from the robot's (" + std::to_string(robot_.elevation_m) +
                          " m): build the map with robot.mapParams()");
+  if (robot_.height_m > map_->params().headroomSearch() + 1e-9)
+    throw ParameterError("the robot (height_m " + std::to_string(robot_.height_m) +
+                         " m) is taller than the headroom the map measured (" +
+                         std::to_string(map_->params().headroomSearch()) + " m): build the map with robot.mapParams()");
   const CostCritics critics(robot_.critics);
   const std::size_t n = map_->size();
   failed_.resize(n);
   cost_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Surfel& s = map_->surfel(i);
-    // Surfels without a plane stay non-traversable; the others are judged by the robot's own ranges.
-    failed_[i] = (s.failed & kTooFewPoints) ? static_cast<std::uint8_t>(kTooFewPoints) : critics.failedCritics(s.critics());
+    // Surfels without a plane stay non-traversable; the others are judged by the robot's own ranges and height.
+    failed_[i] = (s.failed & kTooFewPoints)
+                     ? static_cast<std::uint8_t>(kTooFewPoints)
+                     : static_cast<std::uint8_t>(critics.failedCritics(s.critics()) | headroomFlag(s.headroom_m, robot_.height_m));
     cost_[i] = failed_[i] ? static_cast<float>(robot_.critics.max_cost) : static_cast<float>(critics.cost(s.critics()));
     if (!failed_[i]) traversable_.push_back(static_cast<std::uint32_t>(i));
   }

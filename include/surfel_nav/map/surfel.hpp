@@ -14,7 +14,14 @@ enum CriticFlag : std::uint8_t {
   kHeightDiffFailed = 1u << 2,
   kClearanceFailed = 1u << 3,
   kTooFewPoints = 1u << 4,  ///< fewer than `min_neighbors` points, or no plane could be fitted.
+  kNoHeadroom = 1u << 5,    ///< material directly above, closer than the robot's height: a ceiling, not a floor.
 };
+
+/// @brief kNoHeadroom when a surfel's free height above it is below what the robot needs (`needed_m`, its
+/// height; 0 never flags).
+inline std::uint8_t headroomFlag(float headroom_m, double needed_m) {
+  return headroom_m < needed_m ? static_cast<std::uint8_t>(kNoHeadroom) : std::uint8_t{0};
+}
 
 /// @brief The four critics of one surfel (paper eqs. 2-5).
 struct CriticValues {
@@ -35,6 +42,9 @@ struct Surfel {
   float cost = 0.f;               ///< J_s in [0, M]; M when non-traversable.
   std::uint32_t num_neighbors = 0;///< Points within r_s used for the fit.
   std::uint8_t failed = 0;        ///< CriticFlag bits; 0 means traversable.
+  /// Free height above the surface: distance along the normal to the lowest material directly above it
+  /// (across a gap of layer_gap_m), at most SurfelMapParams::headroomSearch() (nothing found below that).
+  float headroom_m = 0.f;
 
   bool traversable() const { return failed == 0; }
   CriticValues critics() const { return {tilt_deg, roughness_m, height_diff_m, clearance_m}; }

@@ -19,6 +19,16 @@ enum class PlaneFit : std::uint8_t {
   Pca,     ///< Least squares (PCA) on all neighbours.
 };
 
+/// @brief What the height-difference critic hd_s measures.
+enum class HeightDiff : std::uint8_t {
+  /// The step across the surface: the range of the neighbours' signed distances to the fitted plane. A step,
+  /// kerb or drop-off of height h gives h at any r_s and on any slope; a plain slope gives ~0 (its tilt is the
+  /// tilt critic's). The default.
+  PlaneStep,
+  /// The paper's eq. 4: max z - min z of the neighbourhood. On a slope of angle a it grows as 2 r_s tan(a).
+  ZRange,
+};
+
 /// @brief Optional clean-up of the raw cloud before the surfels are built.
 struct PreprocessParams {
   /// Drop points with a NaN or Inf coordinate. Always on: a map cannot use them.
@@ -35,7 +45,7 @@ struct PreprocessParams {
 struct CriticParams {
   CriticRange tilt_deg{0.0, 20.0};     ///< t_s, max of roll and pitch of the surfel normal (eq. 2).
   CriticRange roughness_m{0.0, 0.08};  ///< pd_s, mean point distance to the surfel plane (eq. 3).
-  CriticRange height_diff_m{0.0, 0.5}; ///< hd_s, max minus min point height in the neighbourhood (eq. 4).
+  CriticRange height_diff_m{0.0, 0.5}; ///< hd_s, the step within the neighbourhood (SurfelMapParams::height_diff).
   CriticRange clearance_m{0.0, 0.2};   ///< gc_s, farthest point above the plane along the normal (eq. 5).
   double w_tilt = 0.25;       ///< w_t of eq. 6.
   double w_roughness = 0.25;  ///< w_pd of eq. 6.
@@ -67,6 +77,20 @@ struct SurfelMapParams {
   int ransac_max_iterations = 64;
   double ransac_confidence = 0.999;
   CriticParams critics;
+  /// What hd_s measures: the step across the fitted plane (default) or the paper's z range (eq. 4).
+  HeightDiff height_diff = HeightDiff::PlaneStep;
+  /// Vertical gap that separates two surfaces over the same x, y [m]. In each column (d_s wide) of a surfel's
+  /// neighbourhood, points below the surfel's own surface across an empty gap wider than this (a slab's
+  /// underside, the road under a deck, the floor under a gallery) belong to another surface: they leave the
+  /// plane fit and the critics. Material above the surface across such a gap is a ceiling (min_headroom_m).
+  double layer_gap_m = 0.08;
+  /// Free height a surfel needs above it [m]: a surfel with material directly above it (within the d_s cell,
+  /// across a gap of layer_gap_m) closer than this is a ceiling, flagged kNoHeadroom. 0 disables the flag.
+  /// RobotModel::mapParams() sets it to the robot's height.
+  double min_headroom_m = 1.0;
+  /// Headroom is measured up to max(min_headroom_m, this) above each surfel [m]; robots taller than
+  /// headroomSearch() need a map built with their mapParams().
+  static constexpr double kHeadroomSearchM = 2.0;
   /// d_e: elevation of the surfel layer above the surface along the normal (paper eq. 7) [m].
   double elevation_m = 0.2;
   /// s_size: step between stacked surfels of the "waffle" occupancy volume [m].
@@ -84,6 +108,7 @@ struct SurfelMapParams {
 
   double discRadius() const { return disc_radius_m > 0.0 ? disc_radius_m : 0.5 * sampling_voxel_m; }
   double surfaceReach() const { return surface_reach_m > 0.0 ? surface_reach_m : sampling_voxel_m; }
+  double headroomSearch() const { return min_headroom_m > kHeadroomSearchM ? min_headroom_m : kHeadroomSearchM; }
 
   /// Throws ParameterError naming the offending parameter and value.
   void validate() const;

@@ -26,7 +26,7 @@ struct RobotModel {
   double turning_radius_m = 2.0;  ///< Dubins / Reeds-Shepp minimum turning radius.
   double length_m = 1.0;          ///< Footprint along the heading.
   double width_m = 0.6;           ///< Footprint across the heading.
-  double height_m = 1.0;          ///< Top of the body above the ground.
+  double height_m = 1.0;          ///< Top of the body above the ground; less headroom is a ceiling (kNoHeadroom).
   /// Critic ranges and weights the robot accepts; `critics.clearance_m.max` is its ground clearance (the
   /// underside of the body above the ground) and `critics.tilt_deg.max` its max roll / pitch.
   CriticParams critics;
@@ -42,7 +42,8 @@ struct RobotModel {
   double groundClearance() const { return critics.clearance_m.max; }
   double maxTiltDeg() const { return critics.tilt_deg.max; }
 
-  /// Map parameters whose critic ranges, weights and d_e are this robot's (everything else from `base`).
+  /// Map parameters whose critic ranges, weights, d_e and min_headroom_m (its height) are this robot's
+  /// (everything else from `base`).
   SurfelMapParams mapParams(SurfelMapParams base = {}) const;
 
   /// @throws ParameterError naming the first invalid value.

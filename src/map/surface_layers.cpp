@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include "map/surface_layers.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <functional>
+
+namespace surfel_nav::detail {
+
+namespace {
+
+/// Necessary condition for a gap wider than `gap` between two consecutive values of [b, e) (range [lo, hi]):
+/// bins of gap / 2 over the range leave one empty (any gap wider than `gap` holds a whole bin). Saves sorting
+/// the columns of continuous ground.
+bool hasEmptyBin(const float* b, const float* e, float lo, float hi, float gap) {
+  const float inv = 2.f / gap;
+  const float bins = std::ceil((hi - lo) * inv);
+  if (!(bins <= 64.f)) return true;  // too tall to tell cheaply: sort it
+  const int nb = std::max(1, static_cast<int>(bins));
+  std::uint64_t mask = 0;
+  for (const float* v = b; v < e; ++v) mask |= std::uint64_t{1} << std::min(nb - 1, static_cast<int>((*v - lo) * inv));
+  const std::uint64_t full = nb == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << nb) - 1;
+  return mask != full;
+}
+
+}  // namespace
+
+LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_start, const Plane& plane, float gap,
+                          float inlier_band, LayerScratch& s) {
+  LayerDrop r;
+  const std::size_t n = nb.size();
+  if (n < 2 || column_start.size() < 2) return r;
+  const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
+  const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
+  s.dist.resize(n);
+  float* dist = s.dist.data();
+  float lowest = std::numeric_limits<float>::infinity();
+#pragma omp simd reduction(min : lowest)
+  for (std::size_t i = 0; i < n; ++i) {
+    dist[i] = nx * x[i] + ny * y[i] + nz * z[i] + d;
+    lowest = std::min(lowest, dist[i]);
+  }
+  const float own = d;  // the centre, the origin of nb's frame, is a point of the surface
+  // Only points more than one gap below the centre can be another surface's (the fast path of most surfels).
+  if (!(lowest < own - gap)) return r;
+
+  s.keep.assign(n, 1);
+  for (std::size_t k = 0; k + 1 < column_start.size(); ++k) {
+    const std::uint32_t b = column_start[k], e = column_start[k + 1];
+    if (e - b < 2) continue;
+    const auto [lo, hi] = std::minmax_element(dist + b, dist + e);
+    if (*hi - *lo <= gap || !(*lo < own - gap)) continue;  // one cluster, or nothing a gap below the centre
+    if (!hasEmptyBin(dist + b, dist + e, *lo, *hi, gap)) continue;  // no gap wider than `gap`: one cluster
+    // The column's distances, top down; clusters split at gaps wider than `gap`; the surface's is the
+    // nearest to `own`, and everything below its lowest point goes.
+    s.sorted.assign(dist + b, dist + e);
+    std::sort(s.sorted.begin(), s.sorted.end(), std::greater<float>());
+    const std::size_t m = s.sorted.size();
+    std::size_t first = 0;
+    float best = std::numeric_limits<float>::infinity(), cut = -std::numeric_limits<float>::infinity();
+    for (std::size_t j = 1; j <= m; ++j) {
+      if (j < m && s.sorted[j - 1] - s.sorted[j] <= gap) continue;
+      const float top = s.sorted[first], bottom = s.sorted[j - 1];
+      const float off = own > top ? own - top : (own < bottom ? bottom - own : 0.f);
+      if (off < best) {  // strict: of two equally near clusters the upper one is the surface
+        best = off;
+        cut = bottom;
+      }
+      first = j;
+    }
+    for (std::uint32_t i = b; i < e; ++i)
+      if (dist[i] < cut) {
+        s.keep[i] = 0;
+        ++r.dropped;
+        r.dropped_inliers += std::abs(dist[i]) <= inlier_band;
+      }
+  }
+  if (r.dropped == 0) return r;
+  // Compact in place, keeping the column order and the column starts consistent.
+  std::vector<std::uint32_t>& starts = column_start;
+  std::size_t out = 0, k = 0;
+  float *ox = nb.x.data(), *oy = nb.y.data(), *oz = nb.z.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    while (k < starts.size() && starts[k] == i) starts[k++] = static_cast<std::uint32_t>(out);
+    if (!s.keep[i]) continue;
+    ox[out] = ox[i];
+    oy[out] = oy[i];
+    oz[out] = oz[i];
+    ++out;
+  }
+  while (k < starts.size()) starts[k++] = static_cast<std::uint32_t>(out);
+  nb.n = out;
+  return r;
+}
+
+float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
+                      float gap, float search, LayerScratch& s) {
+  // Steep faces (over 60 deg) have no "above": their tilt already rules them out.
+  if (normal.z() < 0.5f) return search;
+  s.heights.clear();
+  const float r2 = radius * radius;
+  const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
+  grid.forEachRange(c.x(), c.y(), radius, c.z() - gap - radius, c.z() + search + radius,
+                    [&](std::uint32_t b, std::uint32_t e) {
+                      for (std::uint32_t k = b; k < e; ++k) {
+                        const float qx = px[k] - c.x(), qy = py[k] - c.y(), qz = pz[k] - c.z();
+                        if (qx * qx + qy * qy > r2) continue;
+                        const float h = normal.x() * qx + normal.y() * qy + normal.z() * qz;
+                        if (h >= -gap && h <= search) s.heights.push_back(h);
+                      }
+                    });
+  std::sort(s.heights.begin(), s.heights.end());
+  // The surface's own points are the run from the lowest with steps <= gap; past the first wider gap is the
+  // ceiling.
+  for (std::size_t k = 1; k < s.heights.size(); ++k)
+    if (s.heights[k] - s.heights[k - 1] > gap) return s.heights[k];
+  return search;
+}
+
+double detectZQuantum(const float* z, std::size_t n) {
+  constexpr std::size_t kSample = 65536;
+  constexpr double kMerge = 1e-4, kMinStep = 0.01, kLatticeTolerance = 0.05;
+  if (n < 4) return 0.0;
+  const std::size_t stride = std::max<std::size_t>(1, n / kSample);
+  std::vector<float> v;
+  v.reserve(n / stride + 1);
+  for (std::size_t i = 0; i < n; i += stride) v.push_back(z[i]);
+  std::sort(v.begin(), v.end());
+  std::vector<double> levels;
+  for (const float h : v)
+    if (levels.empty() || h - levels.back() > kMerge) levels.push_back(h);
+  if (levels.size() < 4) return 0.0;
+  double q = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < levels.size(); ++k) q = std::min(q, levels[k] - levels[k - 1]);
+  if (!(q >= kMinStep)) return 0.0;
+  for (std::size_t k = 1; k < levels.size(); ++k) {
+    const double g = levels[k] - levels[k - 1];
+    if (std::abs(g - std::round(g / q) * q) > kLatticeTolerance * q) return 0.0;
+  }
+  const double slots = std::round((levels.back() - levels.front()) / q) + 1.0;
+  if (2.0 * static_cast<double>(levels.size()) < slots) return 0.0;
+  return q;
+}
+
+}  // namespace surfel_nav::detail

@@ -1,0 +1,56 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// Which points of a neighbourhood are the surfel's own surface, and what lies above it: the rules that let
+// one map hold a deck, its underside and the road below at the same x, y (README, "How it works").
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "map/column_grid.hpp"
+#include "map/plane_fit.hpp"
+
+namespace surfel_nav::detail {
+
+/// Reusable per-thread buffers of the layer rules (they only grow).
+struct LayerScratch {
+  std::vector<float> dist;
+  std::vector<float> sorted;
+  std::vector<std::uint8_t> keep;
+  std::vector<float> heights;
+};
+
+/// What dropLowerLayers() removed: points, and those of them within the fit's inlier band.
+struct LayerDrop {
+  std::size_t dropped = 0;
+  std::size_t dropped_inliers = 0;
+};
+
+/// Removes from `nb` the points that lie under the surfel's own surface in the same column, across an empty
+/// gap wider than `gap` along the plane's normal: another surface (a slab's underside, the road under a deck).
+/// `column_start` holds, per point-grid column the neighbourhood was gathered from, the index of its first
+/// point in `nb` (and nb.size() last). In each column the points are split into clusters at gaps > `gap` in
+/// their signed distance to `plane`; the surface's cluster is the one nearest the centre's own distance
+/// (plane.d: nb is centred on the surfel centre, a point of the surface); clusters below it are dropped,
+/// clusters above it are kept (walls, kerbs, overhangs: the critics must see them), and columns with a single
+/// cluster (a drop-off, a step down: no surface above them) are kept whole. Only neighbourhoods with a point
+/// more than `gap` below the centre are examined. Compacts `nb` and `column_start` in place and returns
+/// how many points were dropped, and how many of them were within `inlier_band` of the plane (the points
+/// that shaped the fit: a plane none of whose inliers went is still the fit of what is left).
+LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_start, const Plane& plane, float gap,
+                          float inlier_band, LayerScratch& scratch);
+
+/// Free height above the surfel centre c (local frame) on `plane`'s orientation: over the points of `grid`
+/// within `radius` of c horizontally, their heights along the normal above c are sorted; the surface's own
+/// points are the run from the lowest (>= -gap) with steps <= gap; the first point past a wider gap is the
+/// ceiling. Returns its height, or `search` when there is none up to `search`.
+float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
+                      float gap, float search, LayerScratch& scratch);
+
+/// The height step of a z-quantised cloud (one stored on a height or voxel grid): when the points' distinct
+/// heights (to 0.1 mm) are at least 4, at least 1 cm apart, all on one lattice of step q (to 5 % of q) and
+/// fill at least half of its levels over their range, returns q; otherwise 0. Reads a fixed, evenly spaced
+/// sample of at most 65,536 points: deterministic.
+double detectZQuantum(const float* z, std::size_t n);
+
+}  // namespace surfel_nav::detail
