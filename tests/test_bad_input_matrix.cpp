@@ -314,13 +314,13 @@ std::string forged(std::string bytes, std::size_t offset, const void* value, std
 }
 
 // Byte offsets in the saved-map format (src/map/surfel_map_io.cpp): magic 8, version u32, then the
-// parameters (205 bytes: d_s is the 4th value, at 32), origin (24), stats (24), surfel count, surfels of 61
+// parameters (222 bytes: d_s is the 4th value, at 32), origin (24), stats (32), surfel count, surfels of 65
 // bytes, point count, points of 12 bytes, checksum.
 constexpr std::size_t kVersionOffset = 8;
 constexpr std::size_t kSamplingVoxelOffset = 32;
-constexpr std::size_t kSurfelCountOffset = 12 + 205 + 24 + 24;
+constexpr std::size_t kSurfelCountOffset = 12 + 222 + 24 + 32;
 constexpr std::size_t kFirstSurfelOffset = kSurfelCountOffset + 8;
-constexpr std::size_t kSurfelBytes = 61;
+constexpr std::size_t kSurfelBytes = 65;
 constexpr std::size_t kNormalOffset = kFirstSurfelOffset + 24;  // then tilt, roughness, hd, gc, cost (floats)
 
 TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
@@ -333,6 +333,7 @@ TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
   const double bad_ds = -0.2, nan = kNaN, far = 1e300;
   const float two_up[3] = {0.f, 0.f, 2.f}, down[3] = {0.f, 0.f, -1.f}, minus_one = -1.f, cost_1000 = 1000.f;
   const std::uint64_t too_many = std::uint64_t{1} << 40;
+  const std::uint8_t unknown_flag = 0x40;
   std::string trailing = bytes;
   trailing.insert(trailing.size() - 8, "xyz");
   trailing = forged(trailing, 0, "S", 1);  // re-checksums the longer file
@@ -356,6 +357,10 @@ TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
       {"surfel count beyond the file", writeFile("count.surfels", forged(bytes, kSurfelCountOffset, &too_many, 8)),
        {"surfel count exceeds the file size"}},
       {"NaN surfel centre", writeFile("nan.surfels", forged(bytes, kFirstSurfelOffset, &nan, 8)), {"non-finite surfel"}},
+      {"negative headroom", writeFile("headroom.surfels", forged(bytes, kFirstSurfelOffset + 61, &minus_one, 4)),
+       {"headroom"}},
+      {"unknown critic flag", writeFile("flags.surfels", forged(bytes, kFirstSurfelOffset + 60, &unknown_flag, 1)),
+       {"unknown surfel critic flags"}},
       // Finite but impossible surfels (what a built map never holds): a query on them would be meaningless.
       {"surfel centre 1e300 m away", writeFile("far.surfels", forged(bytes, kFirstSurfelOffset, &far, 8)),
        {"outside the map's local frame"}},
@@ -769,8 +774,10 @@ TEST(BadInputMatrix, SnapAndPlanRefuseImpossibleQueriesSayingWhy) {
   expectThrows<PlanningError>("off the map", [&] { planner.snap({40, 40, 0, 0}, "start"); },
                               {"start", "not within 1 m", "nearest traversable surface is", "m away"});
   expectThrows<PlanningError>("far above", [&] { planner.snap({2.5, 2.5, 25, 0}, "goal"); }, {"goal", "not within"});
-  expectThrows<PlanningError>("body under the ceiling", [&] { planner.snap(under, "start"); },
-                              {"start", "invalid", "body"});
+  // The ground under the 0.8 m ceiling has no headroom for the 1 m robot: refused with that reason, not moved
+  // onto the ceiling's top 0.8 m above (within the 1 m snap tolerance).
+  expectThrows<PlanningError>("ground under the ceiling", [&] { planner.snap(under, "start"); },
+                              {"start", "cannot use", "non-traversable", "no headroom"});
   expectThrows<PlanningError>("plan: start", [&] { planner.plan(under, open); }, {"start"});
   expectThrows<PlanningError>("plan: goal", [&] { planner.plan(open, {kNaN, 0, 0, 0}); }, {"goal"});
   // Non-traversable ground: a robot that accepts no tilt at all on a slightly tilted plane.

@@ -342,7 +342,13 @@ TEST(Validity, ExplainsWhyAStateIsInvalid) {
   EXPECT_EQ(steep.reason, InvalidReason::NonTraversable);
   EXPECT_TRUE(steep.failed_critics & kTiltFailed) << steep.describe();
   EXPECT_NE(steep.describe().find("tilt"), std::string::npos);
-  EXPECT_EQ(checker->explain(f.state(-3.0, 0.0, 0.2).get()).reason, InvalidReason::BodyCollision);
+  // Under the slab the ground itself is a ceiling's floor for the tall robot: no headroom.
+  const Validity under = checker->explain(f.state(-3.0, 0.0, 0.2).get());
+  EXPECT_EQ(under.reason, InvalidReason::NonTraversable);
+  EXPECT_EQ(under.failed_critics, kNoHeadroom) << under.describe();
+  EXPECT_NE(under.describe().find("no headroom"), std::string::npos);
+  // Beside the slab the ground has headroom, but the 1 m long body reaches 0.2 m under the slab's edge.
+  EXPECT_EQ(checker->explain(f.state(-1.7, 0.0, 0.2).get()).reason, InvalidReason::BodyCollision);
   EXPECT_EQ(checker->explain(f.state(50.0, 0.0, 0.2).get()).reason, InvalidReason::OutOfBounds);
   // A short robot passes under the slab.
   RobotModel short_robot = tall;

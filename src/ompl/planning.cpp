@@ -209,10 +209,21 @@ SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) c
   if (!pose.allFinite()) throw PlanningError(std::string(what) + " has a non-finite coordinate");
   const SurfelMap& map = trav_->map();
   const double tol = options_.snap_tolerance_m;
-  SurfacePoint sp = map.snap(p, tol, [&](std::uint32_t i) { return trav_->traversable(i); });
-  if (!sp) {
+  const SurfacePoint sp = map.snap(p, tol, [&](std::uint32_t i) { return trav_->traversable(i); });
+  // A pose on ground the robot cannot use (under a ceiling, say) is refused with that ground's reason, not moved
+  // within the tolerance to another layer (the ceiling's top): the nearest surface of all is non-traversable
+  // and more than a step away from the traversable one.
+  const SurfacePoint nearest = map.snap(p, tol, false);
+  const bool other_layer = sp && nearest && !trav_->traversable(nearest.surfel) &&
+                           (nearest.position - p).norm() < (sp.position - p).norm() &&
+                           std::abs(nearest.position.z() - sp.position.z()) > trav_->robot().max_step_m;
+  if (!sp || other_layer) {
     std::ostringstream msg;
-    msg << what << " " << fmt(p) << " is not within " << tol << " m of traversable ground";
+    msg << what << " " << fmt(p);
+    if (other_layer)
+      msg << " is on ground this robot cannot use";
+    else
+      msg << " is not within " << tol << " m of traversable ground";
     const SurfacePoint any = map.snap(p, 1e9, false);
     const SurfacePoint trav = map.snap(p, 1e9, [&](std::uint32_t i) { return trav_->traversable(i); });
     if (any && (any.position - p).norm() <= tol)
