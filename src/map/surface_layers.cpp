@@ -34,17 +34,16 @@ LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_s
   if (n < 2 || column_start.size() < 2) return r;
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
-  s.dist.resize(n);
-  float* dist = s.dist.data();
+  // Only points more than one gap below the centre (the origin of nb's frame, a point of the surface) can be
+  // another surface's: most surfels stop here, after one vectorised pass.
   float lowest = std::numeric_limits<float>::infinity();
 #pragma omp simd reduction(min : lowest)
-  for (std::size_t i = 0; i < n; ++i) {
-    dist[i] = nx * x[i] + ny * y[i] + nz * z[i] + d;
-    lowest = std::min(lowest, dist[i]);
-  }
-  const float own = d;  // the centre, the origin of nb's frame, is a point of the surface
-  // Only points more than one gap below the centre can be another surface's (the fast path of most surfels).
-  if (!(lowest < own - gap)) return r;
+  for (std::size_t i = 0; i < n; ++i) lowest = std::min(lowest, nx * x[i] + ny * y[i] + nz * z[i]);
+  if (!(lowest < -gap)) return r;
+  const float own = d;  // the centre's signed distance to the plane
+  s.dist.resize(n);
+  float* dist = s.dist.data();
+  for (std::size_t i = 0; i < n; ++i) dist[i] = nx * x[i] + ny * y[i] + nz * z[i] + d;
 
   s.keep.assign(n, 1);
   for (std::size_t k = 0; k + 1 < column_start.size(); ++k) {
@@ -95,23 +94,39 @@ LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_s
   return r;
 }
 
-float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
-                      float gap, float search, LayerScratch& s) {
+float measureHeadroom(const ColumnGrid& grid, const Neighborhood& nb, float ball_radius, const Eigen::Vector3f& c,
+                      const Eigen::Vector3f& normal, float radius, float gap, float search, LayerScratch& s) {
   // Steep faces (over 60 deg) have no "above": their tilt already rules them out.
   if (normal.z() < 0.5f) return search;
   s.heights.clear();
   const float r2 = radius * radius;
+  const auto add = [&](float qx, float qy, float qz) {
+    if (qx * qx + qy * qy > r2) return;
+    const float h = normal.x() * qx + normal.y() * qy + normal.z() * qz;
+    if (h >= -gap && h <= search) s.heights.push_back(h);
+  };
+  // Up to `split` above c the cylinder lies inside the neighbourhood's ball: its points are in nb already
+  // (relative to c; only points of lower surfaces have left it). Above, the grid's z-sorted columns are read
+  // from the top down, so that open ground costs one comparison per column.
+  const float split = std::sqrt(std::max(0.f, ball_radius * ball_radius - r2));
+  for (std::size_t k = 0; k < nb.size(); ++k)
+    if (nb.z[k] <= split) add(nb.x[k], nb.y[k], nb.z[k]);
   const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
-  grid.forEachRange(c.x(), c.y(), radius, c.z() - gap - radius, c.z() + search + radius,
-                    [&](std::uint32_t b, std::uint32_t e) {
-                      for (std::uint32_t k = b; k < e; ++k) {
-                        const float qx = px[k] - c.x(), qy = py[k] - c.y(), qz = pz[k] - c.z();
-                        if (qx * qx + qy * qy > r2) continue;
-                        const float h = normal.x() * qx + normal.y() * qy + normal.z() * qz;
-                        if (h >= -gap && h <= search) s.heights.push_back(h);
-                      }
-                    });
-  std::sort(s.heights.begin(), s.heights.end());
+  const float zlo = c.z() + split, zhi = c.z() + search + radius;
+  grid.forEachRange(c.x(), c.y(), radius, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+    for (std::uint32_t k = e; k > b && pz[k - 1] > zlo; --k)
+      if (pz[k - 1] <= zhi) add(px[k - 1] - c.x(), py[k - 1] - c.y(), pz[k - 1] - c.z());
+  });
+  if (s.heights.size() > 32) {
+    std::sort(s.heights.begin(), s.heights.end());
+  } else {  // the usual d_s cell of ground: a few points, sorted in place
+    for (std::size_t k = 1; k < s.heights.size(); ++k) {
+      const float h = s.heights[k];
+      std::size_t j = k;
+      for (; j > 0 && s.heights[j - 1] > h; --j) s.heights[j] = s.heights[j - 1];
+      s.heights[j] = h;
+    }
+  }
   // The surface's own points are the run from the lowest with steps <= gap; past the first wider gap is the
   // ceiling.
   for (std::size_t k = 1; k < s.heights.size(); ++k)
