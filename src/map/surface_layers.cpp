@@ -94,32 +94,32 @@ LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_s
   return r;
 }
 
-float measureHeadroom(const ColumnGrid& grid, const Neighborhood& nb, float ball_radius, const Eigen::Vector3f& c,
-                      const Eigen::Vector3f& normal, float radius, float gap, float search, LayerScratch& s) {
+float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
+                      float gap, float search, LayerScratch& s) {
   // Steep faces (over 60 deg) have no "above": their tilt already rules them out.
   if (normal.z() < 0.5f) return search;
+  const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
+  const float zlo = c.z() - gap - radius, zhi = c.z() + search + radius;
+  // A ceiling is more than `gap` above c along the normal, so a point of it rises at least `lift` above c:
+  // columns are z-sorted, and open ground (no column's top that high) costs one comparison per column.
+  const float lift = (gap - radius * normal.head<2>().norm()) / normal.z();
+  bool above = false;
+  grid.forEachRange(c.x(), c.y(), radius, zlo, zhi,
+                    [&](std::uint32_t, std::uint32_t e) { above = above || pz[e - 1] > c.z() + lift; });
+  if (!above) return search;
   s.heights.clear();
   const float r2 = radius * radius;
-  const auto add = [&](float qx, float qy, float qz) {
-    if (qx * qx + qy * qy > r2) return;
-    const float h = normal.x() * qx + normal.y() * qy + normal.z() * qz;
-    if (h >= -gap && h <= search) s.heights.push_back(h);
-  };
-  // Up to `split` above c the cylinder lies inside the neighbourhood's ball: its points are in nb already
-  // (relative to c; only points of lower surfaces have left it). Above, the grid's z-sorted columns are read
-  // from the top down, so that open ground costs one comparison per column.
-  const float split = std::sqrt(std::max(0.f, ball_radius * ball_radius - r2));
-  for (std::size_t k = 0; k < nb.size(); ++k)
-    if (nb.z[k] <= split) add(nb.x[k], nb.y[k], nb.z[k]);
-  const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
-  const float zlo = c.z() + split, zhi = c.z() + search + radius;
   grid.forEachRange(c.x(), c.y(), radius, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
-    for (std::uint32_t k = e; k > b && pz[k - 1] > zlo; --k)
-      if (pz[k - 1] <= zhi) add(px[k - 1] - c.x(), py[k - 1] - c.y(), pz[k - 1] - c.z());
+    for (std::uint32_t k = b; k < e; ++k) {
+      const float qx = px[k] - c.x(), qy = py[k] - c.y(), qz = pz[k] - c.z();
+      if (qx * qx + qy * qy > r2) continue;
+      const float h = normal.x() * qx + normal.y() * qy + normal.z() * qz;
+      if (h >= -gap && h <= search) s.heights.push_back(h);
+    }
   });
   if (s.heights.size() > 32) {
     std::sort(s.heights.begin(), s.heights.end());
-  } else {  // the usual d_s cell of ground: a few points, sorted in place
+  } else {  // the usual d_s cell: a few points, sorted in place
     for (std::size_t k = 1; k < s.heights.size(); ++k) {
       const float h = s.heights[k];
       std::size_t j = k;
@@ -127,10 +127,10 @@ float measureHeadroom(const ColumnGrid& grid, const Neighborhood& nb, float ball
       s.heights[j] = h;
     }
   }
-  // The surface's own points are the run from the lowest with steps <= gap; past the first wider gap is the
-  // ceiling.
+  // The surface's own points are the run from the lowest with steps <= gap; the first point past a wider gap
+  // and more than `gap` above c is the ceiling.
   for (std::size_t k = 1; k < s.heights.size(); ++k)
-    if (s.heights[k] - s.heights[k - 1] > gap) return s.heights[k];
+    if (s.heights[k] - s.heights[k - 1] > gap && s.heights[k] > gap) return s.heights[k];
   return search;
 }
 

@@ -40,14 +40,12 @@ struct LayerDrop {
 LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_start, const Plane& plane, float gap,
                           float inlier_band, LayerScratch& scratch);
 
-/// Free height above the surfel centre c (local frame) on `plane`'s orientation: over the points within
-/// `radius` of c horizontally, their heights along the normal above c are sorted; the surface's own points are
-/// the run from the lowest (>= -gap) with steps <= gap; the first point past a wider gap is the ceiling.
-/// Returns its height, or `search` when there is none up to `search`. `nb` is c's neighbourhood (relative to
-/// c, within `ball_radius`, lower surfaces removed): the points it covers are read from it, the rest from
-/// `grid`.
-float measureHeadroom(const ColumnGrid& grid, const Neighborhood& nb, float ball_radius, const Eigen::Vector3f& c,
-                      const Eigen::Vector3f& normal, float radius, float gap, float search, LayerScratch& scratch);
+/// Free height above the surfel centre c (local frame) on `plane`'s orientation: over the points of `grid`
+/// within `radius` of c horizontally, their heights along the normal above c are sorted; the surface's own
+/// points are the run from the lowest (>= -gap) with steps <= gap; the first point past a wider gap, and
+/// more than `gap` above c, is the ceiling. Returns its height, or `search` when there is none up to `search`.
+float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
+                      float gap, float search, LayerScratch& scratch);
 
 /// The height step of a z-quantised cloud (one stored on a height or voxel grid): when the points' distinct
 /// heights (to 0.1 mm) are at least 4, at least 1 cm apart, all on one lattice of step q (to 5 % of q) and

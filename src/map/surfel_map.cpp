@@ -323,8 +323,8 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
         s.roughness_m = static_cast<float>(v.roughness_m);
         s.height_diff_m = static_cast<float>(v.height_diff_m);
         s.clearance_m = static_cast<float>(v.clearance_m);
-        s.headroom_m = detail::measureHeadroom(impl->points, nb, rs, c, plane.normal, headroom_radius, gap,
-                                               headroom_search, layers);
+        s.headroom_m =
+            detail::measureHeadroom(impl->points, c, plane.normal, headroom_radius, gap, headroom_search, layers);
         s.failed = static_cast<std::uint8_t>(critics.failedCritics(v) | headroomFlag(s.headroom_m, params.min_headroom_m));
         s.cost = s.failed ? static_cast<float>(params.critics.max_cost) : static_cast<float>(critics.cost(v));
       }
