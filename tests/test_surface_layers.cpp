@@ -181,6 +181,18 @@ TEST(Ceilings, ALowRoofIsJudgedByTheRobotsHeight) {
   EXPECT_THROW(Traversability(map, giant), ParameterError);
 }
 
+TEST(Ceilings, AStepIsNotACeiling) {
+  // Steps 0.12 m and 0.3 m high with no riser points (a gap in z within the columns its edge crosses), the
+  // edge placed across the point grid's columns: the upper level is beside the lower one, not over it.
+  for (const double h : {0.12, 0.3}) {
+    const auto f = [h](double x, double y) { return x >= 0.05 + 0.3 * y ? h : 0.0; };
+    const SurfelMap map = SurfelMap::build(test::heightField(-3, 3, -3, 3, 0.05, f, kNoise, 51));
+    std::size_t flagged = 0;
+    for (const Surfel& s : map.surfels()) flagged += (s.failed & kNoHeadroom) ? 1 : 0;
+    EXPECT_EQ(flagged, 0u) << "step " << h;
+  }
+}
+
 TEST(SurfaceLayers, AKerbOnADeckIsStillSeenWithItsUndersideBelow) {
   // A kerb h high and 0.3 m wide across the deck at x in [1.0, 1.3]; the surfel at x = 0.7 sees it within r_s.
   for (const double h : {0.12, 0.25}) {

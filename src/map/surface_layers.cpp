@@ -99,38 +99,49 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
   // Steep faces (over 60 deg) have no "above": their tilt already rules them out.
   if (normal.z() < 0.5f) return search;
   const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
-  const float zlo = c.z() - gap - radius, zhi = c.z() + search + radius;
-  // A ceiling is more than `gap` above c along the normal, so a point of it rises at least `lift` above c:
-  // columns are z-sorted, and open ground (no column's top that high) costs one comparison per column.
+  // A ceiling is more than `gap` above c along the normal, so its points within `radius` rise at least `lift`
+  // above c. Columns are z-sorted: open ground costs one comparison per column.
   const float lift = (gap - radius * normal.head<2>().norm()) / normal.z();
-  bool above = false;
-  grid.forEachRange(c.x(), c.y(), radius, zlo, zhi,
-                    [&](std::uint32_t, std::uint32_t e) { above = above || pz[e - 1] > c.z() + lift; });
-  if (!above) return search;
-  s.heights.clear();
-  const float r2 = radius * radius;
+  const float zlo = c.z() - gap - radius, zhi = c.z() + search + radius, r2 = radius * radius;
+  s.above.clear();
   grid.forEachRange(c.x(), c.y(), radius, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+    if (!(pz[e - 1] > c.z() + lift)) return;
     for (std::uint32_t k = b; k < e; ++k) {
-      const float qx = px[k] - c.x(), qy = py[k] - c.y(), qz = pz[k] - c.z();
+      const float qx = px[k] - c.x(), qy = py[k] - c.y();
       if (qx * qx + qy * qy > r2) continue;
-      const float h = normal.x() * qx + normal.y() * qy + normal.z() * qz;
-      if (h >= -gap && h <= search) s.heights.push_back(h);
+      const float h = normal.x() * qx + normal.y() * qy + normal.z() * (pz[k] - c.z());
+      if (h >= -gap && h <= search) s.above.push_back({h, qx, qy});
     }
   });
-  if (s.heights.size() > 32) {
-    std::sort(s.heights.begin(), s.heights.end());
-  } else {  // the usual d_s cell: a few points, sorted in place
-    for (std::size_t k = 1; k < s.heights.size(); ++k) {
-      const float h = s.heights[k];
+  auto& a = s.above;
+  if (a.empty()) return search;
+  const auto lower = [](const LayerScratch::Point& u, const LayerScratch::Point& v) { return u.h < v.h; };
+  if (a.size() > 32) {
+    std::sort(a.begin(), a.end(), lower);
+  } else {  // a few points: sorted in place
+    for (std::size_t k = 1; k < a.size(); ++k) {
+      const LayerScratch::Point p = a[k];
       std::size_t j = k;
-      for (; j > 0 && s.heights[j - 1] > h; --j) s.heights[j] = s.heights[j - 1];
-      s.heights[j] = h;
+      for (; j > 0 && lower(p, a[j - 1]); --j) a[j] = a[j - 1];
+      a[j] = p;
     }
   }
-  // The surface's own points are the run from the lowest with steps <= gap; the first point past a wider gap
-  // and more than `gap` above c is the ceiling.
-  for (std::size_t k = 1; k < s.heights.size(); ++k)
-    if (s.heights[k] - s.heights[k - 1] > gap && s.heights[k] > gap) return s.heights[k];
+  // The surface's own points are the run from the lowest with steps <= gap. Past a wider gap, more than `gap`
+  // above c, a run of points is a ceiling if it lies over c: it has points in all four quadrants around c,
+  // so c is inside it. The upper level of a step lies on one side of the step's edge, so it never does.
+  const auto quadrant = [](const LayerScratch::Point& p) {  // bits of the quadrants p touches (axes: both)
+    return (p.x >= 0.f && p.y >= 0.f ? 1u : 0u) | (p.x <= 0.f && p.y >= 0.f ? 2u : 0u) |
+           (p.x <= 0.f && p.y <= 0.f ? 4u : 0u) | (p.x >= 0.f && p.y <= 0.f ? 8u : 0u);
+  };
+  for (std::size_t b = 1; b < a.size(); ++b) {
+    if (!(a[b].h - a[b - 1].h > gap)) continue;  // b starts a run
+    std::size_t e = b + 1;
+    while (e < a.size() && a[e].h - a[e - 1].h <= gap) ++e;
+    unsigned quadrants = 0;
+    for (std::size_t j = b; j < e; ++j) quadrants |= quadrant(a[j]);
+    if (a[b].h > gap && quadrants == 15u) return a[b].h;
+    b = e - 1;
+  }
   return search;
 }
 

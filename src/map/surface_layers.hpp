@@ -17,7 +17,10 @@ struct LayerScratch {
   std::vector<float> dist;
   std::vector<float> sorted;
   std::vector<std::uint8_t> keep;
-  std::vector<float> heights;
+  struct Point {
+    float h, x, y;  ///< height along the normal above the centre, horizontal offset from it
+  };
+  std::vector<Point> above;
 };
 
 /// What dropLowerLayers() removed: points, and those of them within the fit's inlier band.
@@ -40,10 +43,11 @@ struct LayerDrop {
 LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_start, const Plane& plane, float gap,
                           float inlier_band, LayerScratch& scratch);
 
-/// Free height above the surfel centre c (local frame) on `plane`'s orientation: over the points of `grid`
-/// within `radius` of c horizontally, their heights along the normal above c are sorted; the surface's own
-/// points are the run from the lowest (>= -gap) with steps <= gap; the first point past a wider gap, and
-/// more than `gap` above c, is the ceiling. Returns its height, or `search` when there is none up to `search`.
+/// Free height above the surfel centre c (local frame) on `plane`'s orientation: the points of `grid` within
+/// `radius` of c horizontally are sorted by height along the normal above c; the surface's own points are the
+/// run from the lowest (>= -gap) with steps <= gap; the first later run past a wider gap, more than `gap` above
+/// c and over c (points in all four quadrants around it; a step's upper level, on one side of its edge, is
+/// not), is the ceiling. Returns its height, or `search` when there is none up to `search`.
 float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
                       float gap, float search, LayerScratch& scratch);
 

@@ -265,7 +265,6 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   const float inlier_band =
       ransac ? static_cast<float>(params.ransac_threshold_m) : std::numeric_limits<float>::infinity();
   const float headroom_search = static_cast<float>(params.headroomSearch());
-  const float headroom_radius = static_cast<float>(0.5 * std::sqrt(2.0) * params.sampling_voxel_m);  // the d_s cell
   const auto fit = [&](const detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
     return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch) : detail::fitPlanePca(nb);
   };
@@ -323,8 +322,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
         s.roughness_m = static_cast<float>(v.roughness_m);
         s.height_diff_m = static_cast<float>(v.height_diff_m);
         s.clearance_m = static_cast<float>(v.clearance_m);
-        s.headroom_m =
-            detail::measureHeadroom(impl->points, c, plane.normal, headroom_radius, gap, headroom_search, layers);
+        s.headroom_m = detail::measureHeadroom(impl->points, c, plane.normal, ds, gap, headroom_search, layers);
         s.failed = static_cast<std::uint8_t>(critics.failedCritics(v) | headroomFlag(s.headroom_m, params.min_headroom_m));
         s.cost = s.failed ? static_cast<float>(params.critics.max_cost) : static_cast<float>(critics.cost(v));
       }
