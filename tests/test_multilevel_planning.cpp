@@ -5,8 +5,8 @@
 // for physics, not just for success: on traversable surfels, rows <= 0.25 m apart, and on the route the scene
 // leaves open (the ramp's gradient, not the stairs; the deck between the railings, not the gorge; the helix
 // turn by turn, not a jump between turns). Unsolvable queries are refused or end approximate. The paths are planned
-// between the queries' poses lifted onto the elevated layer (lifted()); the queries' own surface heights are
-// snapped in SnapsEveryQueryOntoItsOwnSurface (disabled: see there).
+// between the queries' own poses, at the height of the surface they stand on; SnapsEveryQueryOntoItsOwnSurface
+// checks that each snaps onto that surface's layer, never onto a slab's underside.
 #include <gtest/gtest.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -100,18 +100,10 @@ Outcome planPoses(const std::string& scene_name, const std::string& qname, doubl
   return o;
 }
 
-/// A pose given on a surface (a scene query's z) lifted onto that surface's elevated layer, d_e above it: where
-/// SurfelPlanner::snap puts it, and the height of the path's states. (The scene queries' own surface heights are
-/// snapped in SnapsEveryQueryOntoItsOwnSurface.)
-Eigen::Vector4d lifted(Eigen::Vector4d pose) {
-  pose.z() += SurfelMapParams{}.elevation_m;
-  return pose;
-}
-
-/// Plans the scene's query `qname`, from and to its poses on the elevated layer.
+/// Plans the scene's query `qname` between its own poses (on the surface: snap lifts them onto the layer).
 Outcome plan(const std::string& scene_name, const std::string& qname, double leaf_m, double time_s) {
   const SceneQuery& q = query(scene_name, qname);
-  return planPoses(scene_name, qname, leaf_m, lifted(q.start), lifted(q.goal), time_s);
+  return planPoses(scene_name, qname, leaf_m, q.start, q.goal, time_s);
 }
 
 /// Surface height under a state (the state is on the elevated layer, d_e above it).
@@ -204,7 +196,7 @@ TEST_P(Multilevel, CarParkFloorToDeckTakesTheRamp) {
 
 TEST_P(Multilevel, CarParkDeckToFloorDescendsTheRamp) {
   const SceneQuery& q = query("car_park", "floor_to_deck");  // reversed: from the deck down to under it
-  const Outcome o = planPoses("car_park", "floor_to_deck reversed", leaf(), lifted(q.goal), lifted(q.start), 20.0);
+  const Outcome o = planPoses("car_park", "floor_to_deck reversed", leaf(), q.goal, q.start, 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   EXPECT_NEAR(surfaceZ(o.r.states.front()), 3.0, kZTolM);
   EXPECT_NEAR(surfaceZ(o.r.states.back()), 0.0, kZTolM);
@@ -217,8 +209,8 @@ TEST_P(Multilevel, CarParkDeckToFloorDescendsTheRamp) {
 TEST_P(Multilevel, CarParkDeckToDeckStaysOnTheDeck) {
   // Across the deck, the straight line through the car parked on it (x in [-4.9, -3.1], y in [3.75, 8.25]).
   const Box2 car{-4.9, -3.1, 3.75, 8.25};
-  const Outcome o = planPoses("car_park", "deck_to_deck", leaf(), lifted({-10.0, 6.0, 3.0, 0.0}),
-                              lifted({2.0, 6.0, 3.0, 0.0}), 20.0);
+  const Outcome o = planPoses("car_park", "deck_to_deck", leaf(), {-10.0, 6.0, 3.0, 0.0},
+                              {2.0, 6.0, 3.0, 0.0}, 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   for (std::size_t k = 0; k < o.r.states.size(); ++k) {
     const auto& s = o.r.states[k];
@@ -413,13 +405,9 @@ void expectQueriesSnapOntoTheirSurface(double leaf_m) {
   }
 }
 
-// DISABLED: fails since ab4486a (SurfelPlanner::snap refuses a pose whose nearest *elevated layer* is a
-// non-traversable one more than a step from the traversable one): a pose on the top of a slab thinner than
-// 2 d_e = 0.4 m is nearer to the underside's elevated layer (underside + d_e, no headroom) than to the top's
-// (top + d_e), e.g. car_park floor_to_deck's goal (-12, 4, 3.0): underside layer 2.95 (0.05 m away) vs top layer
-// 3.195 (0.195 m), 0.245 m apart > max_step 0.15: "is on ground this robot cannot use". Enable once snap compares
-// distances to the surfaces rather than to their elevated layers.
-TEST_P(Multilevel, DISABLED_SnapsEveryQueryOntoItsOwnSurface) { expectQueriesSnapOntoTheirSurface(leaf()); }
+// A pose on the top of a slab thinner than 2 d_e is nearer the underside's layer (underside + d_e, no headroom)
+// than the top's: snap must still choose the top.
+TEST_P(Multilevel, SnapsEveryQueryOntoItsOwnSurface) { expectQueriesSnapOntoTheirSurface(leaf()); }
 
 // ---- unsolvable queries -----------------------------------------------------------------------------------------
 

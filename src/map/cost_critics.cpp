@@ -72,7 +72,8 @@ double CostCritics::tiltDeg(const Eigen::Vector3f& n) {
 }
 
 CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const float* x, const float* y,
-                                  const float* z, std::size_t n, HeightDiff height_diff, float z_quantum) {
+                                  const float* z, std::size_t n, HeightDiff height_diff, float z_quantum,
+                                  float* lowest_distance) {
   CriticValues c;
   c.tilt_deg = tiltDeg(normal);
   if (n == 0) return c;
@@ -93,6 +94,7 @@ CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const 
     zmin = std::min(zmin, z[i]);
     zmax = std::max(zmax, z[i]);
   }
+  if (lowest_distance) *lowest_distance = min_below * normal.norm();  // in the units of the caller's plane
   c.roughness_m = static_cast<double>(sum_abs) / static_cast<double>(n);  // eq. 3: mean |point-to-plane distance|
   // eq. 4 measures max z - min z, which on a plain slope is 2 r_s tan(tilt): the tilt counted twice. The step
   // across the fitted plane means the same at any r_s and on any slope.

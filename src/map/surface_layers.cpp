@@ -27,11 +27,11 @@ bool hasEmptyBin(const float* b, const float* e, float lo, float hi, float gap) 
 
 }  // namespace
 
-LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_start, const Plane& plane, float gap,
+LayerDrop dropLowerLayers(Neighborhood& nb, const Eigen::Vector2f& centre, float cell, const Plane& plane, float gap,
                           float inlier_band, LayerScratch& s) {
   LayerDrop r;
   const std::size_t n = nb.size();
-  if (n < 2 || column_start.size() < 2) return r;
+  if (n < 2) return r;
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
   // Only points more than one gap below the centre (the origin of nb's frame, a point of the surface) can be
@@ -44,6 +44,19 @@ LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_s
   s.dist.resize(n);
   float* dist = s.dist.data();
   for (std::size_t i = 0; i < n; ++i) dist[i] = nx * x[i] + ny * y[i] + nz * z[i] + d;
+
+  // The point-grid columns: nb was gathered one column after the other, so each is a run of equal cells.
+  std::vector<std::uint32_t>& column_start = s.column_start;
+  column_start.clear();
+  const float inv = 1.f / cell;
+  std::int64_t last = -1;
+  for (std::size_t i = 0; i < n; ++i) {  // local coordinates are >= 0: truncation is floor
+    const std::int64_t key = (static_cast<std::int64_t>((y[i] + centre.y()) * inv) << 32) |
+                             static_cast<std::uint32_t>((x[i] + centre.x()) * inv);
+    if (key != last) column_start.push_back(static_cast<std::uint32_t>(i));
+    last = key;
+  }
+  column_start.push_back(static_cast<std::uint32_t>(n));
 
   s.keep.assign(n, 1);
   for (std::size_t k = 0; k + 1 < column_start.size(); ++k) {
@@ -77,19 +90,16 @@ LayerDrop dropLowerLayers(Neighborhood& nb, std::vector<std::uint32_t>& column_s
       }
   }
   if (r.dropped == 0) return r;
-  // Compact in place, keeping the column order and the column starts consistent.
-  std::vector<std::uint32_t>& starts = column_start;
-  std::size_t out = 0, k = 0;
+  // Compact in place, keeping the column order.
+  std::size_t out = 0;
   float *ox = nb.x.data(), *oy = nb.y.data(), *oz = nb.z.data();
   for (std::size_t i = 0; i < n; ++i) {
-    while (k < starts.size() && starts[k] == i) starts[k++] = static_cast<std::uint32_t>(out);
     if (!s.keep[i]) continue;
     ox[out] = ox[i];
     oy[out] = oy[i];
     oz[out] = oz[i];
     ++out;
   }
-  while (k < starts.size()) starts[k++] = static_cast<std::uint32_t>(out);
   nb.n = out;
   return r;
 }

@@ -265,6 +265,33 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   const float inlier_band =
       ransac ? static_cast<float>(params.ransac_threshold_m) : std::numeric_limits<float>::infinity();
   const float headroom_search = static_cast<float>(params.headroomSearch());
+  // "Directly above" a surfel: within 1.5 d_s, so that a voxelised ceiling (one point per d_s cell) has points
+  // round the centre in every quadrant.
+  const float headroom_radius = 1.5f * ds;
+  // Only over a column of the point grid with an empty vertical gap inside can a surfel have a ceiling (half
+  // layer_gap_m vertically: a tilted slab's faces are closer in z within a column than along their normal).
+  const detail::ColumnGrid& grid = impl->points;
+  std::vector<std::uint8_t> gapped(grid.columns(), 0);
+  {
+    const float* z = grid.zs();
+    const float half_gap = 0.5f * gap;
+    for (std::size_t col = 0; col < grid.columns(); ++col)
+      for (std::uint32_t k = grid.columnBegin(col) + 1; k < grid.columnEnd(col); ++k)
+        if (z[k] - z[k - 1] > half_gap) {
+          gapped[col] = 1;
+          break;
+        }
+  }
+  const auto nearGappedColumn = [&](const Eigen::Vector3f& c) {  // a column within headroom_radius of c
+    const int x0 = static_cast<int>(std::floor((c.x() - headroom_radius) / grid.cell()));
+    const int x1 = static_cast<int>(std::floor((c.x() + headroom_radius) / grid.cell()));
+    const int y0 = static_cast<int>(std::floor((c.y() - headroom_radius) / grid.cell()));
+    const int y1 = static_cast<int>(std::floor((c.y() + headroom_radius) / grid.cell()));
+    for (int y = std::max(0, y0); y <= std::min(grid.ny() - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(grid.nx() - 1, x1); ++x)
+        if (gapped[static_cast<std::size_t>(y) * grid.nx() + x]) return true;
+    return false;
+  };
   const auto fit = [&](const detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
     return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch) : detail::fitPlanePca(nb);
   };
@@ -281,33 +308,35 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     {
       detail::Neighborhood nb;
       std::vector<float> scratch;
-      std::vector<std::uint32_t> column_start;
       detail::LayerScratch layers;
       const float *px = impl->points.xs(), *py = impl->points.ys(), *pz = impl->points.zs();
 #pragma omp for schedule(dynamic, 512)
       for (std::int64_t i = lo_i; i < hi_i; ++i) {
         const Eigen::Vector3f& c = centres[i];
         nb.clear();
-        column_start.clear();
-        // Surfel-local coordinates keep float precision; one run of nb per point-grid column.
+        // Surfel-local coordinates keep float precision; nb holds the point-grid columns one after the other.
         impl->points.forEachRange(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t b, std::uint32_t e) {
-          column_start.push_back(static_cast<std::uint32_t>(nb.size()));
           nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
         });
-        column_start.push_back(static_cast<std::uint32_t>(nb.size()));
         Surfel& s = impl->surfels[i];
         s.center = c.cast<double>() + impl->origin;
         s.headroom_m = headroom_search;
         const auto enough = [&] { return nb.size() >= static_cast<std::size_t>(params.min_neighbors); };
         detail::Plane plane;
         if (enough()) plane = fit(nb, i, scratch);
-        // Other surfaces under this one leave the neighbourhood; the plane is fitted again without them if they
-        // shaped it (RANSAC: some were inliers; least squares: always), twice at most: the second fit can
-        // reveal a column the first mixed up.
-        for (int pass = 0; pass < 2 && plane.ok; ++pass) {
-          const detail::LayerDrop drop = detail::dropLowerLayers(nb, column_start, plane, gap, inlier_band, layers);
-          if (drop.dropped_inliers == 0) break;
-          plane = enough() ? fit(nb, i, scratch) : detail::Plane{};
+        // Other surfaces under this one leave the neighbourhood (only a point more than a gap below the centre
+        // can be one, which the critics' pass tells); the plane is fitted again if they shaped it (RANSAC: some
+        // were inliers; least squares: always), twice at most: the second fit can reveal a column the first
+        // mixed up.
+        CriticValues v;
+        for (int pass = 0; plane.ok; ++pass) {
+          float lowest = 0.f;
+          v = CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size(),
+                                   params.height_diff, z_quantum, &lowest);
+          if (pass == 2 || !(lowest - plane.d < -gap)) break;
+          const detail::LayerDrop drop = detail::dropLowerLayers(nb, c.head<2>(), ds, plane, gap, inlier_band, layers);
+          if (drop.dropped == 0) break;
+          if (drop.dropped_inliers > 0) plane = enough() ? fit(nb, i, scratch) : detail::Plane{};
         }
         s.num_neighbors = static_cast<std::uint32_t>(nb.size());
         if (!plane.ok) {
@@ -315,14 +344,13 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
           s.cost = static_cast<float>(params.critics.max_cost);
           continue;
         }
-        const CriticValues v = CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(),
-                                                    nb.size(), params.height_diff, z_quantum);
         s.normal = plane.normal;
         s.tilt_deg = static_cast<float>(v.tilt_deg);
         s.roughness_m = static_cast<float>(v.roughness_m);
         s.height_diff_m = static_cast<float>(v.height_diff_m);
         s.clearance_m = static_cast<float>(v.clearance_m);
-        s.headroom_m = detail::measureHeadroom(impl->points, c, plane.normal, ds, gap, headroom_search, layers);
+        if (nearGappedColumn(c))
+          s.headroom_m = detail::measureHeadroom(grid, c, plane.normal, headroom_radius, gap, headroom_search, layers);
         s.failed = static_cast<std::uint8_t>(critics.failedCritics(v) | headroomFlag(s.headroom_m, params.min_headroom_m));
         s.cost = s.failed ? static_cast<float>(params.critics.max_cost) : static_cast<float>(critics.cost(v));
       }

@@ -211,11 +211,15 @@ SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) c
   const double tol = options_.snap_tolerance_m;
   const SurfacePoint sp = map.snap(p, tol, [&](std::uint32_t i) { return trav_->traversable(i); });
   // A pose on ground the robot cannot use (under a ceiling, say) is refused with that ground's reason, not moved
-  // within the tolerance to another layer (the ceiling's top): the nearest surface of all is non-traversable
-  // and more than a step away from the traversable one.
+  // within the tolerance to another layer (the ceiling's top): the surface nearest the pose is non-traversable
+  // and more than a step away from the traversable one. Distances to the surfaces themselves, not to their
+  // layers d_e above: on a slab thinner than 2 d_e a pose on the top is nearer the underside's layer.
   const SurfacePoint nearest = map.snap(p, tol, false);
+  const auto ground = [&](const SurfacePoint& s) {
+    return Eigen::Vector3d(s.position - map.params().elevation_m * map.surfel(s.surfel).normal.cast<double>());
+  };
   const bool other_layer = sp && nearest && !trav_->traversable(nearest.surfel) &&
-                           (nearest.position - p).norm() < (sp.position - p).norm() &&
+                           (ground(nearest) - p).norm() < (ground(sp) - p).norm() &&
                            std::abs(nearest.position.z() - sp.position.z()) > trav_->robot().max_step_m;
   if (!sp || other_layer) {
     std::ostringstream msg;

@@ -24,9 +24,11 @@ public:
   /// n, n_z >= 0). Points and plane in the same frame; a frame local to the points keeps float precision.
   /// `height_diff` chooses what hd_s is: the step across the plane (default) or eq. 4's z range. For a cloud
   /// whose heights are quantised with step `z_quantum` (MapStats::z_quantum_m), half a step of every distance
-  /// is the grid's: roughness, clearance and step are measured that much smaller (0: exact heights).
+  /// is the grid's: roughness, clearance and step are measured that much smaller (0: exact heights). With
+  /// `lowest_distance`, also gives the smallest signed distance n.p + d of the points (below the plane: < 0).
   static CriticValues measure(const Eigen::Vector3f& normal, float d, const float* x, const float* y, const float* z,
-                              std::size_t n, HeightDiff height_diff = HeightDiff::PlaneStep, float z_quantum = 0.f);
+                              std::size_t n, HeightDiff height_diff = HeightDiff::PlaneStep, float z_quantum = 0.f,
+                              float* lowest_distance = nullptr);
 
   /// @brief Tilt of a unit normal, max(|atan2(n_x, n_z)|, |atan2(n_y, n_z)|) in degrees (eq. 2).
   static double tiltDeg(const Eigen::Vector3f& normal);
