@@ -16,6 +16,7 @@
 
 #include "surfel_nav/ompl/planning.hpp"
 #include "surfel_nav/scenes/scenes.hpp"
+#include "tool_run.hpp"
 
 #ifdef SURFEL_NAV_PLAN_TOOL
 #include <sys/wait.h>
@@ -167,26 +168,11 @@ TEST(RRTConnectApproximate, IsTheStartTreeNodeNearestTheGoal) {
 #ifdef SURFEL_NAV_PLAN_TOOL
 namespace fs = std::filesystem;
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
+using test::readFile;
 
-/// Runs a tool (no shell interpretation of the arguments), stdout and stderr into files; returns the exit status.
+/// Runs a tool; stdout and stderr go to `log`.out and `log`.err. Returns the exit status.
 int run(const std::string& tool, const std::vector<std::string>& args, const fs::path& log) {
-  std::string cmd = quote(tool);
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " >" + quote(log.string() + ".out") + " 2>" + quote(log.string() + ".err") + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return test::runTool(tool, args, log).code;
 }
 
 TEST(PlanToolApproximate, PathCsvBeginsAtTheStart) {

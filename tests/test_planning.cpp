@@ -88,9 +88,10 @@ TEST_P(SceneQueries, SolvedOrRefusedAsPhysicsSays) {
     const PlanResult r = planQuery(c.scene, q, robot, opt);
     EXPECT_EQ(r.exact, c.expect_exact) << c.scene << "/" << c.query << ": " << q.why << " (" << r.message << ")";
   } catch (const PlanningError& e) {
-    // A tall robot cannot even stand at a start or goal under a low deck: refused up front, saying why.
+    // A tall robot cannot even stand at a start or goal under a low deck: refused up front, saying why (the
+    // ground there has no headroom for it).
     EXPECT_FALSE(c.expect_exact) << e.what();
-    EXPECT_NE(std::string(e.what()).find("collides"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no headroom"), std::string::npos) << e.what();
   }
 }
 

@@ -26,6 +26,7 @@
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/map/preprocess.hpp"
 #include "surfel_nav/scenes/scenes.hpp"
+#include "tool_run.hpp"
 
 namespace {
 
@@ -323,23 +324,9 @@ TEST(Preprocess, QuantizeZRoundsToTheNearestMultiple) {
 
 namespace fs = std::filesystem;
 
-struct ToolRun {
-  int code = -1;
-  std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::describe;
+using test::readFile;
+using test::ToolRun;
 
 fs::path workDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
@@ -349,19 +336,10 @@ fs::path workDir() {
   return dir;
 }
 
+/// Runs surfel_nav_scene with `args`; its output goes to `dir`/scene.out and scene.err.
 ToolRun runScene(const fs::path& dir, const std::vector<std::string>& args) {
-  std::string cmd = quote(SURFEL_NAV_SCENE_TOOL);
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " >" + quote((dir / "stdout").string()) + " 2>" + quote((dir / "stderr").string()) + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  ToolRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  r.out = readFile(dir / "stdout");
-  r.err = readFile(dir / "stderr");
-  return r;
+  return test::runTool(SURFEL_NAV_SCENE_TOOL, args, dir / "scene");
 }
-
-std::string describe(const ToolRun& r) { return "exit " + std::to_string(r.code) + "\nstdout: " + r.out + "\nstderr: " + r.err; }
 
 TEST(SceneTool, VoxelWritesTheDownsampledScene) {
   const fs::path dir = workDir();

@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "tool_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -27,22 +29,18 @@ const std::string kScene = SURFEL_NAV_SCENE_TOOL;
 const std::string kMap = SURFEL_NAV_MAP_TOOL;
 const std::string kPlan = SURFEL_NAV_PLAN_TOOL;
 
-struct ToolRun {
-  int code = -1;
-  std::string out, err;
-};
+using surfel_nav::test::describe;
+using surfel_nav::test::readFile;
+using surfel_nav::test::ToolRun;
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+/// Runs a tool (no shell interpretation of the arguments), capturing stdout, stderr and the exit status.
+ToolRun run(const std::string& tool, const std::vector<std::string>& args) {
+  static int counter = 0;
+  const fs::path base = fs::path(SURFEL_NAV_TOOLS_WORK_DIR) / ("run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const ToolRun r = surfel_nav::test::runTool(tool, args, base);
+  fs::remove(base.string() + ".out");
+  fs::remove(base.string() + ".err");
+  return r;
 }
 
 /// A fresh directory for the running test.
@@ -53,25 +51,6 @@ fs::path workDir() {
   fs::create_directories(dir);
   return dir;
 }
-
-/// Runs a tool (no shell interpretation of the arguments), capturing stdout, stderr and the exit status.
-ToolRun run(const std::string& tool, const std::vector<std::string>& args) {
-  static int counter = 0;
-  const fs::path base = fs::path(SURFEL_NAV_TOOLS_WORK_DIR) / ("run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-  std::string cmd = quote(tool);
-  for (const auto& a : args) cmd += " " + quote(a);
-  cmd += " >" + quote(base.string() + ".out") + " 2>" + quote(base.string() + ".err") + " </dev/null";
-  const int status = std::system(cmd.c_str());
-  ToolRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-  r.out = readFile(base.string() + ".out");
-  r.err = readFile(base.string() + ".err");
-  fs::remove(base.string() + ".out");
-  fs::remove(base.string() + ".err");
-  return r;
-}
-
-std::string describe(const ToolRun& r) { return "exit " + std::to_string(r.code) + "\nstdout: " + r.out + "\nstderr: " + r.err; }
 
 Json readJson(const fs::path& p) {
   std::ifstream in(p);
