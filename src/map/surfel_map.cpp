@@ -268,16 +268,17 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   // "Directly above" a surfel: within 1.5 d_s, so that a voxelised ceiling (one point per d_s cell) has points
   // round the centre in every quadrant.
   const float headroom_radius = 1.5f * ds;
-  // Only over a column of the point grid with an empty vertical gap inside can a surfel have a ceiling (half
-  // layer_gap_m vertically: a tilted slab's faces are closer in z within a column than along their normal).
+  // Only over a column of the point grid with an empty vertical gap inside can a surfel have a ceiling (3/4 of
+  // layer_gap_m vertically: a slab tilted like a car-park ramp keeps that much empty height between its faces
+  // within one column, while the points of ground steeper than about 30 deg do not leave it between them).
   const detail::ColumnGrid& grid = impl->points;
   std::vector<std::uint8_t> gapped(grid.columns(), 0);
   {
     const float* z = grid.zs();
-    const float half_gap = 0.5f * gap;
+    const float min_gap = 0.75f * gap;
     for (std::size_t col = 0; col < grid.columns(); ++col)
       for (std::uint32_t k = grid.columnBegin(col) + 1; k < grid.columnEnd(col); ++k)
-        if (z[k] - z[k - 1] > half_gap) {
+        if (z[k] - z[k - 1] > min_gap) {
           gapped[col] = 1;
           break;
         }
