@@ -104,6 +104,28 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Eigen::Vector2f& centre, float
   return r;
 }
 
+GappedColumns::GappedColumns(const ColumnGrid& grid, float min_gap) : grid_(grid), gapped_(grid.columns(), 0) {
+  const float* z = grid.zs();
+  for (std::size_t col = 0; col < grid.columns(); ++col)
+    for (std::uint32_t k = grid.columnBegin(col) + 1; k < grid.columnEnd(col); ++k)
+      if (z[k] - z[k - 1] > min_gap) {
+        gapped_[col] = 1;
+        break;
+      }
+}
+
+bool GappedColumns::near(float x, float y, float radius) const {
+  const float inv = 1.f / grid_.cell();
+  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius) * inv)));
+  const int x1 = std::min(grid_.nx() - 1, static_cast<int>(std::floor((x + radius) * inv)));
+  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius) * inv)));
+  const int y1 = std::min(grid_.ny() - 1, static_cast<int>(std::floor((y + radius) * inv)));
+  for (int iy = y0; iy <= y1; ++iy)
+    for (int ix = x0; ix <= x1; ++ix)
+      if (gapped_[static_cast<std::size_t>(iy) * grid_.nx() + ix]) return true;
+  return false;
+}
+
 float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
                       float gap, float search, LayerScratch& s) {
   // Steep faces (over 60 deg) have no "above": their tilt already rules them out.

@@ -44,6 +44,19 @@ struct LayerDrop {
 LayerDrop dropLowerLayers(Neighborhood& nb, const Eigen::Vector2f& centre, float cell, const Plane& plane, float gap,
                           float inlier_band, LayerScratch& scratch);
 
+/// The point-grid columns with an empty vertical gap of more than `min_gap` between two of their points: only
+/// near such a column can a surfel have a ceiling, so the headroom is measured there alone.
+class GappedColumns {
+public:
+  GappedColumns(const ColumnGrid& grid, float min_gap);
+  /// Whether a gapped column lies within `radius` of (x, y) (local frame).
+  bool near(float x, float y, float radius) const;
+
+private:
+  const ColumnGrid& grid_;
+  std::vector<std::uint8_t> gapped_;
+};
+
 /// Free height above the surfel centre c (local frame) on `plane`'s orientation: the points of `grid` within
 /// `radius` of c horizontally are sorted by height along the normal above c; the surface's own points are the
 /// run from the lowest (>= -gap) with steps <= gap; the first later run past a wider gap, more than `gap` above

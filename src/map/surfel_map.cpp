@@ -268,31 +268,11 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   // "Directly above" a surfel: within 1.5 d_s, so that a voxelised ceiling (one point per d_s cell) has points
   // round the centre in every quadrant.
   const float headroom_radius = 1.5f * ds;
-  // Only over a column of the point grid with an empty vertical gap inside can a surfel have a ceiling (3/4 of
-  // layer_gap_m vertically: a slab tilted like a car-park ramp keeps that much empty height between its faces
-  // within one column, while the points of ground steeper than about 30 deg do not leave it between them).
+  // Only near a point-grid column with an empty vertical gap inside can a surfel have a ceiling (3/4 of the
+  // gap vertically: a slab tilted like a car-park ramp keeps that much empty height between its faces within
+  // one column, while the points of ground steeper than about 30 deg do not leave it between them).
   const detail::ColumnGrid& grid = impl->points;
-  std::vector<std::uint8_t> gapped(grid.columns(), 0);
-  {
-    const float* z = grid.zs();
-    const float min_gap = 0.75f * gap;
-    for (std::size_t col = 0; col < grid.columns(); ++col)
-      for (std::uint32_t k = grid.columnBegin(col) + 1; k < grid.columnEnd(col); ++k)
-        if (z[k] - z[k - 1] > min_gap) {
-          gapped[col] = 1;
-          break;
-        }
-  }
-  const auto nearGappedColumn = [&](const Eigen::Vector3f& c) {  // a column within headroom_radius of c
-    const int x0 = static_cast<int>(std::floor((c.x() - headroom_radius) / grid.cell()));
-    const int x1 = static_cast<int>(std::floor((c.x() + headroom_radius) / grid.cell()));
-    const int y0 = static_cast<int>(std::floor((c.y() - headroom_radius) / grid.cell()));
-    const int y1 = static_cast<int>(std::floor((c.y() + headroom_radius) / grid.cell()));
-    for (int y = std::max(0, y0); y <= std::min(grid.ny() - 1, y1); ++y)
-      for (int x = std::max(0, x0); x <= std::min(grid.nx() - 1, x1); ++x)
-        if (gapped[static_cast<std::size_t>(y) * grid.nx() + x]) return true;
-    return false;
-  };
+  const detail::GappedColumns gapped(grid, 0.75f * gap);
   const auto fit = [&](const detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
     return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch) : detail::fitPlanePca(nb);
   };
@@ -350,7 +330,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
         s.roughness_m = static_cast<float>(v.roughness_m);
         s.height_diff_m = static_cast<float>(v.height_diff_m);
         s.clearance_m = static_cast<float>(v.clearance_m);
-        if (nearGappedColumn(c))
+        if (gapped.near(c.x(), c.y(), headroom_radius))
           s.headroom_m = detail::measureHeadroom(grid, c, plane.normal, headroom_radius, gap, headroom_search, layers);
         s.failed = static_cast<std::uint8_t>(critics.failedCritics(v) | headroomFlag(s.headroom_m, params.min_headroom_m));
         s.cost = s.failed ? static_cast<float>(params.critics.max_cost) : static_cast<float>(critics.cost(v));
