@@ -24,8 +24,18 @@ struct Plane {
 struct Neighborhood {
   std::vector<float> x, y, z;  // capacity; the first n entries are the points
   std::size_t n = 0;
+  /// Index of the first point of each point-grid column it was gathered from (beginColumn()), in order; the
+  /// first `columns` entries are valid.
+  std::vector<std::uint32_t> column_start;
+  std::size_t columns = 0;
   std::size_t size() const { return n; }
-  void clear() { n = 0; }
+  void clear() { n = columns = 0; }
+  /// Marks where the points of the next grid column begin.
+  void beginColumn() {
+    if (columns == column_start.size()) column_start.push_back(static_cast<std::uint32_t>(n));
+    else column_start[columns] = static_cast<std::uint32_t>(n);
+    ++columns;
+  }
   void reserve(std::size_t cap) {
     if (x.size() < cap) {
       x.resize(cap);

@@ -27,8 +27,7 @@ bool hasEmptyBin(const float* b, const float* e, float lo, float hi, float gap) 
 
 }  // namespace
 
-LayerDrop dropLowerLayers(Neighborhood& nb, const Eigen::Vector2f& centre, float cell, const Plane& plane, float gap,
-                          float inlier_band, LayerScratch& s) {
+LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float inlier_band, LayerScratch& s) {
   LayerDrop r;
   const std::size_t n = nb.size();
   if (n < 2) return r;
@@ -45,22 +44,11 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Eigen::Vector2f& centre, float
   float* dist = s.dist.data();
   for (std::size_t i = 0; i < n; ++i) dist[i] = nx * x[i] + ny * y[i] + nz * z[i] + d;
 
-  // The point-grid columns: nb was gathered one column after the other, so each is a run of equal cells.
-  std::vector<std::uint32_t>& column_start = s.column_start;
-  column_start.clear();
-  const float inv = 1.f / cell;
-  std::int64_t last = -1;
-  for (std::size_t i = 0; i < n; ++i) {  // local coordinates are >= 0: truncation is floor
-    const std::int64_t key = (static_cast<std::int64_t>((y[i] + centre.y()) * inv) << 32) |
-                             static_cast<std::uint32_t>((x[i] + centre.x()) * inv);
-    if (key != last) column_start.push_back(static_cast<std::uint32_t>(i));
-    last = key;
-  }
-  column_start.push_back(static_cast<std::uint32_t>(n));
-
   s.keep.assign(n, 1);
-  for (std::size_t k = 0; k + 1 < column_start.size(); ++k) {
-    const std::uint32_t b = column_start[k], e = column_start[k + 1];
+  const std::uint32_t* column_start = nb.column_start.data();
+  const std::size_t columns = nb.columns;
+  for (std::size_t k = 0; k < columns; ++k) {
+    const std::uint32_t b = column_start[k], e = k + 1 < columns ? column_start[k + 1] : static_cast<std::uint32_t>(n);
     if (e - b < 2) continue;
     const auto [lo, hi] = std::minmax_element(dist + b, dist + e);
     if (*hi - *lo <= gap || !(*lo < own - gap)) continue;  // one cluster, or nothing a gap below the centre
@@ -90,16 +78,19 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Eigen::Vector2f& centre, float
       }
   }
   if (r.dropped == 0) return r;
-  // Compact in place, keeping the column order.
-  std::size_t out = 0;
+  // Compact in place, keeping the column order and the column starts consistent.
+  std::uint32_t* starts = nb.column_start.data();
+  std::size_t out = 0, k = 0;
   float *ox = nb.x.data(), *oy = nb.y.data(), *oz = nb.z.data();
   for (std::size_t i = 0; i < n; ++i) {
+    while (k < columns && starts[k] == i) starts[k++] = static_cast<std::uint32_t>(out);
     if (!s.keep[i]) continue;
     ox[out] = ox[i];
     oy[out] = oy[i];
     oz[out] = oz[i];
     ++out;
   }
+  while (k < columns) starts[k++] = static_cast<std::uint32_t>(out);
   nb.n = out;
   return r;
 }

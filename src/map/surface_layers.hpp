@@ -16,7 +16,6 @@ namespace surfel_nav::detail {
 struct LayerScratch {
   std::vector<float> dist;
   std::vector<float> sorted;
-  std::vector<std::uint32_t> column_start;
   std::vector<std::uint8_t> keep;
   struct Point {
     float h, x, y;  ///< height along the normal above the centre, horizontal offset from it
@@ -32,17 +31,15 @@ struct LayerDrop {
 
 /// Removes from `nb` the points that lie under the surfel's own surface in the same column, across an empty
 /// gap wider than `gap` along the plane's normal: another surface (a slab's underside, the road under a deck).
-/// nb is relative to the surfel centre `centre` (local frame x, y) and was gathered one point-grid column
-/// (side `cell`) after the other. In each column the points are split into clusters at gaps > `gap` in their
-/// signed distance to `plane`; the surface's cluster is the one nearest the centre's own distance (plane.d:
-/// the centre is a point of the surface); clusters below it are dropped, clusters above it are kept (walls,
-/// kerbs, overhangs: the critics must see them), and columns with a single cluster (a drop-off, a step down:
-/// no surface above them) are kept whole. Only neighbourhoods with a point more than `gap` below the centre
-/// are examined. Compacts `nb` in place and returns how many points were dropped, and how many of them were
-/// within `inlier_band` of the plane (the points that shaped the fit: a plane none of whose inliers went is
-/// still the fit of what is left).
-LayerDrop dropLowerLayers(Neighborhood& nb, const Eigen::Vector2f& centre, float cell, const Plane& plane, float gap,
-                          float inlier_band, LayerScratch& scratch);
+/// nb is relative to the surfel centre, its point-grid columns marked (Neighborhood::beginColumn). In each
+/// column the points are split into clusters at gaps > `gap` in their signed distance to `plane`; the
+/// surface's cluster is the one nearest the centre's own distance (plane.d: the centre is a point of the
+/// surface); clusters below it are dropped, clusters above it are kept (walls, kerbs, overhangs: the critics
+/// must see them), and columns with a single cluster (a drop-off, a step down: no surface above them) are kept
+/// whole. Only neighbourhoods with a point more than `gap` below the centre are examined. Compacts `nb` in place
+/// and returns how many points were dropped, and how many of them were within `inlier_band` of the plane (the
+/// points that shaped the fit: a plane none of whose inliers went is still the fit of what is left).
+LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float inlier_band, LayerScratch& scratch);
 
 /// The point-grid columns with an empty vertical gap of more than `min_gap` between two of their points: only
 /// near such a column can a surfel have a ceiling, so the headroom is measured there alone.

@@ -297,6 +297,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
         nb.clear();
         // Surfel-local coordinates keep float precision; nb holds the point-grid columns one after the other.
         impl->points.forEachRange(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t b, std::uint32_t e) {
+          nb.beginColumn();
           nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
         });
         Surfel& s = impl->surfels[i];
@@ -315,7 +316,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
           v = CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size(),
                                    params.height_diff, z_quantum, &lowest);
           if (pass == 2 || !(lowest - plane.d < -gap)) break;
-          const detail::LayerDrop drop = detail::dropLowerLayers(nb, c.head<2>(), ds, plane, gap, inlier_band, layers);
+          const detail::LayerDrop drop = detail::dropLowerLayers(nb, plane, gap, inlier_band, layers);
           if (drop.dropped == 0) break;
           if (drop.dropped_inliers > 0) plane = enough() ? fit(nb, i, scratch) : detail::Plane{};
         }
