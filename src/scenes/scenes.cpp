@@ -118,22 +118,7 @@ public:
   /// wall joins sample them. Noise is along the wall's horizontal normal.
   template <class Lo, class Hi>
   void wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, Lo&& zlo, Hi&& zhi) {
-    const Eigen::Vector2d d = b - a;
-    const double length = d.norm();
-    if (!(length > 0.0)) return;
-    const Eigen::Vector2d normal(-d.y() / length, d.x() / length);
-    const long ns = std::max(1L, static_cast<long>(std::ceil(length / step - 1e-9)));
-    for (long s = 0; s <= ns; ++s) {
-      const Eigen::Vector2d p = a + d * (static_cast<double>(s) / static_cast<double>(ns));
-      const double lo = zlo(p.x(), p.y());
-      const double hi = zhi(p.x(), p.y());
-      const long nz = static_cast<long>(std::ceil((hi - lo) / step - 1e-9));
-      for (long k = 1; k < nz; ++k) {
-        const double z = lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(nz);
-        const Eigen::Vector2d q = p + normal * (kSurfaceNoiseM * rng.gaussian());
-        points.emplace_back(q.x(), q.y(), z);
-      }
-    }
+    wallWhere(a, b, step, zlo, zhi, [](double, double, double) { return true; });
   }
 
   /// Wall between constant heights.
@@ -141,7 +126,8 @@ public:
     wall(a, b, step, [zlo](double, double) { return zlo; }, [zhi](double, double) { return zhi; });
   }
 
-  /// Wall as above, leaving out the samples where !keep(x, y, z) (e.g. where a slab joins it).
+  /// Wall as wall(), leaving out the samples where !keep(x, y, z) (e.g. where a slab joins it); a left-out sample
+  /// draws no noise.
   template <class Lo, class Hi, class Keep>
   void wallWhere(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, Lo&& zlo, Hi&& zhi, Keep&& keep) {
     const Eigen::Vector2d d = b - a;
