@@ -7,6 +7,20 @@ function(surfel_nav_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# A test that runs the three command-line tools: their paths as SURFEL_NAV_{SCENE,MAP,PLAN}_TOOL, a scratch
+# directory `work_dir` (under this build directory) as the macro `work_macro`, nlohmann_json to read their output.
+function(surfel_nav_test_uses_tools name work_macro work_dir)
+  find_package(nlohmann_json 3 REQUIRED)
+  target_link_libraries(${name} PRIVATE nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE
+    SURFEL_NAV_SCENE_TOOL="$<TARGET_FILE:surfel_nav_scene>"
+    SURFEL_NAV_MAP_TOOL="$<TARGET_FILE:surfel_nav_map>"
+    SURFEL_NAV_PLAN_TOOL="$<TARGET_FILE:surfel_nav_plan>"
+    ${work_macro}="${CMAKE_CURRENT_BINARY_DIR}/${work_dir}")
+  add_dependencies(${name} surfel_nav_scene surfel_nav_map surfel_nav_plan)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${work_dir})
+endfunction()
+
 surfel_nav_test(test_cost_critics test_cost_critics.cpp)
 surfel_nav_test(test_surfel_map test_surfel_map.cpp)
 surfel_nav_test(test_surface_layers test_surface_layers.cpp)
@@ -45,15 +59,7 @@ surfel_nav_test(test_multilevel_planning test_multilevel_planning.cpp)
 # Approximate solutions begin at the start, for every planner; with the tools built, also path.csv's first row.
 surfel_nav_test(test_approximate_paths test_approximate_paths.cpp)
 if(TARGET surfel_nav_plan)
-  find_package(nlohmann_json 3 REQUIRED)
-  target_link_libraries(test_approximate_paths PRIVATE nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_approximate_paths PRIVATE
-    SURFEL_NAV_SCENE_TOOL="$<TARGET_FILE:surfel_nav_scene>"
-    SURFEL_NAV_MAP_TOOL="$<TARGET_FILE:surfel_nav_map>"
-    SURFEL_NAV_PLAN_TOOL="$<TARGET_FILE:surfel_nav_plan>"
-    SURFEL_NAV_APPROX_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/approx_work")
-  add_dependencies(test_approximate_paths surfel_nav_scene surfel_nav_map surfel_nav_plan)
-  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/approx_work)
+  surfel_nav_test_uses_tools(test_approximate_paths SURFEL_NAV_APPROX_WORK_DIR approx_work)
 endif()
 
 # ---- Reliability (issue 6): bad-input matrix, numerical robustness, thread safety, determinism -------------
@@ -74,16 +80,8 @@ target_compile_definitions(test_fuzz_corpus PRIVATE SURFEL_NAV_FUZZ_CORPUS="${PR
 
 # The command-line tools (examples/), run as a user runs them: outputs, exit statuses, bad input.
 if(TARGET surfel_nav_plan)
-  find_package(nlohmann_json 3 REQUIRED)
   surfel_nav_test(test_tools test_tools.cpp)
-  target_link_libraries(test_tools PRIVATE nlohmann_json::nlohmann_json)
-  target_compile_definitions(test_tools PRIVATE
-    SURFEL_NAV_SCENE_TOOL="$<TARGET_FILE:surfel_nav_scene>"
-    SURFEL_NAV_MAP_TOOL="$<TARGET_FILE:surfel_nav_map>"
-    SURFEL_NAV_PLAN_TOOL="$<TARGET_FILE:surfel_nav_plan>"
-    SURFEL_NAV_TOOLS_WORK_DIR="${CMAKE_CURRENT_BINARY_DIR}/tools_work")
-  add_dependencies(test_tools surfel_nav_scene surfel_nav_map surfel_nav_plan)
-  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tools_work)
+  surfel_nav_test_uses_tools(test_tools SURFEL_NAV_TOOLS_WORK_DIR tools_work)
 endif()
 # TSan builds: a canary proving that a race in an OpenMP loop is still reported with the stage's OpenMP
 # set-up and suppressions (it passes when TSan reports exactly that race, after the race-free parts ran).
