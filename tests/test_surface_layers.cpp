@@ -254,19 +254,22 @@ Cloud voxelCentres(const Cloud& pts, double leaf) {
 struct RampStats {
   double median_tilt = 0.0;
   double traversable = 0.0;
+  double within_2deg = 0.0;  ///< fraction of surfels whose tilt is within 2 deg of the ramp's
 };
 
-RampStats rampStats(const SurfelMap& map) {
+RampStats rampStats(const SurfelMap& map, double ramp_deg) {
   std::vector<double> tilts;
-  std::size_t n = 0, trav = 0;
+  std::size_t n = 0, trav = 0, close = 0;
   for (const Surfel& s : map.surfels()) {
     if (s.center.head<2>().cwiseAbs().maxCoeff() > 4.5) continue;
     ++n;
     trav += s.traversable();
+    close += std::abs(s.tilt_deg - ramp_deg) <= 2.0;
     tilts.push_back(s.tilt_deg);
   }
   std::nth_element(tilts.begin(), tilts.begin() + tilts.size() / 2, tilts.end());
-  return {tilts[tilts.size() / 2], static_cast<double>(trav) / static_cast<double>(n)};
+  const double count = static_cast<double>(n);
+  return {tilts[tilts.size() / 2], static_cast<double>(trav) / count, static_cast<double>(close) / count};
 }
 
 class QuantisedRamp : public ::testing::TestWithParam<double> {};
@@ -274,7 +277,7 @@ class QuantisedRamp : public ::testing::TestWithParam<double> {};
 TEST_P(QuantisedRamp, StaysTraversableWithItsTilt) {
   const double deg = GetParam();
   const Cloud smooth = ramp(deg);
-  const RampStats ref = rampStats(SurfelMap::build(smooth));
+  const RampStats ref = rampStats(SurfelMap::build(smooth), deg);
   EXPECT_NEAR(ref.median_tilt, deg, 0.5);
   EXPECT_GT(ref.traversable, 0.95);
 
@@ -292,12 +295,11 @@ TEST_P(QuantisedRamp, StaysTraversableWithItsTilt) {
   variants.push_back({"voxel centres 0.2 m", SurfelMap::build(voxelCentres(smooth, 0.2))});
   for (std::size_t k = 0; k < variants.size(); ++k) {
     const Variant& v = variants[k];
-    const RampStats st = rampStats(v.map);
-    // Voxel centroids keep the ramp's tilt within 2 deg. On a height lattice of 0.2 m the least-squares plane
-    // of a 0.6 m neighbourhood over one riser is biased (measured: 5 deg -> 2.3, 10 deg -> 12.6-13.0, 15 deg
-    // within 2): the 2 deg target is not met there, and this bound records what is.
-    const double tilt_tolerance = k < 2 ? 2.0 : 3.5;
-    EXPECT_NEAR(st.median_tilt, ref.median_tilt, tilt_tolerance) << v.name << ", ramp " << deg << " deg";
+    const RampStats st = rampStats(v.map, deg);
+    // Voxel centroids keep the ramp's tilt; on a height lattice the plane is taken over 9 steps (fitOnLattice;
+    // over r_s alone, 5 deg read 2.3 and 10 deg 12.6-13.0).
+    EXPECT_NEAR(st.median_tilt, ref.median_tilt, 2.0) << v.name << ", ramp " << deg << " deg";
+    EXPECT_GE(st.within_2deg, 0.95) << v.name << ", ramp " << deg << " deg";
     EXPECT_NEAR(st.traversable, ref.traversable, 0.05) << v.name << ", ramp " << deg << " deg";
   }
   EXPECT_NEAR(variants[2].map.stats().z_quantum_m, 0.2, 1e-4);

@@ -168,6 +168,68 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
   return search;
 }
 
+Plane fitOnLattice(const ColumnGrid& grid, const Eigen::Vector3f& c, const Plane& initial, float radius, float q,
+                   float gap, LayerScratch& s) {
+  constexpr float kInitialTiltError = 0.1763f;  // tan 10 deg: how far the r_s plane can lean off the ramp
+  const float band0 = q + radius * kInitialTiltError;
+  const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
+  const float nx = initial.normal.x(), ny = initial.normal.y(), nz = initial.normal.z(), d0 = initial.d;
+  const float r2 = radius * radius, reach = radius + band0;
+  Neighborhood& w = s.wide;
+  w.clear();
+  s.taper.clear();
+  grid.forEachRange(c.x(), c.y(), radius, c.z() - reach, c.z() + reach, [&](std::uint32_t b, std::uint32_t e) {
+    // The column's points near the plane, bottom up, split into runs at gaps wider than `gap`: the run with
+    // the point nearest the plane is the surface's.
+    std::uint32_t run_b = e, best_b = e, best_e = e, last = e;
+    float best = std::numeric_limits<float>::infinity(), run_best = best;
+    const auto close = [&](std::uint32_t end) {
+      if (run_b != e && run_best < best) {
+        best = run_best;
+        best_b = run_b;
+        best_e = end;
+      }
+    };
+    for (std::uint32_t k = b; k < e; ++k) {
+      const float qx = px[k] - c.x(), qy = py[k] - c.y(), qz = pz[k] - c.z();
+      if (qx * qx + qy * qy > r2) continue;
+      const float dist = std::abs(nx * qx + ny * qy + nz * qz + d0);
+      if (dist > band0) continue;
+      if (run_b == e || pz[k] - pz[last] > gap) {
+        close(last + 1);
+        run_b = k;
+        run_best = dist;
+      }
+      run_best = std::min(run_best, dist);
+      last = k;
+    }
+    close(last + 1);
+    if (best_b == e) return;
+    w.beginColumn();
+    if (w.x.size() < w.n + (best_e - best_b)) w.reserve(2 * (w.n + (best_e - best_b)));
+    for (std::uint32_t k = best_b; k < best_e; ++k) {
+      const float qx = px[k] - c.x(), qy = py[k] - c.y(), qz = pz[k] - c.z();
+      if (qx * qx + qy * qy > r2 || std::abs(nx * qx + ny * qy + nz * qz + d0) > band0) continue;
+      w.x[w.n] = qx;
+      w.y[w.n] = qy;
+      w.z[w.n] = qz;
+      ++w.n;
+      s.taper.push_back(1.f - (qx * qx + qy * qy) / r2);
+    }
+  });
+  Plane plane = initial;
+  s.weight.resize(w.n);
+  for (const float band : {band0, q, 0.75f * q}) {
+    const float mx = plane.normal.x(), my = plane.normal.y(), mz = plane.normal.z(), md = plane.d;
+    for (std::size_t i = 0; i < w.n; ++i)
+      s.weight[i] = std::abs(mx * w.x[i] + my * w.y[i] + mz * w.z[i] + md) <= band ? s.taper[i] : 0.f;
+    const Plane next = fitPlanePca(w, s.weight.data());
+    if (!next.ok) return initial;
+    plane = next;
+  }
+  return plane;
+}
+
 double detectZQuantum(const float* z, std::size_t n) {
   constexpr std::size_t kSample = 65536;
   constexpr double kMerge = 1e-4, kMinStep = 0.01, kLatticeTolerance = 0.05;

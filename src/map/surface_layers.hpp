@@ -21,6 +21,9 @@ struct LayerScratch {
     float h, x, y;  ///< height along the normal above the centre, horizontal offset from it
   };
   std::vector<Point> above;
+  Neighborhood wide;           ///< fitOnLattice's neighbourhood
+  std::vector<float> taper;    ///< its points' weights by horizontal distance
+  std::vector<float> weight;   ///< taper x (within the pass's band)
 };
 
 /// What dropLowerLayers() removed: points, and those of them within the fit's inlier band.
@@ -61,6 +64,18 @@ private:
 /// not), is the ceiling. Returns its height, or `search` when there is none up to `search`.
 float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
                       float gap, float search, LayerScratch& scratch);
+
+/// The plane of a surfel on a cloud stored on a height lattice of step q (z_quantum > 0, least squares). Within
+/// r_s a ramp of 5-10 deg climbs less than one step: its points are one or two terraces, whose least-squares
+/// plane is as likely flat as twice as steep. Over a disc of `radius` (about 9 q: more than one riser at 5
+/// deg) the staircase's plane follows the ramp. The points: per point-grid column, within `radius` of c
+/// horizontally and within q + radius tan 10 deg of `initial` (c's surfel-local plane), the run between gaps
+/// wider than `gap` nearest the plane (the surface's own layer, as in dropLowerLayers); weighted 1 - r^2 /
+/// radius^2 by horizontal distance r (a tapered window: a riser at its rim moves the plane little); fitted,
+/// then fitted again on the points within q and then 0.75 q of the last plane (a wall's foot leaves the fit).
+/// Returns `initial` when a fit fails.
+Plane fitOnLattice(const ColumnGrid& grid, const Eigen::Vector3f& c, const Plane& initial, float radius, float q,
+                   float gap, LayerScratch& scratch);
 
 /// The height step of a z-quantised cloud (one stored on a height or voxel grid): when the points' distinct
 /// heights (to 0.1 mm) are at least 4, at least 1 cm apart, all on one lattice of step q (to 5 % of q) and

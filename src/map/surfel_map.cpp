@@ -273,6 +273,9 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   // one column, while the points of ground steeper than about 30 deg do not leave it between them).
   const detail::ColumnGrid& grid = impl->points;
   const detail::GappedColumns gapped(grid, 0.75f * gap);
+  // On a lattice fitted by least squares, the plane is taken over 9 steps (fitOnLattice: 1.8 m at q = 0.2 m).
+  constexpr float kLatticeFitSteps = 9.f;
+  const float lattice_radius = !ransac && z_quantum > 0.f ? std::max(rs, kLatticeFitSteps * z_quantum) : 0.f;
   const auto fit = [&](const detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
     return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch) : detail::fitPlanePca(nb);
   };
@@ -319,6 +322,11 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
           const detail::LayerDrop drop = detail::dropLowerLayers(nb, plane, gap, inlier_band, layers);
           if (drop.dropped == 0) break;
           if (drop.dropped_inliers > 0) plane = enough() ? fit(nb, i, scratch) : detail::Plane{};
+        }
+        if (plane.ok && lattice_radius > rs) {
+          plane = detail::fitOnLattice(grid, c, plane, lattice_radius, z_quantum, gap, layers);
+          v = CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size(),
+                                   params.height_diff, z_quantum);
         }
         s.num_neighbors = static_cast<std::uint32_t>(nb.size());
         if (!plane.ok) {
