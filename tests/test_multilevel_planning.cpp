@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
 // Planning on the multi-level scenes (car_park, footbridge, gallery, spiral) with the default RobotModel and
-// SurfelMapParams, on the raw clouds and on their 0.2 m voxel-downsampled copies. Every exact path is checked
+// SurfelMapParams, on the raw clouds, on their 0.2 m voxel-downsampled copies and on those copies stored on a
+// 0.2 m height lattice (a voxel map's heights). Every exact path is checked
 // for physics, not just for success: on traversable surfels, rows <= 0.25 m apart, and on the route the scene
 // leaves open (the ramp's gradient, not the stairs; the deck between the railings, not the gorge; the helix
 // turn by turn, not a jump between turns). Unsolvable queries are refused or end approximate. The paths are planned
@@ -38,7 +39,11 @@ const bool kSeeded = [] {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kStepLimitM = 0.25;  // consecutive rows of an exact path, 3-D
-constexpr double kZTolM = 0.15;       // a state's surface height against the scene's analytic surface
+/// A state's surface height against the scene's analytic surface: 0.15 m, plus half the height step of a cloud
+/// stored on a height lattice (its heights are rounded by up to that much). Set by Multilevel::SetUp().
+double kZTolM = 0.15;
+/// How far a climbing path may dip below its running maximum: 0.08 m, plus the same half step.
+double kDipTolM = 0.08;
 
 const Scene& scene(const std::string& name) {
   static std::mutex mutex;
@@ -55,17 +60,30 @@ const SceneQuery& query(const std::string& scene_name, const std::string& name) 
   throw std::runtime_error("no query " + name + " in scene " + scene_name);
 }
 
-/// The map of a scene's cloud, raw (leaf 0) or voxel-downsampled with `leaf_m`; default SurfelMapParams.
-std::shared_ptr<const SurfelMap> sceneMap(const std::string& name, double leaf_m) {
+/// How a scene's cloud is degraded before the map is built: voxel-downsampled with leaf_m (0: raw), then every
+/// z rounded to a multiple of z_quantum_m (0: not).
+struct Degradation {
+  double leaf_m = 0.0;
+  double z_quantum_m = 0.0;
+  const char* name = "Raw";
+  bool operator<(const Degradation& o) const {
+    return std::make_pair(leaf_m, z_quantum_m) < std::make_pair(o.leaf_m, o.z_quantum_m);
+  }
+};
+
+/// The map of a scene's cloud, degraded as `cloud` says; default SurfelMapParams.
+std::shared_ptr<const SurfelMap> sceneMap(const std::string& name, const Degradation& cloud) {
   static std::mutex mutex;
-  static std::map<std::pair<std::string, double>, std::shared_ptr<const SurfelMap>> cache;
+  static std::map<std::pair<std::string, Degradation>, std::shared_ptr<const SurfelMap>> cache;
   std::lock_guard<std::mutex> lock(mutex);
-  auto& m = cache[{name, leaf_m}];
+  auto& m = cache[{name, cloud}];
   if (!m) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::vector<Eigen::Vector3d>& raw = scene(name).points;
-    m = std::make_shared<const SurfelMap>(SurfelMap::build(leaf_m > 0 ? voxelDownsample(raw, leaf_m) : raw));
-    std::printf("[map] %s leaf %.1f: %zu surfels in %.1f s\n", name.c_str(), leaf_m, m->surfels().size(),
+    std::vector<Eigen::Vector3d> pts = scene(name).points;
+    if (cloud.leaf_m > 0) pts = voxelDownsample(pts, cloud.leaf_m);
+    if (cloud.z_quantum_m > 0) pts = quantizeZ(pts, cloud.z_quantum_m);
+    m = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
+    std::printf("[map] %s %s: %zu surfels in %.1f s\n", name.c_str(), cloud.name, m->surfels().size(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
   return m;
@@ -79,31 +97,31 @@ struct Outcome {
 };
 
 /// Plans from `start` to `goal` (x, y, z, yaw) on the scene's map; `qname` names the run in the log.
-Outcome planPoses(const std::string& scene_name, const std::string& qname, double leaf_m, const Eigen::Vector4d& start,
-                  const Eigen::Vector4d& goal, double time_s) {
+Outcome planPoses(const std::string& scene_name, const std::string& qname, const Degradation& cloud,
+                  const Eigen::Vector4d& start, const Eigen::Vector4d& goal, double time_s) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   PlannerOptions opt;
   opt.planner = "RRTConnect";
   opt.time_s = time_s;
   Outcome o;
-  o.planner = std::make_shared<SurfelPlanner>(sceneMap(scene_name, leaf_m), RobotModel{}, opt);
+  o.planner = std::make_shared<SurfelPlanner>(sceneMap(scene_name, cloud), RobotModel{}, opt);
   try {
     o.r = o.planner->plan(start, goal);
   } catch (const PlanningError& e) {
     o.refused = true;
     o.error = e.what();
   }
-  std::printf("[plan] %s/%s leaf %.1f: %s, %.2f s, gap %.2f m, length %.1f m, %zu rows %s\n", scene_name.c_str(),
-              qname.c_str(), leaf_m,
+  std::printf("[plan] %s/%s %s: %s, %.2f s, gap %.2f m, length %.1f m, %zu rows %s\n", scene_name.c_str(),
+              qname.c_str(), cloud.name,
               o.refused ? "refused" : o.r.exact ? "exact" : o.r.solved ? "approximate" : "unsolved", o.r.time_s,
               o.r.goal_gap_m, o.r.length_m, o.r.states.size(), o.refused ? o.error.c_str() : o.r.message.c_str());
   return o;
 }
 
 /// Plans the scene's query `qname` between its own poses (on the surface: snap lifts them onto the layer).
-Outcome plan(const std::string& scene_name, const std::string& qname, double leaf_m, double time_s) {
+Outcome plan(const std::string& scene_name, const std::string& qname, const Degradation& cloud, double time_s) {
   const SceneQuery& q = query(scene_name, qname);
-  return planPoses(scene_name, qname, leaf_m, q.start, q.goal, time_s);
+  return planPoses(scene_name, qname, cloud, q.start, q.goal, time_s);
 }
 
 /// Surface height under a state (the state is on the elevated layer, d_e above it).
@@ -150,9 +168,13 @@ struct Box2 {
   }
 };
 
-class Multilevel : public ::testing::TestWithParam<double> {
+class Multilevel : public ::testing::TestWithParam<Degradation> {
 protected:
-  double leaf() const { return GetParam(); }
+  void SetUp() override {
+    kZTolM = 0.15 + 0.5 * cloud().z_quantum_m;
+    kDipTolM = 0.08 + 0.5 * cloud().z_quantum_m;
+  }
+  const Degradation& cloud() const { return GetParam(); }
 };
 
 // ---- car_park ---------------------------------------------------------------------------------------------------
@@ -176,7 +198,7 @@ void expectCarParkLevels(const PlanResult& r) {
 }
 
 TEST_P(Multilevel, CarParkFloorToDeckTakesTheRamp) {
-  const Outcome o = plan("car_park", "floor_to_deck", leaf(), 20.0);
+  const Outcome o = plan("car_park", "floor_to_deck", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   const auto& st = o.r.states;
   EXPECT_NEAR(surfaceZ(st.front()), 0.0, kZTolM);
@@ -196,7 +218,7 @@ TEST_P(Multilevel, CarParkFloorToDeckTakesTheRamp) {
 
 TEST_P(Multilevel, CarParkDeckToFloorDescendsTheRamp) {
   const SceneQuery& q = query("car_park", "floor_to_deck");  // reversed: from the deck down to under it
-  const Outcome o = planPoses("car_park", "floor_to_deck reversed", leaf(), q.goal, q.start, 20.0);
+  const Outcome o = planPoses("car_park", "floor_to_deck reversed", cloud(), q.goal, q.start, 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   EXPECT_NEAR(surfaceZ(o.r.states.front()), 3.0, kZTolM);
   EXPECT_NEAR(surfaceZ(o.r.states.back()), 0.0, kZTolM);
@@ -209,7 +231,7 @@ TEST_P(Multilevel, CarParkDeckToFloorDescendsTheRamp) {
 TEST_P(Multilevel, CarParkDeckToDeckStaysOnTheDeck) {
   // Across the deck, the straight line through the car parked on it (x in [-4.9, -3.1], y in [3.75, 8.25]).
   const Box2 car{-4.9, -3.1, 3.75, 8.25};
-  const Outcome o = planPoses("car_park", "deck_to_deck", leaf(), {-10.0, 6.0, 3.0, 0.0},
+  const Outcome o = planPoses("car_park", "deck_to_deck", cloud(), {-10.0, 6.0, 3.0, 0.0},
                               {2.0, 6.0, 3.0, 0.0}, 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   for (std::size_t k = 0; k < o.r.states.size(); ++k) {
@@ -221,7 +243,7 @@ TEST_P(Multilevel, CarParkDeckToDeckStaysOnTheDeck) {
 }
 
 TEST_P(Multilevel, CarParkRampFootToDeckClimbsTheGradient) {
-  const Outcome o = plan("car_park", "ramp_foot_to_deck", leaf(), 20.0);
+  const Outcome o = plan("car_park", "ramp_foot_to_deck", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   EXPECT_NEAR(surfaceZ(o.r.states.front()), 0.0, kZTolM);
   EXPECT_NEAR(surfaceZ(o.r.states.back()), 3.0, kZTolM);
@@ -234,7 +256,7 @@ TEST_P(Multilevel, CarParkRampFootToDeckClimbsTheGradient) {
 }
 
 TEST_P(Multilevel, CarParkUnderDeckAcrossStaysOnTheGround) {
-  const Outcome o = plan("car_park", "under_deck_across", leaf(), 20.0);
+  const Outcome o = plan("car_park", "under_deck_across", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   for (std::size_t k = 0; k < o.r.states.size(); ++k)
     ASSERT_NEAR(surfaceZ(o.r.states[k]), 0.0, kZTolM) << where(k, o.r.states[k]) << ": left the ground floor";
@@ -251,7 +273,7 @@ const Box2 kLanding{kGalleryTurnX - 3.0, kGalleryTurnX, -10.0, -5.5};
 const Box2 kStairsInside{-0.9, 0.9, -1.84 + 0.1, 6.0 - 0.1};  // the staircase's footprint, 0.1 m in from its sides
 
 TEST_P(Multilevel, GalleryFloorToGalleryTakesTheRampNotTheStairs) {
-  const Outcome o = plan("gallery", "floor_to_gallery", leaf(), 20.0);
+  const Outcome o = plan("gallery", "floor_to_gallery", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   const auto& st = o.r.states;
   EXPECT_NEAR(surfaceZ(st.front()), 0.0, kZTolM);
@@ -273,7 +295,7 @@ TEST_P(Multilevel, GalleryFloorToGalleryTakesTheRampNotTheStairs) {
 }
 
 TEST_P(Multilevel, GalleryUnderGalleryToFloorStaysOnTheFloor) {
-  const Outcome o = plan("gallery", "under_gallery_to_floor", leaf(), 20.0);
+  const Outcome o = plan("gallery", "under_gallery_to_floor", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   for (std::size_t k = 0; k < o.r.states.size(); ++k)
     ASSERT_NEAR(surfaceZ(o.r.states[k]), 0.0, kZTolM) << where(k, o.r.states[k]) << ": left the floor";
@@ -284,7 +306,7 @@ TEST_P(Multilevel, GalleryUnderGalleryToFloorStaysOnTheFloor) {
 // at |y| = 1.2.
 
 TEST_P(Multilevel, FootbridgePlateauToPlateauCrossesBetweenTheRailings) {
-  const Outcome o = plan("footbridge", "plateau_to_plateau", leaf(), 20.0);
+  const Outcome o = plan("footbridge", "plateau_to_plateau", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   bool on_deck = false;
   for (std::size_t k = 0; k < o.r.states.size(); ++k) {
@@ -299,7 +321,7 @@ TEST_P(Multilevel, FootbridgePlateauToPlateauCrossesBetweenTheRailings) {
 }
 
 TEST_P(Multilevel, FootbridgeGorgeFloorUnderTheBridge) {
-  const Outcome o = plan("footbridge", "gorge_floor_under_bridge", leaf(), 20.0);
+  const Outcome o = plan("footbridge", "gorge_floor_under_bridge", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   bool under = false;
   for (std::size_t k = 0; k < o.r.states.size(); ++k) {
@@ -349,7 +371,7 @@ void expectUpTheHelix(const PlanResult& r, double top_z) {
     climbing |= z >= kZTolM;
     if (climbing) {
       ASSERT_GE(h, max_h - 0.02) << where(k, s) << ": back down the helix (" << h << " after " << max_h << ")";
-      if (!on_top) ASSERT_GE(z, max_z - 0.08) << where(k, s) << ": going down (running maximum " << max_z << ")";
+      if (!on_top) ASSERT_GE(z, max_z - kDipTolM) << where(k, s) << ": going down (running maximum " << max_z << ")";
     }
     max_z = std::max(max_z, z);
     max_h = std::max(max_h, h);
@@ -359,21 +381,21 @@ void expectUpTheHelix(const PlanResult& r, double top_z) {
 }
 
 TEST_P(Multilevel, SpiralGroundToTopDeckClimbsTheHelix) {
-  const Outcome o = plan("spiral", "ground_to_top_deck", leaf(), 20.0);
+  const Outcome o = plan("spiral", "ground_to_top_deck", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   EXPECT_NEAR(surfaceZ(o.r.states.front()), 0.0, kZTolM);
   expectUpTheHelix(o.r, 12.0);
 }
 
 TEST_P(Multilevel, SpiralGroundToUpperTurnClimbsTheHelix) {
-  const Outcome o = plan("spiral", "ground_to_upper_turn", leaf(), 20.0);
+  const Outcome o = plan("spiral", "ground_to_upper_turn", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   EXPECT_NEAR(surfaceZ(o.r.states.front()), 0.0, kZTolM);
   expectUpTheHelix(o.r, 11.0);
 }
 
 TEST_P(Multilevel, SpiralGroundUnderFirstTurnStaysOnTheGround) {
-  const Outcome o = plan("spiral", "ground_under_first_turn", leaf(), 20.0);
+  const Outcome o = plan("spiral", "ground_under_first_turn", cloud(), 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   for (std::size_t k = 0; k < o.r.states.size(); ++k) {
     const auto& s = o.r.states[k];
@@ -386,9 +408,9 @@ TEST_P(Multilevel, SpiralGroundUnderFirstTurnStaysOnTheGround) {
 
 /// Every solvable query's start and goal, at the surface height the scene gives, snap onto the elevated layer of
 /// that same surface (d_e above it, within a few cm), not refused and not moved to another layer.
-void expectQueriesSnapOntoTheirSurface(double leaf_m) {
+void expectQueriesSnapOntoTheirSurface(const Degradation& cloud) {
   for (const char* name : {"car_park", "footbridge", "gallery", "spiral"}) {
-    const SurfelPlanner planner(sceneMap(name, leaf_m), RobotModel{}, PlannerOptions{});
+    const SurfelPlanner planner(sceneMap(name, cloud), RobotModel{}, PlannerOptions{});
     for (const SceneQuery& q : scene(name).queries) {
       if (!q.solvable) continue;
       const std::pair<const char*, Eigen::Vector4d> ends[] = {{"start", q.start}, {"goal", q.goal}};
@@ -407,7 +429,7 @@ void expectQueriesSnapOntoTheirSurface(double leaf_m) {
 
 // A pose on the top of a slab thinner than 2 d_e is nearer the underside's layer (underside + d_e, no headroom)
 // than the top's: snap must still choose the top.
-TEST_P(Multilevel, SnapsEveryQueryOntoItsOwnSurface) { expectQueriesSnapOntoTheirSurface(leaf()); }
+TEST_P(Multilevel, SnapsEveryQueryOntoItsOwnSurface) { expectQueriesSnapOntoTheirSurface(cloud()); }
 
 // ---- unsolvable queries -----------------------------------------------------------------------------------------
 
@@ -417,7 +439,7 @@ TEST_P(Multilevel, UnsolvableQueriesAreRefusedOrApproximate) {
     for (const SceneQuery& q : scene(name).queries) {
       if (q.solvable) continue;
       ++n;
-      const Outcome o = plan(name, q.name, leaf(), 3.0);
+      const Outcome o = plan(name, q.name, cloud(), 3.0);
       if (o.refused) continue;  // no traversable surface at the start or goal: refused up front
       EXPECT_FALSE(o.r.exact) << name << "/" << q.name << ": " << q.why;
       if (o.r.solved) {
@@ -429,9 +451,10 @@ TEST_P(Multilevel, UnsolvableQueriesAreRefusedOrApproximate) {
   EXPECT_GE(n, 3);  // goal_on_car_roof, gorge_floor_to_plateau, goal_on_table
 }
 
-INSTANTIATE_TEST_SUITE_P(Clouds, Multilevel, ::testing::Values(0.0, 0.2), [](const auto& info) {
-  return info.param > 0 ? std::string("Voxel02") : std::string("Raw");
-});
+INSTANTIATE_TEST_SUITE_P(Clouds, Multilevel,
+                         ::testing::Values(Degradation{0.0, 0.0, "Raw"}, Degradation{0.2, 0.0, "Voxel02"},
+                                           Degradation{0.2, 0.2, "Voxel02Lattice02"}),
+                         [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace
 }  // namespace surfel_nav

@@ -255,21 +255,27 @@ struct RampStats {
   double median_tilt = 0.0;
   double traversable = 0.0;
   double within_2deg = 0.0;  ///< fraction of surfels whose tilt is within 2 deg of the ramp's
+  double height_p95 = 0.0;   ///< 95th percentile of |centre z - ramp height| over the centres [m]
 };
 
 RampStats rampStats(const SurfelMap& map, double ramp_deg) {
   std::vector<double> tilts;
+  std::vector<double> height_errors;
   std::size_t n = 0, trav = 0, close = 0;
   for (const Surfel& s : map.surfels()) {
     if (s.center.head<2>().cwiseAbs().maxCoeff() > 4.5) continue;
     ++n;
+    height_errors.push_back(std::abs(s.center.z() - std::tan(test::rad(ramp_deg)) * s.center.x()));
     trav += s.traversable();
     close += std::abs(s.tilt_deg - ramp_deg) <= 2.0;
     tilts.push_back(s.tilt_deg);
   }
   std::nth_element(tilts.begin(), tilts.begin() + tilts.size() / 2, tilts.end());
   const double count = static_cast<double>(n);
-  return {tilts[tilts.size() / 2], static_cast<double>(trav) / count, static_cast<double>(close) / count};
+  const std::size_t p95 = height_errors.size() * 95 / 100;
+  std::nth_element(height_errors.begin(), height_errors.begin() + p95, height_errors.end());
+  return {tilts[tilts.size() / 2], static_cast<double>(trav) / count, static_cast<double>(close) / count,
+          height_errors[p95]};
 }
 
 class QuantisedRamp : public ::testing::TestWithParam<double> {};
@@ -300,6 +306,8 @@ TEST_P(QuantisedRamp, StaysTraversableWithItsTilt) {
     // over r_s alone, 5 deg read 2.3 and 10 deg 12.6-13.0).
     EXPECT_NEAR(st.median_tilt, ref.median_tilt, 2.0) << v.name << ", ramp " << deg << " deg";
     EXPECT_GE(st.within_2deg, 0.95) << v.name << ", ramp " << deg << " deg";
+    // The centres lie on the ramp, not on its terraces (those would put the 95th percentile near q/2 = 0.1 m).
+    EXPECT_LT(st.height_p95, 0.02) << v.name << ", ramp " << deg << " deg";
     EXPECT_NEAR(st.traversable, ref.traversable, 0.05) << v.name << ", ramp " << deg << " deg";
   }
   EXPECT_NEAR(variants[2].map.stats().z_quantum_m, 0.2, 1e-4);

@@ -323,10 +323,15 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
           if (drop.dropped == 0) break;
           if (drop.dropped_inliers > 0) plane = enough() ? fit(nb, i, scratch) : detail::Plane{};
         }
+        Eigen::Vector3f centre = c;
         if (plane.ok && lattice_radius > rs) {
           plane = detail::fitOnLattice(grid, c, plane, lattice_radius, z_quantum, gap, layers);
           v = CostCritics::measure(plane.normal, plane.d, nb.x.data(), nb.y.data(), nb.z.data(), nb.size(),
                                    params.height_diff, z_quantum);
+          // The sampled point's height is the lattice's, up to q/2 off the surface: the surfel's centre is the
+          // plane's point under it, so that neighbouring surfels on a ramp meet instead of stepping by q.
+          centre = c - plane.d * plane.normal;
+          s.center = centre.cast<double>() + impl->origin;
         }
         s.num_neighbors = static_cast<std::uint32_t>(nb.size());
         if (!plane.ok) {
@@ -339,8 +344,9 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
         s.roughness_m = static_cast<float>(v.roughness_m);
         s.height_diff_m = static_cast<float>(v.height_diff_m);
         s.clearance_m = static_cast<float>(v.clearance_m);
-        if (gapped.near(c.x(), c.y(), headroom_radius))
-          s.headroom_m = detail::measureHeadroom(grid, c, plane.normal, headroom_radius, gap, headroom_search, layers);
+        if (gapped.near(centre.x(), centre.y(), headroom_radius))
+          s.headroom_m =
+              detail::measureHeadroom(grid, centre, plane.normal, headroom_radius, gap, headroom_search, layers);
         s.failed = static_cast<std::uint8_t>(critics.failedCritics(v) | headroomFlag(s.headroom_m, params.min_headroom_m));
         s.cost = s.failed ? static_cast<float>(params.critics.max_cost) : static_cast<float>(critics.cost(v));
       }

@@ -342,34 +342,57 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
   og::PathGeometric path(si);
   if (!solutionFromStart(s.get(), r.goal.pose.head<3>(), &exact, &path, &r.message)) return r;
   const ob::OptimizationObjectivePtr& objective = ss_->getOptimizationObjective();
+  // Densified along the terrain-following motions at the motion-check resolution: the states the motion
+  // validator checks on each edge. Whether each is valid, too: a shortcut's ends are interpolated on old edges
+  // at fractions the validator never checked, and can clip the corner of a non-traversable surfel.
+  const auto* mv = static_cast<const SurfelMotionValidator*>(si->getMotionValidator().get());
+  const auto densify = [&](const og::PathGeometric& p, std::vector<Eigen::Vector4d>& rows) {
+    rows.clear();
+    bool valid = true;
+    ob::State* tmp = si->allocState();
+    for (std::size_t k = 0; k < p.getStateCount(); ++k) {
+      if (k == 0) {
+        rows.push_back(poseOf(p.getState(0)));
+        continue;
+      }
+      const ob::State* a = p.getState(k - 1);
+      const ob::State* b = p.getState(k);
+      const unsigned int n = mv->steps(a, b);
+      for (unsigned int j = 1; j <= n; ++j) {
+        space_->interpolate(a, b, static_cast<double>(j) / n, tmp);
+        valid = valid && si->isValid(tmp);
+        rows.push_back(poseOf(tmp));
+      }
+    }
+    si->freeState(tmp);
+    return valid;
+  };
+  bool densified = false;
   if (options_.simplify && exact) {
     // OMPL's vertex reduction and smoothing ignore the objective: keep the simplified path only if the
-    // objective does not get worse (it can, with SCOO), so that simplification never undoes the optimiser.
-    og::PathGeometric simplified = path;
+    // objective does not get worse (it can, with SCOO), so that simplification never undoes the optimiser,
+    // and only if every state of it is valid. A shortcut's ends are new vertices on old edges whose parts the
+    // validator checked at other fractions; vertex reduction only joins vertices, every new edge checked
+    // state by state, so it is the fallback.
     og::PathSimplifier simplifier(si, ss_->getGoal(), objective);
+    const auto accept = [&](const og::PathGeometric& simplified) {
+      if (objective->isCostBetterThan(path.cost(objective), simplified.cost(objective))) return false;
+      if (!densify(simplified, r.states)) return false;
+      path = simplified;
+      return densified = true;
+    };
     // A fixed amount of work, not a time budget, so that the same seed gives the same path under any load:
     // up to 6 rounds of vertex reduction, 6 of shortcutting and B-spline smoothing (OMPL's simplifyMax).
+    og::PathGeometric simplified = path;
     simplifier.simplifyMax(simplified);
-    if (!objective->isCostBetterThan(path.cost(objective), simplified.cost(objective))) path = simplified;
+    if (!accept(simplified)) {
+      simplified = path;
+      simplifier.reduceVertices(simplified);
+      accept(simplified);
+    }
   }
   r.objective_cost = path.cost(objective).value();
-  // Densify along the terrain-following motions at the motion-check resolution.
-  const auto* mv = static_cast<const SurfelMotionValidator*>(si->getMotionValidator().get());
-  ob::State* tmp = si->allocState();
-  for (std::size_t k = 0; k < path.getStateCount(); ++k) {
-    if (k == 0) {
-      r.states.push_back(poseOf(path.getState(0)));
-      continue;
-    }
-    const ob::State* a = path.getState(k - 1);
-    const ob::State* b = path.getState(k);
-    const unsigned int n = mv->steps(a, b);
-    for (unsigned int j = 1; j <= n; ++j) {
-      space_->interpolate(a, b, static_cast<double>(j) / n, tmp);
-      r.states.push_back(poseOf(tmp));
-    }
-  }
-  si->freeState(tmp);
+  if (!densified) densify(path, r.states);
   for (std::size_t k = 1; k < r.states.size(); ++k)
     r.length_m += (r.states[k].head<3>() - r.states[k - 1].head<3>()).norm();
   r.cost = pathCost(r.states);
