@@ -88,11 +88,13 @@ CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const 
 #pragma omp simd reduction(+ : sum_abs) reduction(max : max_above, zmax) reduction(min : zmin, min_below)
   for (std::size_t i = 0; i < n; ++i) {
     const float dist = nx * x[i] + ny * y[i] + nz * z[i] + dd;
-    sum_abs += std::max(0.f, std::abs(dist) - half_q);
-    max_above = std::max(max_above, dist);
-    min_below = std::min(min_below, dist);
-    zmin = std::min(zmin, z[i]);
-    zmax = std::max(zmax, z[i]);
+    // Ternaries, not std::min / std::max: their reference results keep GCC 12 from vectorising the loop.
+    const float beyond = std::abs(dist) - half_q;
+    sum_abs += beyond > 0.f ? beyond : 0.f;
+    max_above = dist > max_above ? dist : max_above;
+    min_below = dist < min_below ? dist : min_below;
+    zmin = z[i] < zmin ? z[i] : zmin;
+    zmax = z[i] > zmax ? z[i] : zmax;
   }
   if (lowest_distance) *lowest_distance = min_below * normal.norm();  // in the units of the caller's plane
   c.roughness_m = static_cast<double>(sum_abs) / static_cast<double>(n);  // eq. 3: mean |point-to-plane distance|

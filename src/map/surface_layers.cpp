@@ -33,33 +33,43 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
   if (n < 2) return r;
   const float nx = plane.normal.x(), ny = plane.normal.y(), nz = plane.normal.z(), d = plane.d;
   const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
-  // Only points more than one gap below the centre (the origin of nb's frame, a point of the surface) can be
-  // another surface's: most surfels stop here, after one vectorised pass.
-  float lowest = std::numeric_limits<float>::infinity();
-#pragma omp simd reduction(min : lowest)
-  for (std::size_t i = 0; i < n; ++i) lowest = std::min(lowest, nx * x[i] + ny * y[i] + nz * z[i]);
-  if (!(lowest < -gap)) return r;
-  const float own = d;  // the centre's signed distance to the plane
   s.dist.resize(n);
   float* dist = s.dist.data();
-  for (std::size_t i = 0; i < n; ++i) dist[i] = nx * x[i] + ny * y[i] + nz * z[i] + d;
+  // Only points more than one gap below the centre (the origin of nb's frame, a point of the surface) can be
+  // another surface's: most surfels stop here, after one vectorised pass.
+  const float own = d;  // the centre's signed distance to the plane
+  float lowest = std::numeric_limits<float>::infinity();
+#pragma omp simd reduction(min : lowest)
+  for (std::size_t i = 0; i < n; ++i) {
+    dist[i] = nx * x[i] + ny * y[i] + nz * z[i] + d;
+    lowest = dist[i] < lowest ? dist[i] : lowest;  // not std::min: see CostCritics::measure
+  }
+  if (!(lowest < own - gap)) return r;
 
-  s.keep.assign(n, 1);
+  // Per column: the cut below which its points go (-inf: none go).
+  s.sorted.clear();
   const std::uint32_t* column_start = nb.column_start.data();
   const std::size_t columns = nb.columns;
+  constexpr float kKeepAll = -std::numeric_limits<float>::infinity();
+  bool any_cut = false;
+  s.cuts.assign(columns, kKeepAll);
   for (std::size_t k = 0; k < columns; ++k) {
     const std::uint32_t b = column_start[k], e = k + 1 < columns ? column_start[k + 1] : static_cast<std::uint32_t>(n);
     if (e - b < 2) continue;
-    const auto [lo, hi] = std::minmax_element(dist + b, dist + e);
-    if (*hi - *lo <= gap || !(*lo < own - gap)) continue;  // one cluster, or nothing a gap below the centre
-    if (!hasEmptyBin(dist + b, dist + e, *lo, *hi, gap)) continue;  // no gap wider than `gap`: one cluster
+    float lo = dist[b], hi = dist[b];
+    for (std::uint32_t i = b + 1; i < e; ++i) {
+      lo = dist[i] < lo ? dist[i] : lo;
+      hi = dist[i] > hi ? dist[i] : hi;
+    }
+    if (hi - lo <= gap || !(lo < own - gap)) continue;  // one cluster, or nothing a gap below the centre
+    if (!hasEmptyBin(dist + b, dist + e, lo, hi, gap)) continue;  // no gap wider than `gap`: one cluster
     // The column's distances, top down; clusters split at gaps wider than `gap`; the surface's is the
     // nearest to `own`, and everything below its lowest point goes.
     s.sorted.assign(dist + b, dist + e);
     std::sort(s.sorted.begin(), s.sorted.end(), std::greater<float>());
     const std::size_t m = s.sorted.size();
     std::size_t first = 0;
-    float best = std::numeric_limits<float>::infinity(), cut = -std::numeric_limits<float>::infinity();
+    float best = std::numeric_limits<float>::infinity(), cut = kKeepAll;
     for (std::size_t j = 1; j <= m; ++j) {
       if (j < m && s.sorted[j - 1] - s.sorted[j] <= gap) continue;
       const float top = s.sorted[first], bottom = s.sorted[j - 1];
@@ -70,51 +80,91 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
       }
       first = j;
     }
+    if (!(cut > lo)) continue;  // the surface is the lowest cluster: nothing below it
+    s.cuts[k] = cut;
+    any_cut = true;
     for (std::uint32_t i = b; i < e; ++i)
       if (dist[i] < cut) {
-        s.keep[i] = 0;
         ++r.dropped;
         r.dropped_inliers += std::abs(dist[i]) <= inlier_band;
       }
   }
-  if (r.dropped == 0) return r;
+  if (!any_cut) return r;
   // Compact in place, keeping the column order and the column starts consistent.
   std::uint32_t* starts = nb.column_start.data();
-  std::size_t out = 0, k = 0;
+  std::size_t out = 0;
   float *ox = nb.x.data(), *oy = nb.y.data(), *oz = nb.z.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    while (k < columns && starts[k] == i) starts[k++] = static_cast<std::uint32_t>(out);
-    if (!s.keep[i]) continue;
-    ox[out] = ox[i];
-    oy[out] = oy[i];
-    oz[out] = oz[i];
-    ++out;
+  for (std::size_t k = 0; k < columns; ++k) {
+    const std::uint32_t b = starts[k], e = k + 1 < columns ? starts[k + 1] : static_cast<std::uint32_t>(n);
+    starts[k] = static_cast<std::uint32_t>(out);
+    const float cut = s.cuts[k];
+    for (std::uint32_t i = b; i < e; ++i) {
+      if (dist[i] < cut) continue;
+      ox[out] = ox[i];
+      oy[out] = oy[i];
+      oz[out] = oz[i];
+      ++out;
+    }
   }
-  while (k < columns) starts[k++] = static_cast<std::uint32_t>(out);
   nb.n = out;
   return r;
 }
 
-GappedColumns::GappedColumns(const ColumnGrid& grid, float min_gap) : grid_(grid), gapped_(grid.columns(), 0) {
+GappedColumns::GappedColumns(const ColumnGrid& grid, float min_gap, float radius) : grid_(grid) {
+  const int nx = grid.nx(), ny = grid.ny();
+  const std::size_t columns = grid.columns();
+  std::vector<std::uint8_t> gapped(columns, 0);
   const float* z = grid.zs();
-  for (std::size_t col = 0; col < grid.columns(); ++col)
+#pragma omp parallel for schedule(static)
+  for (std::int64_t col = 0; col < static_cast<std::int64_t>(columns); ++col)
     for (std::uint32_t k = grid.columnBegin(col) + 1; k < grid.columnEnd(col); ++k)
       if (z[k] - z[k - 1] > min_gap) {
-        gapped_[col] = 1;
+        gapped[col] = 1;
         break;
       }
+  // near() asks whether a gapped column's cell meets the square of side 2 radius around (x, y). For x in
+  // one half hx of column ix's cell those are the columns [ix + lo, ix + hi] of range(hx), and the same for
+  // y: bit hx + 2 hy of a cell says whether one is gapped (max filters along x, then y).
+  const double reach = radius / grid.cell();
+  const auto range = [reach](int half) {  // offsets of the columns met from the cell's half `half`
+    return std::pair<int, int>(static_cast<int>(std::floor(0.5 * half - reach)),
+                               static_cast<int>(std::ceil(0.5 * (half + 1) + reach)) - 1);
+  };
+  std::vector<std::uint8_t> along_x(columns, 0);  // bit h: a gapped column in row iy within range(h) of ix
+#pragma omp parallel for schedule(static)
+  for (int iy = 0; iy < ny; ++iy) {
+    const std::uint8_t* row = gapped.data() + static_cast<std::size_t>(iy) * nx;
+    std::uint8_t* out = along_x.data() + static_cast<std::size_t>(iy) * nx;
+    for (int ix = 0; ix < nx; ++ix) {
+      if (!row[ix]) continue;
+      for (int h = 0; h < 2; ++h) {  // column ix is met from cell j when ix - j is in range(h)
+        const auto [lo, hi] = range(h);
+        for (int j = std::max(0, ix - hi); j <= std::min(nx - 1, ix - lo); ++j) out[j] |= static_cast<std::uint8_t>(1u << h);
+      }
+    }
+  }
+  near_.assign(columns, 0);
+#pragma omp parallel for schedule(static)
+  for (int iy = 0; iy < ny; ++iy) {
+    std::uint8_t* out = near_.data() + static_cast<std::size_t>(iy) * nx;
+    for (int h = 0; h < 2; ++h) {
+      const auto [lo, hi] = range(h);
+      for (int j = std::max(0, iy + lo); j <= std::min(ny - 1, iy + hi); ++j) {
+        const std::uint8_t* row = along_x.data() + static_cast<std::size_t>(j) * nx;
+        for (int ix = 0; ix < nx; ++ix) out[ix] |= static_cast<std::uint8_t>(row[ix] << (2 * h));
+      }
+    }
+  }
 }
 
-bool GappedColumns::near(float x, float y, float radius) const {
+bool GappedColumns::near(float x, float y) const {
   const float inv = 1.f / grid_.cell();
-  const int x0 = std::max(0, static_cast<int>(std::floor((x - radius) * inv)));
-  const int x1 = std::min(grid_.nx() - 1, static_cast<int>(std::floor((x + radius) * inv)));
-  const int y0 = std::max(0, static_cast<int>(std::floor((y - radius) * inv)));
-  const int y1 = std::min(grid_.ny() - 1, static_cast<int>(std::floor((y + radius) * inv)));
-  for (int iy = y0; iy <= y1; ++iy)
-    for (int ix = x0; ix <= x1; ++ix)
-      if (gapped_[static_cast<std::size_t>(iy) * grid_.nx() + ix]) return true;
-  return false;
+  const float fx = std::clamp(x * inv, 0.f, static_cast<float>(grid_.nx()) - 0.25f);
+  const float fy = std::clamp(y * inv, 0.f, static_cast<float>(grid_.ny()) - 0.25f);
+  const int ix = static_cast<int>(fx), iy = static_cast<int>(fy);
+  const unsigned hx = fx - static_cast<float>(ix) >= 0.5f ? 1u : 0u, hy = fy - static_cast<float>(iy) >= 0.5f ? 1u : 0u;
+  // bit hx + 2 hy: a gapped column in both the x-range of x's half and the y-range of y's half
+  return (near_[static_cast<std::size_t>(iy) * grid_.nx() + ix] >> (hx + 2 * hy) & 1u) != 0;
 }
 
 float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
@@ -126,18 +176,32 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
   // above c. Columns are z-sorted: open ground costs one comparison per column.
   const float lift = (gap - radius * normal.head<2>().norm()) / normal.z();
   const float zlo = c.z() - gap - radius, zhi = c.z() + search + radius, r2 = radius * radius;
-  s.above.clear();
-  grid.forEachRange(c.x(), c.y(), radius, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
-    if (!(pz[e - 1] > c.z() + lift)) return;
-    for (std::uint32_t k = b; k < e; ++k) {
-      const float qx = px[k] - c.x(), qy = py[k] - c.y();
-      if (qx * qx + qy * qy > r2) continue;
-      const float h = normal.x() * qx + normal.y() * qy + normal.z() * (pz[k] - c.z());
-      if (h >= -gap && h <= search) s.above.push_back({h, qx, qy});
-    }
+  // The quadrants in which some point lies more than `gap` above c: a ceiling needs all four (below).
+  const auto quadrant = [](float qx, float qy) {  // bits of the quadrants (qx, qy) touches (axes: both)
+    return (qx >= 0.f && qy >= 0.f ? 1u : 0u) | (qx <= 0.f && qy >= 0.f ? 2u : 0u) |
+           (qx <= 0.f && qy <= 0.f ? 4u : 0u) | (qx >= 0.f && qy <= 0.f ? 8u : 0u);
+  };
+  // Two passes over the same columns: the first only tells whether every quadrant has a point more than
+  // `gap` above c (most surfels near a gapped column stop there: sloping or open ground); the second gathers.
+  const auto forEachPoint = [&](auto&& f) {
+    grid.forEachRange(c.x(), c.y(), radius, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+      if (!(pz[e - 1] > c.z() + lift)) return;
+      for (std::uint32_t k = b; k < e; ++k) {
+        const float qx = px[k] - c.x(), qy = py[k] - c.y();
+        if (qx * qx + qy * qy > r2) continue;
+        const float h = normal.x() * qx + normal.y() * qy + normal.z() * (pz[k] - c.z());
+        if (h >= -gap && h <= search) f(h, qx, qy);
+      }
+    });
+  };
+  unsigned high = 0;
+  forEachPoint([&](float h, float qx, float qy) {
+    if (h > gap) high |= quadrant(qx, qy);
   });
+  if (high != 15u) return search;
+  s.above.clear();
+  forEachPoint([&](float h, float qx, float qy) { s.above.push_back({h, qx, qy}); });
   auto& a = s.above;
-  if (a.empty()) return search;
   const auto lower = [](const LayerScratch::Point& u, const LayerScratch::Point& v) { return u.h < v.h; };
   if (a.size() > 32) {
     std::sort(a.begin(), a.end(), lower);
@@ -152,16 +216,12 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
   // The surface's own points are the run from the lowest with steps <= gap. Past a wider gap, more than `gap`
   // above c, a run of points is a ceiling if it lies over c: it has points in all four quadrants around c,
   // so c is inside it. The upper level of a step lies on one side of the step's edge, so it never does.
-  const auto quadrant = [](const LayerScratch::Point& p) {  // bits of the quadrants p touches (axes: both)
-    return (p.x >= 0.f && p.y >= 0.f ? 1u : 0u) | (p.x <= 0.f && p.y >= 0.f ? 2u : 0u) |
-           (p.x <= 0.f && p.y <= 0.f ? 4u : 0u) | (p.x >= 0.f && p.y <= 0.f ? 8u : 0u);
-  };
   for (std::size_t b = 1; b < a.size(); ++b) {
     if (!(a[b].h - a[b - 1].h > gap)) continue;  // b starts a run
     std::size_t e = b + 1;
     while (e < a.size() && a[e].h - a[e - 1].h <= gap) ++e;
     unsigned quadrants = 0;
-    for (std::size_t j = b; j < e; ++j) quadrants |= quadrant(a[j]);
+    for (std::size_t j = b; j < e; ++j) quadrants |= quadrant(a[j].x, a[j].y);
     if (a[b].h > gap && quadrants == 15u) return a[b].h;
     b = e - 1;
   }
@@ -235,16 +295,28 @@ double detectZQuantum(const float* z, std::size_t n) {
   constexpr double kMerge = 1e-4, kMinStep = 0.01, kLatticeTolerance = 0.05;
   if (n < 4) return 0.0;
   const std::size_t stride = std::max<std::size_t>(1, n / kSample);
+  // The sorted distinct heights (to kMerge) of every `step`-th point, and their smallest spacing.
   std::vector<float> v;
-  v.reserve(n / stride + 1);
-  for (std::size_t i = 0; i < n; i += stride) v.push_back(z[i]);
-  std::sort(v.begin(), v.end());
   std::vector<double> levels;
-  for (const float h : v)
-    if (levels.empty() || h - levels.back() > kMerge) levels.push_back(h);
+  const auto measure = [&](std::size_t step) {
+    v.clear();
+    v.reserve(n / step + 1);
+    for (std::size_t i = 0; i < n; i += step) v.push_back(z[i]);
+    std::sort(v.begin(), v.end());
+    levels.clear();
+    for (const float h : v)
+      if (levels.empty() || h - levels.back() > kMerge) levels.push_back(h);
+    double q = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 1; k < levels.size(); ++k) q = std::min(q, levels[k] - levels[k - 1]);
+    return q;
+  };
+  // First about 2,048 of the sample's points (a subset of it): when its heights are already closer than half the
+  // smallest step, so are the sample's, and a continuous cloud is told in a fraction of the sort.
+  constexpr std::size_t kQuick = 2048;
+  if ((n + stride - 1) / stride > 4 * kQuick && !(measure(stride * ((n / stride) / kQuick)) >= 0.5 * kMinStep))
+    return 0.0;
+  const double q = measure(stride);
   if (levels.size() < 4) return 0.0;
-  double q = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 1; k < levels.size(); ++k) q = std::min(q, levels[k] - levels[k - 1]);
   if (!(q >= kMinStep)) return 0.0;
   for (std::size_t k = 1; k < levels.size(); ++k) {
     const double g = levels[k] - levels[k - 1];

@@ -16,7 +16,7 @@ namespace surfel_nav::detail {
 struct LayerScratch {
   std::vector<float> dist;
   std::vector<float> sorted;
-  std::vector<std::uint8_t> keep;
+  std::vector<float> cuts;  ///< per column of a neighbourhood: the distance below which its points go
   struct Point {
     float h, x, y;  ///< height along the normal above the centre, horizontal offset from it
   };
@@ -48,13 +48,15 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
 /// near such a column can a surfel have a ceiling, so the headroom is measured there alone.
 class GappedColumns {
 public:
-  GappedColumns(const ColumnGrid& grid, float min_gap);
-  /// Whether a gapped column lies within `radius` of (x, y) (local frame).
-  bool near(float x, float y, float radius) const;
+  /// `radius`: how far from a point near() looks for a gapped column.
+  GappedColumns(const ColumnGrid& grid, float min_gap, float radius);
+  /// Whether a gapped column's cell meets the square of side 2 radius around (x, y) (local frame), to half a
+  /// cell: true for every one the disc touches, and for a few beyond.
+  bool near(float x, float y) const;
 
 private:
   const ColumnGrid& grid_;
-  std::vector<std::uint8_t> gapped_;
+  std::vector<std::uint8_t> near_;  ///< per column, per half of its cell in x and y: a gapped column near
 };
 
 /// Free height above the surfel centre c (local frame) on `plane`'s orientation: the points of `grid` within

@@ -217,9 +217,10 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
     const detail::ColumnGrid& sampling = impl->points;  // columns of d_s: voxel runs are contiguous in z
     const float* zs = sampling.zs();
     const auto voxelOf = [&](std::uint32_t s) { return static_cast<int>(std::floor(zs[s] / ds)); };
-    // Calls f(column, iz, begin, end) for each voxel: a run of slots of one column with the same z index.
-    const auto forEachVoxel = [&](auto&& f) {
-      for (std::size_t c = 0; c < sampling.columns(); ++c)
+    // Calls f(column, iz, begin, end) for each voxel of the columns [c0, c1): a run of slots of one column
+    // with the same z index.
+    const auto forEachVoxel = [&](std::size_t c0, std::size_t c1, auto&& f) {
+      for (std::size_t c = c0; c < c1; ++c)
         for (std::uint32_t s = sampling.columnBegin(c), e = sampling.columnEnd(c); s < e;) {
           const std::uint32_t b = s;
           const int iz = voxelOf(s);
@@ -227,26 +228,43 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
           f(c, iz, b, s);
         }
     };
-    // Counted first, so that the centres and the surfels are allocated (and prepared) once, at their size.
-    std::size_t voxels = 0;
-    forEachVoxel([&](std::size_t, int, std::uint32_t, std::uint32_t) { ++voxels; });
+    // In a fixed number of column ranges (the same centres in the same order for any thread count): counted
+    // first, so that the centres and the surfels are allocated (and prepared) once, at their size, then each
+    // range writes its own.
+    constexpr std::int64_t kRanges = 256;
+    const std::size_t ncols = sampling.columns();
+    const auto rangeBegin = [&](std::int64_t k) { return ncols * static_cast<std::size_t>(k) / kRanges; };
+    std::vector<std::size_t> first(kRanges + 1, 0);
+#pragma omp parallel for schedule(dynamic, 8)
+    for (std::int64_t k = 0; k < kRanges; ++k) {
+      std::size_t voxels = 0;
+      forEachVoxel(rangeBegin(k), rangeBegin(k + 1), [&](std::size_t, int, std::uint32_t, std::uint32_t) { ++voxels; });
+      first[k + 1] = voxels;
+    }
+    for (std::int64_t k = 0; k < kRanges; ++k) first[k + 1] += first[k];
+    const std::size_t voxels = first[kRanges];
     detail::reserveLarge(centres, voxels);
+    centres.resize(voxels);  // Eigen vectors: no initialisation
     detail::reserveLarge(impl->surfels, voxels);
-    forEachVoxel([&](std::size_t c, int iz, std::uint32_t b, std::uint32_t e) {
-      const Eigen::Vector3f centre((static_cast<float>(c % sampling.nx()) + 0.5f) * ds,
-                                   (static_cast<float>(c / sampling.nx()) + 0.5f) * ds,
-                                   (static_cast<float>(iz) + 0.5f) * ds);
-      std::uint32_t best = b;
-      float best_d = std::numeric_limits<float>::infinity();
-      for (std::uint32_t s = b; s < e; ++s) {
-        const float d = (sampling.point(s) - centre).squaredNorm();
-        if (d < best_d) {  // slots are in (z, index) order: ties keep the first, deterministically
-          best_d = d;
-          best = s;
+#pragma omp parallel for schedule(dynamic, 8)
+    for (std::int64_t k = 0; k < kRanges; ++k) {
+      std::size_t out = first[k];
+      forEachVoxel(rangeBegin(k), rangeBegin(k + 1), [&](std::size_t c, int iz, std::uint32_t b, std::uint32_t e) {
+        const Eigen::Vector3f centre((static_cast<float>(c % sampling.nx()) + 0.5f) * ds,
+                                     (static_cast<float>(c / sampling.nx()) + 0.5f) * ds,
+                                     (static_cast<float>(iz) + 0.5f) * ds);
+        std::uint32_t best = b;
+        float best_d = std::numeric_limits<float>::infinity();
+        for (std::uint32_t s = b; s < e; ++s) {
+          const float d = (sampling.point(s) - centre).squaredNorm();
+          if (d < best_d) {  // slots are in (z, index) order: ties keep the first, deterministically
+            best_d = d;
+            best = s;
+          }
         }
-      }
-      centres.push_back(sampling.point(best));
-    });
+        centres[out++] = sampling.point(best);
+      });
+    }
   }
 
   // Surfels: plane fit on the r_s-neighbourhood from the original cloud, then the critics (eqs. 1-6), on the
@@ -268,11 +286,14 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   // "Directly above" a surfel: within 1.5 d_s, so that a voxelised ceiling (one point per d_s cell) has points
   // round the centre in every quadrant.
   const float headroom_radius = 1.5f * ds;
-  // Only near a point-grid column with an empty vertical gap inside can a surfel have a ceiling (3/4 of the
-  // gap vertically: a slab tilted like a car-park ramp keeps that much empty height between its faces within
-  // one column, while the points of ground steeper than about 30 deg do not leave it between them).
+  // Only near a point-grid column with an empty vertical gap inside can a surfel have a ceiling: 3/4 of the
+  // gap, and at least what the thinnest deck keeps (a 0.15 m slab on a 12 % ramp leaves 0.15 - 0.12 x the
+  // column's diagonal empty between its faces within one column: 0.116 m at d_s = 0.2 m). Ground of up to
+  // 45 deg sampled every 0.1 m leaves less between its points.
+  constexpr float kThinnestDeckM = 0.15f, kSteepestDeckGradient = 0.12f;
+  const float deck_gap = kThinnestDeckM - kSteepestDeckGradient * std::sqrt(2.f) * detail::pointColumnSize(params);
   const detail::ColumnGrid& grid = impl->points;
-  const detail::GappedColumns gapped(grid, 0.75f * gap);
+  const detail::GappedColumns gapped(grid, std::max(0.75f * gap, deck_gap), headroom_radius);
   // On a lattice fitted by least squares, the plane is taken over 9 steps (fitOnLattice: 1.8 m at q = 0.2 m).
   constexpr float kLatticeFitSteps = 9.f;
   const float lattice_radius = !ransac && z_quantum > 0.f ? std::max(rs, kLatticeFitSteps * z_quantum) : 0.f;
@@ -344,7 +365,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
         s.roughness_m = static_cast<float>(v.roughness_m);
         s.height_diff_m = static_cast<float>(v.height_diff_m);
         s.clearance_m = static_cast<float>(v.clearance_m);
-        if (gapped.near(centre.x(), centre.y(), headroom_radius))
+        if (gapped.near(centre.x(), centre.y()))
           s.headroom_m =
               detail::measureHeadroom(grid, centre, plane.normal, headroom_radius, gap, headroom_search, layers);
         s.failed = static_cast<std::uint8_t>(critics.failedCritics(v) | headroomFlag(s.headroom_m, params.min_headroom_m));
