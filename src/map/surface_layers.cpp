@@ -65,8 +65,16 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
     if (!hasEmptyBin(dist + b, dist + e, lo, hi, gap)) continue;  // no gap wider than `gap`: one cluster
     // The column's distances, top down; clusters split at gaps wider than `gap`; the surface's is the
     // nearest to `own`, and everything below its lowest point goes.
-    s.sorted.assign(dist + b, dist + e);
-    std::sort(s.sorted.begin(), s.sorted.end(), std::greater<float>());
+    // The column is z-sorted, so its distances are nearly sorted too: insertion sort, top down, in about
+    // linear time.
+    s.sorted.resize(e - b);
+    float* sorted = s.sorted.data();
+    for (std::uint32_t i = 0; i < e - b; ++i) {
+      const float v = dist[e - 1 - i];
+      std::uint32_t j = i;
+      for (; j > 0 && sorted[j - 1] < v; --j) sorted[j] = sorted[j - 1];
+      sorted[j] = v;
+    }
     const std::size_t m = s.sorted.size();
     std::size_t first = 0;
     float best = std::numeric_limits<float>::infinity(), cut = kKeepAll;
