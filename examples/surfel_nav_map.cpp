@@ -106,6 +106,7 @@ int run(int argc, char** argv) {
   j["build_time_s"] = st::rounded(s.build_seconds, 3);
   j["read_time_s"] = st::rounded(built.read_s, 3);
   j["density_points_per_m2"] = st::rounded(st::pointDensity(map), 1);
+  j["z_quantum_m"] = st::rounded(s.z_quantum_m, 4);
   j["origin"] = vec(map.origin());
   j["bounds"] = {{"min", vec(box.min())}, {"max", vec(box.max())}};
   j["files"] = Json::array({"map.surfels", "costmap.pcd", "costmap.ply", "map.png", "map.json"});

@@ -151,6 +151,7 @@ TEST(Tools, SceneMapPlanWritesEveryOutput) {
   EXPECT_GT(mj["points_in"].get<long>(), 50000);
   EXPECT_GT(mj["traversable"].get<long>(), mj["surfels"].get<long>() / 2);
   EXPECT_GE(mj["layers"].get<int>(), 2);  // the deck over the beach
+  EXPECT_EQ(mj["z_quantum_m"].get<double>(), 0.0);  // a scanned scene's heights are continuous
   EXPECT_DOUBLE_EQ(mj["parameters"]["map"]["sampling_voxel_m"].get<double>(), 0.2);
   EXPECT_DOUBLE_EQ(mj["parameters"]["robot"]["critics"]["tilt_deg"]["max"].get<double>(), 20.0);
 
