@@ -120,9 +120,9 @@ class Report:
         self.add("Map parameters (every binary; `--voxel` / `--radius` override): the cloud's density ρ is its point count "
                  "over the area of the 2 m × 2 m cells that hold points; r_s = max(0.6 m, √(20 / (π ρ)) rounded up to "
                  "0.1 m), so that a neighbourhood holds about 20 points; d_s = max(0.2 m, r_s / 3 rounded to 0.05 m). "
-                 "Dense clouds thus get the published 0.2 m / 0.6 m" + self.sparse_example() + ". When "
-                 "r_s exceeds 0.6 m the robot's height-difference range (0.5 m) is scaled by r_s / 0.6 m, since that "
-                 "critic is the height range over the whole neighbourhood. The robot is `RobotModel`'s default, except "
+                 "Dense clouds thus get the published 0.2 m / 0.6 m" + self.sparse_example() + ". The robot "
+                 "is `RobotModel`'s default at every r_s (the height-difference critic is the step across the fitted "
+                 "plane, which means the same at any r_s), except "
                  "on the tunnel and pier scenes (0.5 m body with the body check on, as their queries are built for).")
         self.add()
         self.add("## Machine")
