@@ -245,8 +245,19 @@ Plane fitOnLattice(const ColumnGrid& grid, const Eigen::Vector3f& c, const Plane
   const float r2 = radius * radius, reach = radius + band0;
   Neighborhood& w = s.wide;
   w.clear();
-  s.taper.clear();
-  grid.forEachRange(c.x(), c.y(), radius, c.z() - reach, c.z() + reach, [&](std::uint32_t b, std::uint32_t e) {
+  const auto append = [&](float qx, float qy, float qz) {
+    if (w.x.size() == w.n) w.reserve(2 * w.n + 256);
+    w.x[w.n] = qx;
+    w.y[w.n] = qy;
+    w.z[w.n] = qz;
+    ++w.n;
+  };
+  const auto column = [&](std::uint32_t b, std::uint32_t e) {
+    if (e - b == 1) {  // one point (a voxel map's column): its own run
+      const float qx = px[b] - c.x(), qy = py[b] - c.y(), qz = pz[b] - c.z();
+      if (qx * qx + qy * qy <= r2 && std::abs(nx * qx + ny * qy + nz * qz + d0) <= band0) append(qx, qy, qz);
+      return;
+    }
     // The column's points near the plane, bottom up, split into runs at gaps wider than `gap`: the run with
     // the point nearest the plane is the surface's.
     std::uint32_t run_b = e, best_b = e, best_e = e, last = e;
@@ -273,27 +284,55 @@ Plane fitOnLattice(const ColumnGrid& grid, const Eigen::Vector3f& c, const Plane
     }
     close(last + 1);
     if (best_b == e) return;
-    w.beginColumn();
-    if (w.x.size() < w.n + (best_e - best_b)) w.reserve(2 * (w.n + (best_e - best_b)));
     for (std::uint32_t k = best_b; k < best_e; ++k) {
       const float qx = px[k] - c.x(), qy = py[k] - c.y(), qz = pz[k] - c.z();
       if (qx * qx + qy * qy > r2 || std::abs(nx * qx + ny * qy + nz * qz + d0) > band0) continue;
-      w.x[w.n] = qx;
-      w.y[w.n] = qy;
-      w.z[w.n] = qz;
-      ++w.n;
-      s.taper.push_back(1.f - (qx * qx + qy * qy) / r2);
+      append(qx, qy, qz);
     }
-  });
+  };
+  // The disc's columns row by row (cheaper than forEachRange over ~250 columns of one point each): per row
+  // the columns its chord meets, one wider each side; tall columns cut to the z-window as forEachRange does.
+  const float cell = grid.cell(), inv = 1.f / cell, zlo = c.z() - reach, zhi = c.z() + reach;
+  const int nxg = grid.nx(), nyg = grid.ny();
+  const int iy0 = std::clamp(static_cast<int>(std::floor((c.y() - radius) * inv)), 0, nyg - 1);
+  const int iy1 = std::clamp(static_cast<int>(std::floor((c.y() + radius) * inv)), 0, nyg - 1);
+  const float* zs = grid.zs();
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const float y0 = iy * cell, dy = std::max({0.f, y0 - c.y(), c.y() - (y0 + cell)});
+    const float half = std::sqrt(std::max(0.f, r2 - dy * dy));
+    const int ix0 = std::clamp(static_cast<int>(std::floor((c.x() - half) * inv)) - 1, 0, nxg - 1);
+    const int ix1 = std::clamp(static_cast<int>(std::floor((c.x() + half) * inv)) + 1, 0, nxg - 1);
+    const std::size_t row = static_cast<std::size_t>(iy) * nxg;
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      std::uint32_t b = grid.columnBegin(row + ix), e = grid.columnEnd(row + ix);
+      if (e - b > 32) {
+        b = static_cast<std::uint32_t>(std::lower_bound(zs + b, zs + e, zlo) - zs);
+        e = static_cast<std::uint32_t>(std::upper_bound(zs + b, zs + e, zhi) - zs);
+      }
+      if (e != b) column(b, e);
+    }
+  }
+  const std::size_t n = w.n;
+  s.taper.resize(n);
+  s.weight.resize(n);
+  s.next_weight.resize(n);
+  const float inv_r2 = 1.f / r2;
+  const float *x = w.x.data(), *y = w.y.data(), *z = w.z.data();
+  float* taper = s.taper.data();
+  for (std::size_t i = 0; i < n; ++i) taper[i] = 1.f - (x[i] * x[i] + y[i] * y[i]) * inv_r2;
   Plane plane = initial;
-  s.weight.resize(w.n);
+  bool fitted = false;
   for (const float band : {band0, q, 0.75f * q}) {
     const float mx = plane.normal.x(), my = plane.normal.y(), mz = plane.normal.z(), md = plane.d;
-    for (std::size_t i = 0; i < w.n; ++i)
-      s.weight[i] = std::abs(mx * w.x[i] + my * w.y[i] + mz * w.z[i] + md) <= band ? s.taper[i] : 0.f;
+    float* u = s.next_weight.data();
+    for (std::size_t i = 0; i < n; ++i) u[i] = std::abs(mx * x[i] + my * y[i] + mz * z[i] + md) <= band ? taper[i] : 0.f;
+    // The same points as the last fit give the same plane.
+    if (fitted && std::equal(s.next_weight.begin(), s.next_weight.end(), s.weight.begin())) break;
+    s.weight.swap(s.next_weight);
     const Plane next = fitPlanePca(w, s.weight.data());
     if (!next.ok) return initial;
     plane = next;
+    fitted = true;
   }
   return plane;
 }

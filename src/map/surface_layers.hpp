@@ -23,7 +23,8 @@ struct LayerScratch {
   std::vector<Point> above;
   Neighborhood wide;           ///< fitOnLattice's neighbourhood
   std::vector<float> taper;    ///< its points' weights by horizontal distance
-  std::vector<float> weight;   ///< taper x (within the pass's band)
+  std::vector<float> weight;   ///< taper x (within the pass's band): the last fit's
+  std::vector<float> next_weight;
 };
 
 /// What dropLowerLayers() removed: points, and those of them within the fit's inlier band.
