@@ -130,13 +130,7 @@ public:
   /// draws no noise.
   template <class Lo, class Hi, class Keep>
   void wallWhere(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, Lo&& zlo, Hi&& zhi, Keep&& keep) {
-    const Eigen::Vector2d d = b - a;
-    const double length = d.norm();
-    if (!(length > 0.0)) return;
-    const Eigen::Vector2d normal(-d.y() / length, d.x() / length);
-    const long ns = std::max(1L, static_cast<long>(std::ceil(length / step - 1e-9)));
-    for (long s = 0; s <= ns; ++s) {
-      const Eigen::Vector2d p = a + d * (static_cast<double>(s) / static_cast<double>(ns));
+    forEachSample(a, b, step, [&](const Eigen::Vector2d& p, const Eigen::Vector2d& normal) {
       const double lo = zlo(p.x(), p.y());
       const double hi = zhi(p.x(), p.y());
       const long nz = static_cast<long>(std::ceil((hi - lo) / step - 1e-9));
@@ -146,7 +140,7 @@ public:
         const Eigen::Vector2d q = p + normal * (kSurfaceNoiseM * rng.gaussian());
         points.emplace_back(q.x(), q.y(), z);
       }
-    }
+    });
   }
 
   /// Vertical wall on the circle of radius r about the origin, angles t0..t1 (t1 > t0; `closed`: a full circle,
@@ -170,16 +164,22 @@ public:
 
   /// Horizontal line of points at height z from a to b (a rail), noise along the horizontal normal.
   void line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, double z) {
+    forEachSample(a, b, step, [&](const Eigen::Vector2d& p, const Eigen::Vector2d& normal) {
+      const Eigen::Vector2d q = p + normal * (kSurfaceNoiseM * rng.gaussian());
+      points.emplace_back(q.x(), q.y(), z);
+    });
+  }
+
+  /// Calls f(p, normal) at the samples of segment a-b, at most `step` apart, both ends included; normal is the
+  /// segment's horizontal unit normal. A segment of zero length has no samples.
+  template <class F>
+  static void forEachSample(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, F&& f) {
     const Eigen::Vector2d d = b - a;
     const double length = d.norm();
     if (!(length > 0.0)) return;
     const Eigen::Vector2d normal(-d.y() / length, d.x() / length);
     const long ns = std::max(1L, static_cast<long>(std::ceil(length / step - 1e-9)));
-    for (long s = 0; s <= ns; ++s) {
-      const Eigen::Vector2d q = a + d * (static_cast<double>(s) / static_cast<double>(ns)) +
-                                normal * (kSurfaceNoiseM * rng.gaussian());
-      points.emplace_back(q.x(), q.y(), z);
-    }
+    for (long s = 0; s <= ns; ++s) f(a + d * (static_cast<double>(s) / static_cast<double>(ns)), normal);
   }
 
   /// Closed box standing on z0 over `r`, `height` tall: its top (at the spacing) and its four sides (walls). The
