@@ -290,28 +290,7 @@ Plane fitOnLattice(const ColumnGrid& grid, const Eigen::Vector3f& c, const Plane
       append(qx, qy, qz);
     }
   };
-  // The disc's columns row by row (cheaper than forEachRange over ~250 columns of one point each): per row
-  // the columns its chord meets, one wider each side; tall columns cut to the z-window as forEachRange does.
-  const float cell = grid.cell(), inv = 1.f / cell, zlo = c.z() - reach, zhi = c.z() + reach;
-  const int nxg = grid.nx(), nyg = grid.ny();
-  const int iy0 = std::clamp(static_cast<int>(std::floor((c.y() - radius) * inv)), 0, nyg - 1);
-  const int iy1 = std::clamp(static_cast<int>(std::floor((c.y() + radius) * inv)), 0, nyg - 1);
-  const float* zs = grid.zs();
-  for (int iy = iy0; iy <= iy1; ++iy) {
-    const float y0 = iy * cell, dy = std::max({0.f, y0 - c.y(), c.y() - (y0 + cell)});
-    const float half = std::sqrt(std::max(0.f, r2 - dy * dy));
-    const int ix0 = std::clamp(static_cast<int>(std::floor((c.x() - half) * inv)) - 1, 0, nxg - 1);
-    const int ix1 = std::clamp(static_cast<int>(std::floor((c.x() + half) * inv)) + 1, 0, nxg - 1);
-    const std::size_t row = static_cast<std::size_t>(iy) * nxg;
-    for (int ix = ix0; ix <= ix1; ++ix) {
-      std::uint32_t b = grid.columnBegin(row + ix), e = grid.columnEnd(row + ix);
-      if (e - b > 32) {
-        b = static_cast<std::uint32_t>(std::lower_bound(zs + b, zs + e, zlo) - zs);
-        e = static_cast<std::uint32_t>(std::upper_bound(zs + b, zs + e, zhi) - zs);
-      }
-      if (e != b) column(b, e);
-    }
-  }
+  grid.forEachRange(c.x(), c.y(), radius, c.z() - reach, c.z() + reach, column);
   const std::size_t n = w.n;
   s.taper.resize(n);
   s.weight.resize(n);
