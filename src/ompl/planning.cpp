@@ -371,9 +371,10 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
   if (options_.simplify && exact) {
     // OMPL's vertex reduction and smoothing ignore the objective: keep the simplified path only if the
     // objective does not get worse (it can, with SCOO), so that simplification never undoes the optimiser,
-    // and only if every state of it is valid. A shortcut's ends are new vertices on old edges whose parts the
-    // validator checked at other fractions; vertex reduction only joins vertices, every new edge checked
-    // state by state, so it is the fallback.
+    // and only if every state of it is valid. Shortcutting and B-spline smoothing put new vertices on old
+    // edges, whose parts the validator checked at other fractions; OMPL then repairs the path, and when the
+    // repair fails it warns "Solution path may slightly touch on an invalid region". Vertex reduction only
+    // joins vertices, every new edge checked state by state, so it is the fallback.
     og::PathSimplifier simplifier(si, ss_->getGoal(), objective);
     const auto accept = [&](const og::PathGeometric& simplified) {
       if (objective->isCostBetterThan(path.cost(objective), simplified.cost(objective))) return false;
