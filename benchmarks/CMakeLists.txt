@@ -1,5 +1,7 @@
 # benchmarks
 find_package(nlohmann_json REQUIRED)
+# The PCL reference pipeline of bench_map_build.
+find_package(PCL 1.10 REQUIRED COMPONENTS common io filters sample_consensus segmentation kdtree)
 find_package(CLI11 REQUIRED)
 
 # bench_map_build: SurfelMap::build() against a plain-PCL, vox_nav-style reference pipeline (paper Sec. III-A).
@@ -8,13 +10,9 @@ target_include_directories(bench_map_build PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} $
 target_compile_definitions(bench_map_build PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(bench_map_build PRIVATE
   surfel_nav::surfel_nav bench_common ${PCL_LIBRARIES} nlohmann_json::nlohmann_json CLI11::CLI11)
-target_compile_options(bench_map_build PRIVATE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)
+surfel_nav_warnings(bench_map_build)
 
-if(SURFEL_NAV_BUILD_TESTS)
-  # The top level enables testing only after this directory: without it these tests would not be registered
-  # when the examples (which enable it earlier) are off.
-  enable_testing()
+if(SURFEL_NAV_BUILD_TESTS AND BUILD_TESTING)
   # Small enough to finish in well under a second, reference included.
   add_test(NAME bench_map_build_smoke
            COMMAND bench_map_build --points 20000 --json ${CMAKE_CURRENT_BINARY_DIR}/bench_map_build_smoke.json)
@@ -26,12 +24,12 @@ endif()
 add_library(bench_common STATIC bench_common.cpp bench_common.hpp ompl_log.cpp ompl_log.hpp)
 target_include_directories(bench_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(bench_common PUBLIC surfel_nav::surfel_nav nlohmann_json::nlohmann_json CLI11::CLI11)
-target_compile_options(bench_common PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)
+surfel_nav_warnings(bench_common)
 
 function(surfel_nav_bench name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE bench_common)
-  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wno-unused-parameter>)
+  surfel_nav_warnings(${name})
 endfunction()
 
 surfel_nav_bench(bench_planners bench_planners.cpp)

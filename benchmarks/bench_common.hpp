@@ -16,7 +16,7 @@
 
 #include "surfel_nav/map/surfel_map.hpp"
 #include "surfel_nav/ompl/planning.hpp"
-#include "surfel_nav/ompl/robot_model.hpp"
+#include "surfel_nav/map/robot_model.hpp"
 #include "surfel_nav/scenes/scenes.hpp"
 
 namespace ompl {

@@ -20,7 +20,7 @@
 
 #include "bench_common.hpp"
 #include "surfel_nav/errors.hpp"
-#include "surfel_nav/ompl/traversability.hpp"
+#include "surfel_nav/map/traversability.hpp"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;

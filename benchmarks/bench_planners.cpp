@@ -238,11 +238,13 @@ void runConfig(const Experiment& e, const Config& c, std::size_t first, int fd, 
   const std::shared_ptr<ElevationStateSpace>& space = sp.space();
   const std::size_t n = e.starts->size();
 
-  space->setUniformSampling(!c.surfel);
-  if (c.surfel)
+  if (c.surfel) {
+    space->setStateSamplerAllocator(surfelStateSamplerAllocator(space->surfelDistribution()));
     si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(*space));
-  else
+  } else {
+    space->setStateSamplerAllocator(uniformStateSamplerAllocator());
     si->clearValidStateSamplerAllocator();
+  }
   setProblem(e, first);
   ss->setPlanner(allocatePlanner(si, c.planner));
   ss->setup();

@@ -1,4 +1,4 @@
-# The command-line tools: surfel_nav_scene, surfel_nav_map, surfel_nav_plan (issue 4). Their shared code (CLI
+# The command-line tools: surfel_nav_scene, surfel_nav_map, surfel_nav_plan. Their shared code (CLI
 # conventions, the YAML configuration, JSON, PNG pictures with a built-in bitmap font) is the static library
 # surfel_nav_tools_common, linked into each tool. examples/consumer is a separate project (built by the tests
 # against the installed package), not a subdirectory.
@@ -22,12 +22,12 @@ target_include_directories(surfel_nav_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(surfel_nav_tools_common
   PUBLIC surfel_nav::surfel_nav CLI11::CLI11 nlohmann_json::nlohmann_json
   PRIVATE yaml-cpp PNG::PNG Threads::Threads)
-target_compile_options(surfel_nav_tools_common PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+surfel_nav_warnings(surfel_nav_tools_common)
 
 foreach(tool surfel_nav_scene surfel_nav_map surfel_nav_plan)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE surfel_nav_tools_common)
-  target_compile_options(${tool} PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+  surfel_nav_warnings(${tool})
   # Find libsurfel_nav next to the binary once installed (bin/../lib).
   set_target_properties(${tool} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 endforeach()

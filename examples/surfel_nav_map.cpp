@@ -2,6 +2,7 @@
 // Copyright (c) 2026, the surfel_nav developers
 // surfel_nav_map: builds the surfel traversability map of a PCD or PLY cloud and writes the map, the
 // cost-coloured cloud, a picture and statistics.
+#include <surfel_nav/io/map_io.hpp>
 #include <surfel_nav/map/surfel_map.hpp>
 #include <surfel_nav/version.hpp>
 
@@ -74,9 +75,9 @@ int run(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   st::PhaseDisplay progress(st::stderrIsTerminal() && map.stats().points_in > st::kProgressPoints);
   progress.phase("writing");
-  map.save(st::joinPath(out, "map.surfels"));
-  map.exportCostCloud(st::joinPath(out, "costmap.pcd"));
-  map.exportCostCloud(st::joinPath(out, "costmap.ply"));
+  saveMap(map, st::joinPath(out, "map.surfels"));
+  exportCostCloud(map, st::joinPath(out, "costmap.pcd"));
+  exportCostCloud(map, st::joinPath(out, "costmap.ply"));
   const surfel_nav::MapStats& s = map.stats();
   const double max_cost = map.params().critics.max_cost;
   st::MapLook look;

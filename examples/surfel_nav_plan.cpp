@@ -4,6 +4,7 @@
 // and a summary.
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
+#include <surfel_nav/io/map_io.hpp>
 #include <surfel_nav/errors.hpp>
 #include <surfel_nav/ompl/planning.hpp>
 #include <surfel_nav/version.hpp>
@@ -163,7 +164,7 @@ int run(int argc, char** argv) {
     map_s = built.total_s;
   } else {
     const auto t0 = std::chrono::steady_clock::now();
-    map = std::make_shared<const surfel_nav::SurfelMap>(surfel_nav::SurfelMap::load(map_file));
+    map = std::make_shared<const surfel_nav::SurfelMap>(surfel_nav::loadMap(map_file));
     map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double de = map->params().elevation_m;
     if (std::abs(de - cfg.robot.elevation_m) > 1e-9) {

@@ -11,7 +11,7 @@ add_custom_target(surfel_nav_fuzzers)
 function(surfel_nav_fuzzer name runs)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE surfel_nav::surfel_nav)
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # public headers only
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   add_dependencies(surfel_nav_fuzzers ${name})

@@ -1,20 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// Arbitrary bytes as a PCD (fuzz_pcd) or PLY (fuzz_ply) file, through the in-memory parsers that
-// loadCloud() runs on a file's contents. Checks: only surfel_nav::IoError, with a one-line message naming
+// Arbitrary bytes as a PCD (fuzz_pcd) or PLY (fuzz_ply) file, through parseCloud(), the in-memory parsers
+// that loadCloud() runs on a file's contents. Checks: only surfel_nav::IoError, with a one-line message naming
 // the file; never more points than the bytes can hold (no allocation the file cannot justify).
 #include <cstdint>
 #include <string>
 #include <string_view>
 
 #include "fuzz_common.hpp"
-#include "io/readers.hpp"
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/io/cloud_io.hpp"
 
 #if defined(SURFEL_NAV_FUZZ_PLY)
-#define SURFEL_NAV_PARSE surfel_nav::detail::parsePly
 static const std::string kName = "fuzz.ply";
 #else
-#define SURFEL_NAV_PARSE surfel_nav::detail::parsePcd
 static const std::string kName = "fuzz.pcd";
 #endif
 
@@ -22,7 +21,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace surfel_nav;
   const std::string_view bytes(reinterpret_cast<const char*>(data), size);
   try {
-    const std::vector<Eigen::Vector3d> pts = SURFEL_NAV_PARSE(bytes, kName);
+    const std::vector<Eigen::Vector3d> pts = parseCloud(bytes, kName);
     // LZF (PCD binary_compressed) expands at most 88 times; a point takes at least 12 bytes there, 3 bytes
     // in the smallest binary PLY record and 6 in ascii.
     if (pts.size() > 8 * size + 1) fuzz::fail("more points than the bytes can hold: " + std::to_string(pts.size()));

@@ -188,16 +188,17 @@ void checkMap(const surfel_nav::SurfelMap& map, const surfel_nav::SurfelMapParam
     }
     traversable += s.traversable();
   }
-  if (traversable != map.traversableIndices().size()) fail("traversableIndices() miscounts");
+  if (traversable != map.stats().traversable) fail("stats().traversable miscounts");
   for (std::size_t k = 0; k < map.size() && k < 32; ++k) {
     const std::size_t i = (k * 7919) % map.size();
     const Eigen::Vector3d e = map.elevatedPosition(i);
-    const double c = map.costAt(e);
-    if (std::isnan(c)) fail("costAt() gives NaN");
+    const auto o = map.occupant(e);
+    if (o && std::isnan(map.surfel(o.surfel).cost)) fail("occupant() gives a surfel with a NaN cost");
     const auto sp = map.surfaceNear(e, 0.5);
     if (sp && !sp.position.allFinite()) fail("surfaceNear() gives a non-finite position");
     (void)map.layersAt(e.x(), e.y());
-    const auto sn = map.snap(e + Eigen::Vector3d(0.1, -0.1, 0.3), 1.0);
+    const auto sn = map.snap(e + Eigen::Vector3d(0.1, -0.1, 0.3), 1.0,
+                             [&](std::uint32_t j) { return map.surfel(j).traversable(); });
     if (sn && !sn.position.allFinite()) fail("snap() gives a non-finite position");
     (void)map.occupant(e);
   }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fuzz_common.hpp"
+#include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
 
 namespace {
@@ -30,11 +31,11 @@ void exercise(const surfel_nav::SurfelMap& map) {
     const Eigen::Vector3d e = map.elevatedPosition(i);
     (void)map.surfaceNear(e, 0.5);
     (void)map.layersAt(e.x(), e.y());
-    (void)map.snap(e, 1.0);
+    (void)map.snap(e, 1.0, [&](std::uint32_t j) { return map.surfel(j).traversable(); });
     (void)map.occupant(e);
     (void)map.nearestSurfels(e, 4, 1.0);
-    const double c = map.costAt(e);
-    if (std::isnan(c)) fail("NaN cost at an elevated surfel");
+    const auto o = map.occupant(e);
+    if (o && std::isnan(map.surfel(o.surfel).cost)) fail("NaN cost at an elevated surfel");
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.translation() = e;
     (void)map.anyPointInBox(pose, {0.5, 0.3, 0.4});
@@ -54,15 +55,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const std::string again = fuzz::scratchPath(".again.surfels");
   fuzz::writeBytes(path, bytes.data(), bytes.size());
   SurfelMap map;
-  if (!fuzz::expectOnlyErrors("SurfelMap::load", [&] { map = SurfelMap::load(path); })) return 0;
+  if (!fuzz::expectOnlyErrors("SurfelMap::load", [&] { map = loadMap(path); })) return 0;
   // A map that loaded is as good as a built one: queries, save, reload and save again must all work.
   try {
     exercise(map);
-    map.save(again);
+    saveMap(map, again);
     const std::string first = fuzz::readBytes(again);
-    const SurfelMap back = SurfelMap::load(again);
+    const SurfelMap back = loadMap(again);
     if (back.size() != map.size() || back.pointCount() != map.pointCount()) fuzz::fail("load(save(map)) differs");
-    back.save(again);
+    saveMap(back, again);
     if (fuzz::readBytes(again) != first) fuzz::fail("save(load(file)) is not stable");
   } catch (const std::exception& e) {
     fuzz::fail(std::string("a map that loaded fails to query, save or reload: ") + e.what());

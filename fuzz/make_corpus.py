@@ -103,4 +103,4 @@ if __name__ == "__main__":
 
 # fuzz_map_load seeds (built against the library; regenerate after a format change):
 #   auto pts = ...a 1 m x 1 m plane at 0.1 m, and the same with a 0.5 m deck above part of it...;
-#   surfel_nav::SurfelMap::build(pts).save("fuzz/corpus/fuzz_map_load/plane.surfels");
+#   surfel_nav::saveMap(surfel_nav::SurfelMap::build(pts), "fuzz/corpus/fuzz_map_load/plane.surfels");

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io)  # the adapter's and the readers' tests
 include(GoogleTest)
 
 function(surfel_nav_test name)
@@ -41,16 +42,17 @@ surfel_nav_test(test_pcl_adapter test_pcl_adapter.cpp)
 target_include_directories(test_pcl_adapter PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(test_pcl_adapter PRIVATE ${PCL_LIBRARIES})
 
-# Consumer test (as OMPL's tests/cmake_export): install into a temporary prefix, build examples/consumer
-# against it with find_package(surfel_nav), and run it on a cloud.
+# Consumer tests (as OMPL's tests/cmake_export): install into a temporary prefix, build a downstream project
+# against it with find_package(surfel_nav), run it. consumer_find_package: examples/consumer, a PCL cloud to a
+# plan through the umbrella target; consumer_core_only: examples/consumer_core, surfel_nav::core alone.
 add_test(NAME consumer_find_package
-  COMMAND ${CMAKE_COMMAND}
-    -DBUILD_DIR=${PROJECT_BINARY_DIR}
-    -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
-    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer
-    -DCLOUD=${CMAKE_CURRENT_BINARY_DIR}/consumer/cloud.ply
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
-set_tests_properties(consumer_find_package PROPERTIES TIMEOUT 900)
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DMODE=full -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+add_test(NAME consumer_core_only
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/consumer_core
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_core -DMODE=core -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer_test.cmake)
+# Both install into the same build tree's prefix in turn: not at once.
+set_tests_properties(consumer_find_package consumer_core_only PROPERTIES TIMEOUT 900 RESOURCE_LOCK install)
 
 surfel_nav_test(test_elevation_state_space test_elevation_state_space.cpp)
 surfel_nav_test(test_planning test_planning.cpp)

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     surfel_nav::SurfelMapParams params;
     params.num_threads = std::atoi(argv[2]);
     const auto map = std::make_shared<const surfel_nav::SurfelMap>(surfel_nav::SurfelMap::build(pts, params));
-    map->save(out + ".surfels");
+    saveMap(*map, out + ".surfels");
 
     const Eigen::Vector4d start(-9.0 + offset.x(), -9.0 + offset.y(), 0.2 + offset.z(), 0.3);
     const Eigen::Vector4d goal(9.0 + offset.x(), 8.0 + offset.y(), 0.2 + offset.z(), 2.0);

@@ -5,7 +5,7 @@
 /// the parameters do not suit the cloud instead of silently producing an empty map.
 
 #include <surfel_nav/map/surfel_map.hpp>
-#include <surfel_nav/ompl/traversability.hpp>
+#include <surfel_nav/map/traversability.hpp>
 
 #include <memory>
 #include <string>

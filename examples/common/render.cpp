@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include <surfel_nav/io/map_io.hpp>
+
 namespace surfel_nav::tools {
 namespace {
 
@@ -290,7 +292,7 @@ Rgb costRgb(double cost, double max_cost, bool traversable) {
   Surfel s;
   s.cost = static_cast<float>(cost);
   s.failed = traversable ? 0 : kTiltFailed;
-  const auto c = SurfelMap::costColor(s, max_cost);
+  const auto c = costColor(s, max_cost);
   return {c[0], c[1], c[2]};
 }
 

@@ -10,7 +10,6 @@
 #include "io/path_util.hpp"
 #include "io/readers.hpp"
 #include "surfel_nav/errors.hpp"
-#include "surfel_nav/map/surfel_map.hpp"
 
 namespace surfel_nav {
 
@@ -48,9 +47,11 @@ void saveCloud(const std::string& path, const std::vector<Eigen::Vector3d>& poin
   });
 }
 
-SurfelMap SurfelMap::fromFile(const std::string& cloud_path, const SurfelMapParams& params) {
-  params.validate();  // report bad parameters before reading a large file
-  return build(loadCloud(cloud_path), params);
+std::vector<Eigen::Vector3d> parseCloud(std::string_view bytes, const std::string& name) {
+  const std::string ext = detail::extensionOf(name);
+  if (ext == "pcd") return detail::parsePcd(bytes, name);
+  if (ext == "ply") return detail::parsePly(bytes, name);
+  throw IoError("cannot read '" + name + "': unknown extension '" + ext + "' (expected .pcd or .ply)");
 }
 
 }  // namespace surfel_nav

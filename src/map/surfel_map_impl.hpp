@@ -10,19 +10,20 @@
 
 namespace surfel_nav {
 
+namespace detail {
+
 /// Immutable state of a SurfelMap. Everything but `surfels`, `params`, `origin`, `stats` and the points is
 /// derived by finalize().
-struct SurfelMap::Impl {
+struct MapImpl {
   SurfelMapParams params;
   MapStats stats;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   std::vector<Surfel> surfels;
-  detail::ColumnGrid points;  ///< original (preprocessed) points, local frame, columns of r_s
+  ColumnGrid points;  ///< original (preprocessed) points, local frame, columns of d_s (pointColumnSize)
 
   // Derived.
-  std::vector<std::uint32_t> traversable;
   std::vector<Eigen::Vector3f> elevated;  ///< local frame, eq. 7
-  detail::ColumnGrid surfel_grid;         ///< elevated centres, columns of surfaceReach()
+  ColumnGrid surfel_grid;         ///< elevated centres, columns of surfaceReach()
   float reach = 0.f;
   float half_thickness = 0.f;             ///< cylinder half height along the normal
   float waffle_half = 0.f;                ///< waffle half height: (floor(t / 2s) + 1/2) s
@@ -31,18 +32,27 @@ struct SurfelMap::Impl {
   Eigen::Vector3f toLocal(const Eigen::Vector3d& p) const { return (p - origin).cast<float>(); }
   Eigen::Vector3d toWorld(const Eigen::Vector3f& p) const { return p.cast<double>() + origin; }
 
+  /// Below this n_z (tilt > 78 deg) a surfel's plane is too steep to extrapolate: its layer height is its
+  /// elevated centre's.
+  static constexpr float kSteepLayerNormalZ = 0.2f;
   /// Height of surfel i's elevated plane at local (x, y); its elevated centre's height for steep surfels.
   float layerZ(std::uint32_t i, float x, float y) const {
     const Eigen::Vector3f& e = elevated[i];
     const Eigen::Vector3f& n = surfels[i].normal;
-    if (n.z() < 0.2f) return e.z();
+    if (n.z() < kSteepLayerNormalZ) return e.z();
     return e.z() - (n.x() * (x - e.x()) + n.y() * (y - e.y())) / n.z();
   }
 };
 
-namespace detail {
-/// Derives the query structures of `impl` from its surfels and points (used by build and load).
-void finalize(SurfelMap::Impl& impl);
+/// The one door from the library's translation units into a SurfelMap's data.
+struct MapAccess {
+  static const MapImpl& data(const SurfelMap& map) { return *map.impl_; }
+  static SurfelMap wrap(std::shared_ptr<const MapImpl> impl) { return SurfelMap(std::move(impl)); }
+};
+
+/// Derives the query structures of `impl` from its surfels and points (used by build and load): the index
+/// stage of the build.
+void finalize(MapImpl& impl);
 /// Column side of the grid of original points: d_s, so that the uniform sampling reads its voxels straight
 /// from the grid (a voxel is a z-run of one column), and the columns a neighbourhood disc touches cover it
 /// tightly (corner columns are culled).

@@ -87,11 +87,6 @@ std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
   return layers;
 }
 
-SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m, bool traversable_only) const {
-  const Impl& m = *impl_;
-  return snap(pw, tolerance_m, [&](std::uint32_t i) { return !traversable_only || m.surfels[i].traversable(); });
-}
-
 SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,
                              const std::function<bool(std::uint32_t)>& accept) const {
   const Impl& m = *impl_;
@@ -105,7 +100,7 @@ SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,
   m.surfel_grid.forEachNear(p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach),
                              [&](std::uint32_t slot) {
                                const std::uint32_t i = m.surfel_grid.id(slot);
-                               if (!accept(i)) return;
+                               if (accept && !accept(i)) return;
                                const Eigen::Vector3f& e = m.elevated[i];
                                const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
                                const Eigen::Vector3f q =
@@ -147,7 +142,7 @@ std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, 
 namespace {
 
 /// Offset along the normal and squared distance from the normal axis of p relative to elevated surfel i.
-inline void axial(const SurfelMap::Impl& m, std::uint32_t i, const Eigen::Vector3f& p, float& h, float& rho2) {
+inline void axial(const detail::MapImpl& m, std::uint32_t i, const Eigen::Vector3f& p, float& h, float& rho2) {
   const Eigen::Vector3f q = p - m.elevated[i];
   h = q.dot(m.surfels[i].normal);
   rho2 = std::max(0.f, q.squaredNorm() - h * h);
@@ -195,16 +190,6 @@ SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) c
   out.lateral_m = std::sqrt(best_rho2);
   out.offset_m = best_h;
   return out;
-}
-
-double SurfelMap::costAt(const Eigen::Vector3d& p) const {
-  const SurfacePoint s = occupant(p);
-  return s ? impl_->surfels[s.surfel].cost : impl_->params.critics.max_cost;
-}
-
-bool SurfelMap::traversableAt(const Eigen::Vector3d& p) const {
-  const SurfacePoint s = occupant(p);
-  return s && impl_->surfels[s.surfel].traversable();
 }
 
 bool SurfelMap::anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const {

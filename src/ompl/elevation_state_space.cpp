@@ -74,6 +74,7 @@ ElevationStateSpace::ElevationStateSpace(std::shared_ptr<const Traversability> t
   if (map.empty()) throw ParameterError("ElevationStateSpace needs a map with surfels; this one is empty");
   setName("Elevation" + getName());
   type_ = ob::STATE_SPACE_TYPE_COUNT + 17;
+  dist_ = std::make_shared<const SurfelDistribution>(*trav_, /*cost_weighted=*/false, /*region=*/-1);
 
   const std::shared_ptr<ob::SE2StateSpace> se2 = makePlanarSpace(model_, trav_->robot().turning_radius_m);
   // Bounds: the elevated surfels' box, grown by one surfel reach so that surfel states never touch them.
@@ -134,21 +135,12 @@ void ElevationStateSpace::sanityChecks() const {
   StateSpace::sanityChecks(zero, eps, flags);
 }
 
-std::shared_ptr<const SurfelDistribution> ElevationStateSpace::surfelDistribution() const {
-  std::lock_guard<std::mutex> lock(dist_mutex_);
-  const std::pair<bool, std::int32_t> key{cost_weighted_, sampling_region_};
-  if (!dist_ || dist_key_ != key) {
-    dist_ = std::make_shared<SurfelDistribution>(*trav_, cost_weighted_, sampling_region_);
-    dist_key_ = key;
-  }
-  return dist_;
+ob::StateSamplerPtr ElevationStateSpace::allocDefaultStateSampler() const {
+  if (!dist_->empty()) return std::make_shared<SurfelStateSampler>(this, dist_);
+  return allocUniformStateSampler();
 }
 
-ob::StateSamplerPtr ElevationStateSpace::allocDefaultStateSampler() const {
-  if (!uniform_sampling_) {
-    auto dist = surfelDistribution();
-    if (!dist->empty()) return std::make_shared<SurfelStateSampler>(this, std::move(dist));
-  }
+ob::StateSamplerPtr ElevationStateSpace::allocUniformStateSampler() const {
   return CompoundStateSpace::allocDefaultStateSampler();
 }
 

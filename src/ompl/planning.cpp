@@ -193,15 +193,29 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
     throw ParameterError("goal_tolerance_m must be finite and > 0");
   trav_ = std::make_shared<Traversability>(std::move(map), robot);
   space_ = std::make_shared<ElevationStateSpace>(trav_);
-  space_->setUniformSampling(!options.surfel_sampling);
-  space_->setCostWeightedSampling(options.cost_weighted_sampling);
   ss_ = std::make_shared<og::SimpleSetup>(space_);
   const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
   checker_ = std::make_shared<SurfelValidityChecker>(si);
   ss_->setStateValidityChecker(checker_);
   si->setMotionValidator(std::make_shared<SurfelMotionValidator>(si));
-  if (options.surfel_sampling) si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(*space_));
   ss_->setOptimizationObjective(makeObjective(si, options.objective, options.cost_weight));
+  useSampling(-1);
+}
+
+void SurfelPlanner::useSampling(std::int32_t region) {
+  // A distribution of its own, handed to OMPL for this problem; the space's default one when it is the same.
+  const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
+  if (!options_.surfel_sampling) {
+    space_->setStateSamplerAllocator(uniformStateSamplerAllocator());
+    si->clearValidStateSamplerAllocator();
+    return;
+  }
+  const std::shared_ptr<const SurfelDistribution> dist =
+      region < 0 && !options_.cost_weighted_sampling
+          ? space_->surfelDistribution()
+          : std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
+  space_->setStateSamplerAllocator(surfelStateSamplerAllocator(dist));
+  si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(dist));
 }
 
 SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) const {
@@ -214,7 +228,7 @@ SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) c
   // within the tolerance to another layer (the ceiling's top): the surface nearest the pose is non-traversable
   // and more than a step away from the traversable one. Distances to the surfaces themselves, not to their
   // layers d_e above: on a slab thinner than 2 d_e a pose on the top is nearer the underside's layer.
-  const SurfacePoint nearest = map.snap(p, tol, false);
+  const SurfacePoint nearest = map.snap(p, tol);
   const auto ground = [&](const SurfacePoint& s) {
     return Eigen::Vector3d(s.position - map.params().elevation_m * map.surfel(s.surfel).normal.cast<double>());
   };
@@ -228,7 +242,7 @@ SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) c
       msg << " is on ground this robot cannot use";
     else
       msg << " is not within " << tol << " m of traversable ground";
-    const SurfacePoint any = map.snap(p, 1e9, false);
+    const SurfacePoint any = map.snap(p, 1e9);
     const SurfacePoint trav = map.snap(p, 1e9, [&](std::uint32_t i) { return trav_->traversable(i); });
     if (any && (any.position - p).norm() <= tol)
       msg << "; the surface there is non-traversable (" << CostCritics::describe(trav_->failed(any.surfel)) << ")";
@@ -253,12 +267,7 @@ SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) c
 }
 
 double SurfelPlanner::pathCost(const std::vector<Eigen::Vector4d>& states) const {
-  double total = 0.0;
-  for (std::size_t k = 1; k < states.size(); ++k) {
-    const Eigen::Vector3d a = states[k - 1].head<3>(), b = states[k].head<3>();
-    total += 0.5 * (trav_->costAt(a) + trav_->costAt(b)) * (b - a).norm();
-  }
-  return total;
+  return trav_->costAlong(states.size(), [&](std::size_t k) -> Eigen::Vector3d { return states[k].head<3>(); });
 }
 
 bool SurfelPlanner::solutionFromStart(const ob::State* start, const Eigen::Vector3d& goal, bool* exact,
@@ -315,12 +324,7 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
   r.start = snap(start, "start");
   r.goal = snap(goal, "goal");
   const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
-  if (options_.restrict_to_start_region) {
-    const auto& regions = trav_->regions();
-    space_->setSamplingRegion(regions[r.start.surfel]);
-  } else {
-    space_->setSamplingRegion(-1);
-  }
+  useSampling(options_.restrict_to_start_region ? trav_->regions()[r.start.surfel] : -1);
   ss_->clear();
   ob::ScopedState<ElevationStateSpace> s(space_), g(space_);
   s->setXYZYaw(r.start.pose[0], r.start.pose[1], r.start.pose[2], r.start.pose[3]);

@@ -48,16 +48,11 @@ ob::Cost SurfelCostObjective::motionCost(const ob::State* s1, const ob::State* s
   const double len = std::max(space_->se2Distance(s1, s2), std::abs(a->getZ() - b->getZ()));
   const unsigned int n = std::max(1u, static_cast<unsigned int>(std::ceil(len / resolution_)));
   ob::State* cur = si_->allocState();
-  Eigen::Vector3d prev_p = a->position();
-  double prev_c = stateCost(s1).value(), total = 0.0;
-  for (unsigned int k = 1; k <= n; ++k) {
+  const double total = space_->traversability().costAlong(n + 1, [&](std::size_t k) -> Eigen::Vector3d {
+    if (k == 0) return a->position();
     space_->interpolate(s1, s2, static_cast<double>(k) / n, cur);
-    const Eigen::Vector3d p = cur->as<ElevationStateSpace::StateType>()->position();
-    const double c = stateCost(cur).value();
-    total += 0.5 * (prev_c + c) * (p - prev_p).norm();
-    prev_c = c;
-    prev_p = p;
-  }
+    return cur->as<ElevationStateSpace::StateType>()->position();
+  });
   si_->freeState(cur);
   return ob::Cost(total);
 }

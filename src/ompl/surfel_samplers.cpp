@@ -98,10 +98,25 @@ bool SurfelValidStateSampler::sampleNear(ob::State* state, const ob::State* near
 }
 
 ob::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(const ElevationStateSpace& space) {
-  const ElevationStateSpace* sp = &space;  // the space outlives the SpaceInformation that holds the allocator
-  return [sp](const ob::SpaceInformation* si) -> ob::ValidStateSamplerPtr {
-    return std::make_shared<SurfelValidStateSampler>(si, sp->surfelDistribution());
+  return surfelValidStateSamplerAllocator(space.surfelDistribution());
+}
+
+ob::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(std::shared_ptr<const SurfelDistribution> dist) {
+  return [dist](const ob::SpaceInformation* si) -> ob::ValidStateSamplerPtr {
+    return std::make_shared<SurfelValidStateSampler>(si, dist);
   };
+}
+
+ob::StateSamplerAllocator surfelStateSamplerAllocator(std::shared_ptr<const SurfelDistribution> dist) {
+  return [dist](const ob::StateSpace* space) -> ob::StateSamplerPtr {
+    const auto* es = space->as<ElevationStateSpace>();
+    if (dist->empty()) return es->allocUniformStateSampler();
+    return std::make_shared<SurfelStateSampler>(es, dist);
+  };
+}
+
+ob::StateSamplerAllocator uniformStateSamplerAllocator() {
+  return [](const ob::StateSpace* space) { return space->as<ElevationStateSpace>()->allocUniformStateSampler(); };
 }
 
 }  // namespace surfel_nav

@@ -20,8 +20,8 @@ SurfelMap buildSurfelMap(const pcl::PointCloud<PointT>& cloud, const SurfelMapPa
 }
 
 #define SURFEL_NAV_INSTANTIATE(T)                                                              \
-  template std::vector<Eigen::Vector3d> toPoints<T>(const pcl::PointCloud<T>&);               \
-  template SurfelMap buildSurfelMap<T>(const pcl::PointCloud<T>&, const SurfelMapParams&);
+  template SURFEL_NAV_PCL_EXPORT std::vector<Eigen::Vector3d> toPoints<T>(const pcl::PointCloud<T>&);               \
+  template SURFEL_NAV_PCL_EXPORT SurfelMap buildSurfelMap<T>(const pcl::PointCloud<T>&, const SurfelMapParams&);
 SURFEL_NAV_INSTANTIATE(pcl::PointXYZ)
 SURFEL_NAV_INSTANTIATE(pcl::PointXYZI)
 SURFEL_NAV_INSTANTIATE(pcl::PointXYZRGB)

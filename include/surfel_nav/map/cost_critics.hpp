@@ -9,12 +9,13 @@
 
 #include "surfel_nav/map/surfel.hpp"
 #include "surfel_nav/map/surfel_map_params.hpp"
+#include "surfel_nav/map/export.hpp"
 
 namespace surfel_nav {
 
 /// @brief The paper's four cost critics (Sec. III-A) and their weighted, range-normalised sum J_s (eq. 6).
 /// Stateless apart from its parameters: every method is const and safe to call from many threads.
-class CostCritics {
+class SURFEL_NAV_CORE_EXPORT CostCritics {
 public:
   /// @throws ParameterError for a range with min > max, a non-finite bound, a negative weight, all weights
   /// zero, or max_cost <= 0.

@@ -39,9 +39,12 @@ struct Surfel {
   float roughness_m = 0.f;
   float height_diff_m = 0.f;
   float clearance_m = 0.f;
-  float cost = 0.f;               ///< J_s in [0, M]; M when non-traversable.
+  /// J_s in [0, M], M when non-traversable, for the robot the map was built for (SurfelMapParams::critics
+  /// and min_headroom_m): what the cost cloud shows. A robot's own judgement of the same measured critics:
+  /// Traversability.
+  float cost = 0.f;
   std::uint32_t num_neighbors = 0;///< Points within r_s used for the fit.
-  std::uint8_t failed = 0;        ///< CriticFlag bits; 0 means traversable.
+  std::uint8_t failed = 0;        ///< CriticFlag bits for the build-time robot (see `cost`); 0: traversable.
   /// Free height above the surface: distance along the normal to the lowest material directly above it
   /// (across a gap of layer_gap_m), at most SurfelMapParams::headroomSearch() (nothing found below that).
   float headroom_m = 0.f;

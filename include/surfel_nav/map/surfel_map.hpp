@@ -14,8 +14,14 @@
 
 #include "surfel_nav/map/surfel.hpp"
 #include "surfel_nav/map/surfel_map_params.hpp"
+#include "surfel_nav/map/export.hpp"
 
 namespace surfel_nav {
+
+namespace detail {
+struct MapImpl;    // the map's data (src/map/surfel_map_impl.hpp)
+struct MapAccess;  // how the library's own translation units reach it
+}  // namespace detail
 
 /// @brief What a build saw and produced.
 struct MapStats {
@@ -62,43 +68,23 @@ enum class VolumeModel : std::uint8_t {
 /// centimetre precision. A built map is immutable: every const method is safe to call from many threads at
 /// once, and copies share the immutable data. The same cloud and parameters give the same map, bit for bit,
 /// whatever the thread count.
-class SurfelMap {
+class SURFEL_NAV_CORE_EXPORT SurfelMap {
 public:
   /// An empty map (no surfel); build(), fromFile() or load() make a real one.
   SurfelMap();
 
-  /// @brief Builds the map of `points` (world frame, z up).
+  /// @brief Builds the map of `points` (world frame, z up). The stages are in src/map/build_stages.hpp.
   /// @throws ParameterError for invalid parameters; CloudError for an empty cloud, no finite point, fewer
   /// than 3 points, collinear or identical points, or a cloud beyond `memory_limit_bytes`; whatever
   /// `progress` throws. `progress` (optional) is told how far the build is.
+  /// Files: buildMapFromFile(), saveMap(), loadMap() and exportCostCloud() in surfel_nav/io/map_io.hpp.
   static SurfelMap build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params = {},
                          const BuildProgress& progress = {});
-
-  /// @brief Reads a PCD or PLY cloud (by extension; fields x, y, z as float or double) and builds its map.
-  /// @throws IoError for a missing, unreadable or malformed file, plus everything build() throws.
-  static SurfelMap fromFile(const std::string& cloud_path, const SurfelMapParams& params = {});
-
-  /// @brief Loads a map written by save(). @throws IoError for a missing, truncated or foreign file.
-  static SurfelMap load(const std::string& path);
-
-  /// @brief Writes the map (binary, versioned); writes a temporary file and renames it, so a failure never
-  /// damages an existing file. @throws IoError.
-  void save(const std::string& path) const;
-
-  /// @brief Writes the cost-coloured surfel cloud (paper Fig. "cost values encoded with RGB"): `.pcd`
-  /// (PointXYZRGBNormal, binary) or `.ply` (x, y, z double, rgb, normal, cost, critics). Traversable surfels
-  /// go from green (cost 0) through yellow to orange (cost M); non-traversable ones are red. @throws IoError.
-  void exportCostCloud(const std::string& path) const;
-
-  /// @brief RGB of a surfel in the exported cloud.
-  static Eigen::Matrix<std::uint8_t, 3, 1> costColor(const Surfel& s, double max_cost);
 
   bool empty() const;
   std::size_t size() const;
   const std::vector<Surfel>& surfels() const;
   const Surfel& surfel(std::size_t i) const;
-  /// Indices of the traversable surfels, in map order.
-  const std::vector<std::uint32_t>& traversableIndices() const;
   const SurfelMapParams& params() const;
   const MapStats& stats() const;
   /// Local frame origin (world coordinates of local (0, 0, 0)).
@@ -118,11 +104,11 @@ public:
   /// @brief Every separate surface layer over (x, y), sorted by height (one SurfacePoint per layer).
   std::vector<SurfacePoint> layersAt(double x, double y) const;
 
-  /// @brief Snaps `p` to the nearest point of the elevated layer within `tolerance_m` (3-D distance),
-  /// optionally only on traversable surfels. Empty result when nothing is that close.
-  SurfacePoint snap(const Eigen::Vector3d& p, double tolerance_m, bool traversable_only = true) const;
-  /// Same, accepting only surfels for which `accept(index)` is true (e.g. traversable for one robot).
-  SurfacePoint snap(const Eigen::Vector3d& p, double tolerance_m, const std::function<bool(std::uint32_t)>& accept) const;
+  /// @brief Snaps `p` to the nearest point of the elevated layer within `tolerance_m` (3-D distance), among
+  /// the surfels for which `accept(index)` is true (e.g. Traversability::traversable for one robot; empty:
+  /// every surfel). Empty result when nothing is that close. Traversability::snap: a robot's surfaces.
+  SurfacePoint snap(const Eigen::Vector3d& p, double tolerance_m,
+                    const std::function<bool(std::uint32_t)>& accept = {}) const;
 
   /// @brief Up to k surfels whose elevated centre is nearest to p within `max_radius_m`, nearest first.
   std::vector<std::uint32_t> nearestSurfels(const Eigen::Vector3d& p, std::size_t k, double max_radius_m) const;
@@ -136,22 +122,17 @@ public:
   bool inCylinder(std::size_t i, const Eigen::Vector3d& p) const;
   bool inWaffle(std::size_t i, const Eigen::Vector3d& p) const;
 
-  /// @brief Cost of the surfel whose volume holds p; M (max_cost) outside the volume.
-  double costAt(const Eigen::Vector3d& p) const;
-  bool traversableAt(const Eigen::Vector3d& p) const;
-
   /// @brief Number of original (preprocessed) cloud points the map keeps for body checks.
   std::size_t pointCount() const;
   /// @brief Whether any original cloud point lies inside the box of half extents `half` placed at `pose`
   /// (box frame -> world).
   bool anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const;
 
-  struct Impl;
-  /// Internal; used by the library's own translation units.
-  const Impl& impl() const { return *impl_; }
+private:
+  using Impl = detail::MapImpl;
+  friend struct detail::MapAccess;  // the build stages and map_io.cpp
   explicit SurfelMap(std::shared_ptr<const Impl> impl);
 
-private:
   std::shared_ptr<const Impl> impl_;
 };
 

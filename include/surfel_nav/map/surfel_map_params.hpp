@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include "surfel_nav/map/export.hpp"
 
 namespace surfel_nav {
 
@@ -57,7 +58,7 @@ struct CriticParams {
 
 /// @brief Every parameter of the map build, each with a unit and a default. Call `validate()` (the builder
 /// does) to get a ParameterError naming the first bad value.
-struct SurfelMapParams {
+struct SURFEL_NAV_CORE_EXPORT SurfelMapParams {
   PreprocessParams preprocess;
   /// Smallest accepted d_s [m].
   static constexpr double kMinSamplingVoxel = 1e-3;

@@ -7,20 +7,22 @@
 
 #include <Eigen/Core>
 #include <memory>
-#include <mutex>
 #include <utility>
 
-#include "surfel_nav/ompl/robot_model.hpp"
-#include "surfel_nav/ompl/traversability.hpp"
+#include "surfel_nav/map/robot_model.hpp"
+#include "surfel_nav/map/traversability.hpp"
+#include "surfel_nav/ompl/export.hpp"
 
 namespace surfel_nav {
+
+class SurfelDistribution;
 
 /// @brief The planar (x, y, yaw) space of a motion model, without bounds: OMPL's SE2StateSpace, a Dubins
 /// space of turning radius `turning_radius_m` (surfel_nav's own curves, because OMPL 1.5.2's
 /// DubinsStateSpace can abort the process on an internal assertion), or OMPL's ReedsSheppStateSpace.
 /// ElevationStateSpace composes it with z; a planner on another map (a 2-D grid, say) gets the same curves.
 /// @throws ParameterError when a Dubins or Reeds-Shepp radius is not finite and > 0.
-std::shared_ptr<ompl::base::SE2StateSpace> makePlanarSpace(MotionModel model, double turning_radius_m);
+SURFEL_NAV_OMPL_EXPORT std::shared_ptr<ompl::base::SE2StateSpace> makePlanarSpace(MotionModel model, double turning_radius_m);
 
 /// @brief The paper's elevation state space: SE2 (plain, Dubins or Reeds-Shepp) composed with z
 /// (Sec. III-B). Bounds come from the map. Interpolation follows the terrain: the SE2 part is interpolated
@@ -30,7 +32,7 @@ std::shared_ptr<ompl::base::SE2StateSpace> makePlanarSpace(MotionModel model, do
 ///
 /// Thread safety: every const method is safe to call concurrently (no mutable scratch state); the
 /// samplers it allocates are per-thread objects as OMPL expects.
-class ElevationStateSpace : public ompl::base::CompoundStateSpace {
+class SURFEL_NAV_OMPL_EXPORT ElevationStateSpace : public ompl::base::CompoundStateSpace {
 public:
   class StateType : public ompl::base::CompoundStateSpace::StateType {
   public:
@@ -67,17 +69,13 @@ public:
   /// the compound metric, exactly as a Dubins curve is not.
   void sanityChecks() const override;
 
-  /// The surfel StateSampler (draws elevated traversable surfels with a random heading), unless
-  /// setUniformSampling(true) restores OMPL's default uniform sampling over the bounds.
+  /// The surfel StateSampler over surfelDistribution(): elevated traversable surfels, uniformly, with a
+  /// random heading (OMPL's uniform sampling when no surfel is traversable). Another sampling for one
+  /// problem is OMPL's setStateSamplerAllocator() with surfelStateSamplerAllocator(distribution) (a region,
+  /// cost weighting) or uniformStateSamplerAllocator() (surfel_samplers.hpp); the space itself never changes.
   ompl::base::StateSamplerPtr allocDefaultStateSampler() const override;
-  void setUniformSampling(bool uniform) { uniform_sampling_ = uniform; }
-  bool uniformSampling() const { return uniform_sampling_; }
-  /// Cost-weighted surfel sampling (weight M / J_i, the paper's discrete distribution) when true.
-  void setCostWeightedSampling(bool weighted) { cost_weighted_ = weighted; }
-  bool costWeightedSampling() const { return cost_weighted_; }
-  /// Restricts surfel sampling to the connected region of `region` (-1: no restriction).
-  void setSamplingRegion(std::int32_t region) { sampling_region_ = region; }
-  std::int32_t samplingRegion() const { return sampling_region_; }
+  /// OMPL's uniform sampler of the compound space over the bounds (the comparison the paper makes).
+  ompl::base::StateSamplerPtr allocUniformStateSampler() const;
 
   /// Default projection: (x, y), cells of 1/20 of the map's extent (KPIECE, SBL, ProjEST, ...).
   void registerProjections() override;
@@ -85,18 +83,13 @@ public:
   ompl::base::State* allocState() const override;
   void freeState(ompl::base::State* state) const override;
 
-  /// The surfel distribution for the current sampling settings (built once per setting, then shared).
-  std::shared_ptr<const class SurfelDistribution> surfelDistribution() const;
+  /// The default sampler's distribution: every traversable surfel, uniformly (built with the space).
+  const std::shared_ptr<const SurfelDistribution>& surfelDistribution() const { return dist_; }
 
 private:
-  mutable std::mutex dist_mutex_;
-  mutable std::shared_ptr<const class SurfelDistribution> dist_;
-  mutable std::pair<bool, std::int32_t> dist_key_{false, -2};
   std::shared_ptr<const Traversability> trav_;
   MotionModel model_;
-  bool uniform_sampling_ = false;
-  bool cost_weighted_ = false;
-  std::int32_t sampling_region_ = -1;
+  std::shared_ptr<const SurfelDistribution> dist_;
 };
 
 }  // namespace surfel_nav

@@ -13,7 +13,9 @@
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/ompl/elevation_state_space.hpp"
 #include "surfel_nav/ompl/surfel_cost_objective.hpp"
+#include "surfel_nav/ompl/surfel_samplers.hpp"
 #include "surfel_nav/ompl/surfel_validity.hpp"
+#include "surfel_nav/ompl/export.hpp"
 
 namespace surfel_nav {
 
@@ -75,7 +77,7 @@ struct PlanResult {
 /// validity checker, motion validator, samplers and objective. Use plan() or take simpleSetup() and drive
 /// OMPL yourself. Not thread-safe itself (one planning query at a time), but the OMPL planners it runs may
 /// use several threads internally.
-class SurfelPlanner {
+class SURFEL_NAV_OMPL_EXPORT SurfelPlanner {
 public:
   /// @throws ParameterError for an invalid robot or options (unknown planner name, ...).
   SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotModel& robot, const PlannerOptions& options = {});
@@ -99,6 +101,10 @@ public:
   double pathCost(const std::vector<Eigen::Vector4d>& states) const;
 
 private:
+  /// The sampling of one query (PlannerOptions: surfel or uniform, cost weighting; `region` >= 0 restricts
+  /// it to that connected region), handed to OMPL's per-problem sampler allocators.
+  void useSampling(std::int32_t region);
+
   /// The solved problem's path, made to begin at `start` (see PlanResult::states); it replaces OMPL's record
   /// of the solution when it differs. False, with the reason in `message`, when there is none.
   bool solutionFromStart(const ompl::base::State* start, const Eigen::Vector3d& goal, bool* exact,
@@ -113,14 +119,14 @@ private:
 };
 
 /// @brief Names accepted by PlannerOptions::planner (canonical spelling).
-std::vector<std::string> plannerNames();
+SURFEL_NAV_OMPL_EXPORT std::vector<std::string> plannerNames();
 
 /// @brief The canonical spelling of a planner name, matched ignoring case, '_', '-' and ' ', with '*' read as
 /// "star" ("rrt*", "RRT_star" -> "RRTstar"; "KPIECE" -> "KPIECE1"; "APS" -> "AnytimePathShortening").
 /// @throws ParameterError for an unknown name, listing the known ones.
-std::string canonicalPlannerName(const std::string& name);
+SURFEL_NAV_OMPL_EXPORT std::string canonicalPlannerName(const std::string& name);
 
 /// @brief Allocates an OMPL geometric planner by name. @throws ParameterError for an unknown name.
-ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
+SURFEL_NAV_OMPL_EXPORT ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
 
 }  // namespace surfel_nav

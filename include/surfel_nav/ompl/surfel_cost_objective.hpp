@@ -7,6 +7,7 @@
 #include <string>
 
 #include "surfel_nav/ompl/elevation_state_space.hpp"
+#include "surfel_nav/ompl/export.hpp"
 
 namespace surfel_nav {
 
@@ -14,7 +15,7 @@ namespace surfel_nav {
 /// (eq. 6; M off the surface) and whose motion cost integrates J over the terrain-following motion by the
 /// trapezoid rule every `motion_resolution_m` metres of 3-D arc length: units cost x metres. Composes with
 /// OMPL's objectives (`+`, `*`, MultiOptimizationObjective). Thread-safe.
-class SurfelCostObjective : public ompl::base::StateCostIntegralObjective {
+class SURFEL_NAV_OMPL_EXPORT SurfelCostObjective : public ompl::base::StateCostIntegralObjective {
 public:
   explicit SurfelCostObjective(const ompl::base::SpaceInformationPtr& si);
   ompl::base::Cost stateCost(const ompl::base::State* s) const override;
@@ -31,11 +32,11 @@ enum class ObjectiveKind : std::uint8_t {
   Cost,      ///< SurfelCostObjective alone.
   Combined,  ///< length + cost_weight * SCOO, through OMPL's operators (paper Sec. III-C).
 };
-std::string toString(ObjectiveKind k);
-ObjectiveKind parseObjective(const std::string& name);  ///< "length", "cost", "combined"
+SURFEL_NAV_OMPL_EXPORT std::string toString(ObjectiveKind k);
+SURFEL_NAV_OMPL_EXPORT ObjectiveKind parseObjective(const std::string& name);  ///< "length", "cost", "combined"
 
 /// @brief Allocates the objective; `cost_weight` scales SCOO in the combined objective (per cost unit).
-ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si, ObjectiveKind kind,
+SURFEL_NAV_OMPL_EXPORT ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si, ObjectiveKind kind,
                                                    double cost_weight = 1.0 / 255.0);
 
 }  // namespace surfel_nav

@@ -9,13 +9,14 @@
 #include <vector>
 
 #include "surfel_nav/ompl/elevation_state_space.hpp"
+#include "surfel_nav/ompl/export.hpp"
 
 namespace surfel_nav {
 
 /// @brief The index distribution over traversable surfels shared by both samplers: uniform, or weighted
 /// by M / max(J_i, 1) (paper eq. 8; J is clamped at 1 so that zero-cost surfels get a finite weight),
 /// optionally restricted to one connected region. Immutable; shared by all sampler instances.
-class SurfelDistribution {
+class SURFEL_NAV_OMPL_EXPORT SurfelDistribution {
 public:
   SurfelDistribution(const Traversability& trav, bool cost_weighted, std::int32_t region);
   bool empty() const { return members_.empty(); }
@@ -36,7 +37,7 @@ private:
 
 /// @brief StateSampler on the elevated traversable surfels with a uniform random heading (used by RRT*,
 /// BIT*, FMT*, LazyPRM*, ... which draw from the space's sampler). One instance per thread, as in OMPL.
-class SurfelStateSampler : public ompl::base::StateSampler {
+class SURFEL_NAV_OMPL_EXPORT SurfelStateSampler : public ompl::base::StateSampler {
 public:
   SurfelStateSampler(const ElevationStateSpace* space, std::shared_ptr<const SurfelDistribution> dist);
   void sampleUniform(ompl::base::State* state) override;
@@ -53,7 +54,7 @@ private:
 /// @brief The paper's SVSS: a ValidStateSampler drawing only states on traversable elevated surfels
 /// (then checked by the space information's validity checker, e.g. for the robot body), with a random
 /// heading. Used by the PRM family. One instance per thread.
-class SurfelValidStateSampler : public ompl::base::ValidStateSampler {
+class SURFEL_NAV_OMPL_EXPORT SurfelValidStateSampler : public ompl::base::ValidStateSampler {
 public:
   SurfelValidStateSampler(const ompl::base::SpaceInformation* si, std::shared_ptr<const SurfelDistribution> dist);
   bool sample(ompl::base::State* state) override;
@@ -65,6 +66,19 @@ private:
 
 /// @brief Allocator for SpaceInformation::setValidStateSamplerAllocator(); each allocation uses the space's
 /// sampling settings (cost weighting, region) at that time. `space` must outlive the allocator.
-ompl::base::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(const ElevationStateSpace& space);
+/// @brief The PRM family's valid-state sampler over the space's default distribution (every traversable
+/// surfel): for SpaceInformation::setValidStateSamplerAllocator.
+SURFEL_NAV_OMPL_EXPORT ompl::base::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(const ElevationStateSpace& space);
+/// @brief Same, drawing from `dist` (a region, cost weighting).
+SURFEL_NAV_OMPL_EXPORT ompl::base::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(
+    std::shared_ptr<const SurfelDistribution> dist);
+
+/// @brief The sampling of one problem, for ElevationStateSpace::setStateSamplerAllocator (OMPL's per-problem
+/// switch; RRT*, BIT*, FMT* and most planners draw from the space's StateSampler): SurfelStateSamplers
+/// drawing from `dist` (OMPL's uniform sampler when `dist` is empty).
+SURFEL_NAV_OMPL_EXPORT ompl::base::StateSamplerAllocator surfelStateSamplerAllocator(
+    std::shared_ptr<const SurfelDistribution> dist);
+/// @brief OMPL's uniform sampling of the space's bounds (ElevationStateSpace::allocUniformStateSampler).
+SURFEL_NAV_OMPL_EXPORT ompl::base::StateSamplerAllocator uniformStateSamplerAllocator();
 
 }  // namespace surfel_nav

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "surfel_nav/ompl/elevation_state_space.hpp"
+#include "surfel_nav/ompl/export.hpp"
 
 namespace surfel_nav {
 
@@ -21,7 +22,7 @@ enum class InvalidReason : std::uint8_t {
   BodyCollision,   ///< the robot's body box holds a point of the cloud (a low ceiling, an overhang)
 };
 
-struct Validity {
+struct SURFEL_NAV_OMPL_EXPORT Validity {
   InvalidReason reason = InvalidReason::None;
   std::uint8_t failed_critics = 0;  ///< CriticFlag bits, for NonTraversable
   std::uint32_t surfel = SurfacePoint::kNone;
@@ -33,7 +34,7 @@ struct Validity {
 /// @brief Valid only inside the occupancy volume of a surfel traversable for the robot; optionally the
 /// robot body (a box of footprint x [ground clearance, height] on the surfel, oriented by its normal and
 /// the heading) must hold no cloud point. Thread-safe (const, no scratch state).
-class SurfelValidityChecker : public ompl::base::StateValidityChecker {
+class SURFEL_NAV_OMPL_EXPORT SurfelValidityChecker : public ompl::base::StateValidityChecker {
 public:
   explicit SurfelValidityChecker(const ompl::base::SpaceInformationPtr& si);
   bool isValid(const ompl::base::State* state) const override;
@@ -51,7 +52,7 @@ private:
 /// climbs / drops a step higher than the robot's `max_step_m` between consecutive checked states.
 /// Thread-safe: states are allocated per call, and OMPL's valid/invalid motion counters (plain integers in
 /// OMPL 1.5, a data race under PRM's threads) are left untouched.
-class SurfelMotionValidator : public ompl::base::MotionValidator {
+class SURFEL_NAV_OMPL_EXPORT SurfelMotionValidator : public ompl::base::MotionValidator {
 public:
   explicit SurfelMotionValidator(const ompl::base::SpaceInformationPtr& si);
   bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;

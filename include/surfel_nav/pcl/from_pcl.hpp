@@ -9,6 +9,7 @@
 
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
+#include "surfel_nav/pcl/export.hpp"
 
 namespace pcl {
 template <typename PointT>
@@ -19,11 +20,11 @@ namespace surfel_nav {
 
 /// @brief The x, y, z of a PCL cloud as world-frame doubles (non-finite points are kept).
 template <typename PointT>
-std::vector<Eigen::Vector3d> toPoints(const pcl::PointCloud<PointT>& cloud);
+SURFEL_NAV_PCL_EXPORT std::vector<Eigen::Vector3d> toPoints(const pcl::PointCloud<PointT>& cloud);
 
 /// @brief Builds the surfel map of a PCL cloud (any point type with x, y, z among the instantiated ones).
 template <typename PointT>
-SurfelMap buildSurfelMap(const pcl::PointCloud<PointT>& cloud, const SurfelMapParams& params = {});
+SURFEL_NAV_PCL_EXPORT SurfelMap buildSurfelMap(const pcl::PointCloud<PointT>& cloud, const SurfelMapParams& params = {});
 
 /// @brief Same, from a `pcl::PointCloud<PointT>::ConstPtr`. @throws CloudError for a null pointer.
 template <typename PointT>

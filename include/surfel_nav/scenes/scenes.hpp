@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "surfel_nav/scenes/export.hpp"
 
 namespace surfel_nav {
 
@@ -29,11 +30,11 @@ struct Scene {
 /// @brief Names of the built-in scenes: flat, ramp_gentle, ramp_steep, hills, pit, bridge, pier, tunnel,
 /// rough_patch, rocks, and the multi-level structures car_park, footbridge, gallery, spiral (every slab scanned on
 /// both faces at its real thickness).
-std::vector<std::string> sceneNames();
+SURFEL_NAV_SCENES_EXPORT std::vector<std::string> sceneNames();
 
 /// @brief Generates scene `name`; the same name, seed and spacing give the same points bit for bit.
 /// @param spacing_m Point spacing on surfaces [m]; the scenes are designed for 0.1 m.
 /// @throws ParameterError for an unknown name (the message lists the known ones) or spacing <= 0.
-Scene makeScene(const std::string& name, std::uint64_t seed = 1, double spacing_m = 0.1);
+SURFEL_NAV_SCENES_EXPORT Scene makeScene(const std::string& name, std::uint64_t seed = 1, double spacing_m = 0.1);
 
 }  // namespace surfel_nav

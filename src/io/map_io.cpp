@@ -2,6 +2,8 @@
 // Copyright (c) 2026, the surfel_nav developers
 // Saved-map format (little endian): "SNAVMAP1", u32 version, params, origin, stats, surfels, points, and an
 // FNV-1a 64 checksum of everything before it, so that truncated or corrupted files are refused.
+#include "surfel_nav/io/map_io.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -16,6 +18,8 @@
 #include "io/path_util.hpp"
 #include "map/surfel_map_impl.hpp"
 #include "surfel_nav/errors.hpp"
+#include "surfel_nav/io/atomic_file.hpp"
+#include "surfel_nav/io/cloud_io.hpp"
 
 namespace surfel_nav {
 
@@ -142,8 +146,13 @@ SurfelMapParams getParams(Reader& r) {
 
 }  // namespace
 
-void SurfelMap::save(const std::string& path) const {
-  const Impl& m = *impl_;
+SurfelMap buildMapFromFile(const std::string& cloud_path, const SurfelMapParams& params) {
+  params.validate();  // report bad parameters before reading a large file
+  return SurfelMap::build(loadCloud(cloud_path), params);
+}
+
+void saveMap(const SurfelMap& map, const std::string& path) {
+  const detail::MapImpl& m = detail::MapAccess::data(map);
   Writer w;
   w.buf.append(kMagic, sizeof(kMagic));
   w.put(kVersion);
@@ -173,7 +182,7 @@ void SurfelMap::save(const std::string& path) const {
   writeFileAtomically(path, [&](std::ostream& out) { out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size())); });
 }
 
-SurfelMap SurfelMap::load(const std::string& path) {
+SurfelMap loadMap(const std::string& path) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0) throw IoError("cannot load map '" + path + "': " + std::strerror(errno));
   if (S_ISDIR(st.st_mode)) throw IoError("cannot load map '" + path + "': it is a directory");
@@ -196,7 +205,7 @@ SurfelMap SurfelMap::load(const std::string& path) {
   for (std::size_t k = 0; k < sizeof(kMagic); ++k) r.get<char>();
   const auto version = r.get<std::uint32_t>();
   if (version != kVersion) r.fail("unsupported format version " + std::to_string(version));
-  auto impl = std::make_shared<Impl>();
+  auto impl = std::make_shared<detail::MapImpl>();
   impl->params = getParams(r);
   try {
     impl->params.validate();
@@ -255,10 +264,10 @@ SurfelMap SurfelMap::load(const std::string& path) {
   } catch (const CloudError& e) {
     r.fail(e.what());
   }
-  return SurfelMap(std::move(impl));
+  return detail::MapAccess::wrap(std::move(impl));
 }
 
-Eigen::Matrix<std::uint8_t, 3, 1> SurfelMap::costColor(const Surfel& s, double max_cost) {
+Eigen::Matrix<std::uint8_t, 3, 1> costColor(const Surfel& s, double max_cost) {
   if (!s.traversable()) return {255, 0, 0};
   // Traversable: green (cost 0) -> yellow (M/2) -> orange (M); red is reserved for non-traversable.
   const double u = std::clamp(static_cast<double>(s.cost) / max_cost, 0.0, 1.0);
@@ -267,20 +276,21 @@ Eigen::Matrix<std::uint8_t, 3, 1> SurfelMap::costColor(const Surfel& s, double m
   return {static_cast<std::uint8_t>(std::lround(r)), static_cast<std::uint8_t>(std::lround(g)), 0};
 }
 
-void SurfelMap::exportCostCloud(const std::string& path) const {
+void exportCostCloud(const SurfelMap& map, const std::string& path) {
   const std::string ext = detail::extensionOf(path);
-  const Impl& m = *impl_;
+  const double max_cost = map.params().critics.max_cost;
+  const std::vector<Surfel>& surfels = map.surfels();
   if (ext == "pcd") {
     // PCD v0.7 as PCL writes it; rgb is the packed 0x00RRGGBB word PCL's PointXYZRGB uses. float precision.
     writeFileAtomically(path, [&](std::ostream& out) {
       out << "# .PCD v0.7 - surfel_nav cost-coloured surfels\nVERSION 0.7\n"
           << "FIELDS x y z rgb normal_x normal_y normal_z cost\nSIZE 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F\n"
-          << "COUNT 1 1 1 1 1 1 1 1\nWIDTH " << m.surfels.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
-          << m.surfels.size() << "\nDATA binary\n";
+          << "COUNT 1 1 1 1 1 1 1 1\nWIDTH " << surfels.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
+          << surfels.size() << "\nDATA binary\n";
       Writer w;
-      for (const Surfel& s : m.surfels) {
+      for (const Surfel& s : surfels) {
         for (int k = 0; k < 3; ++k) w.put(static_cast<float>(s.center[k]));
-        const auto c = costColor(s, m.params.critics.max_cost);
+        const auto c = costColor(s, max_cost);
         w.put(static_cast<std::uint32_t>((c[0] << 16) | (c[1] << 8) | c[2]));
         for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
         w.put(s.cost);
@@ -292,10 +302,10 @@ void SurfelMap::exportCostCloud(const std::string& path) const {
   if (ext != "ply") throw IoError("cannot export '" + path + "': the extension must be .pcd or .ply");
   writeFileAtomically(path, [&](std::ostream& out) {
     out << "ply\nformat binary_little_endian 1.0\n"
-        << "comment surfel_nav cost-coloured surfels; cost in [0, " << m.params.critics.max_cost
+        << "comment surfel_nav cost-coloured surfels; cost in [0, " << max_cost
         << "], traversable 0/1; failed: CriticFlag bits (1 tilt, 2 roughness, 4 height difference, 8 ground "
            "clearance, 16 too few points, 32 no headroom)\n"
-        << "element vertex " << m.surfels.size() << "\n"
+        << "element vertex " << surfels.size() << "\n"
         << "property double x\nproperty double y\nproperty double z\n"
         << "property uchar red\nproperty uchar green\nproperty uchar blue\n"
         << "property float nx\nproperty float ny\nproperty float nz\n"
@@ -304,9 +314,9 @@ void SurfelMap::exportCostCloud(const std::string& path) const {
         << "property float headroom_m\nproperty uchar failed\n"
         << "end_header\n";
     Writer w;
-    for (const Surfel& s : m.surfels) {
+    for (const Surfel& s : surfels) {
       for (int k = 0; k < 3; ++k) w.put(s.center[k]);
-      const auto rgb = costColor(s, m.params.critics.max_cost);
+      const auto rgb = costColor(s, max_cost);
       for (int k = 0; k < 3; ++k) w.put(rgb[k]);
       for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
       w.put(s.cost);

@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-#include "surfel_nav/ompl/traversability.hpp"
+#include "surfel_nav/map/traversability.hpp"
 
 #include <cmath>
 #include <numeric>
 
+#include "map/build_stages.hpp"
 #include "surfel_nav/errors.hpp"
 
 namespace surfel_nav {
@@ -26,12 +27,10 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
   failed_.resize(n);
   cost_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Surfel& s = map_->surfel(i);
-    // Surfels without a plane stay non-traversable; the others are judged by the robot's own ranges and height.
-    failed_[i] = (s.failed & kTooFewPoints)
-                     ? static_cast<std::uint8_t>(kTooFewPoints)
-                     : static_cast<std::uint8_t>(critics.failedCritics(s.critics()) | headroomFlag(s.headroom_m, robot_.height_m));
-    cost_[i] = failed_[i] ? static_cast<float>(robot_.critics.max_cost) : static_cast<float>(critics.cost(s.critics()));
+    // The same judgement as the build's for its own robot, with this robot's ranges, weights and height.
+    const detail::Judgement j = detail::judgeSurfel(map_->surfel(i), critics, robot_.height_m);
+    failed_[i] = j.failed;
+    cost_[i] = j.cost;
     if (!failed_[i]) traversable_.push_back(static_cast<std::uint32_t>(i));
   }
 }
@@ -39,6 +38,11 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
 double Traversability::costAt(const Eigen::Vector3d& p) const {
   const SurfacePoint s = occupant(p);
   return s ? cost_[s.surfel] : robot_.critics.max_cost;
+}
+
+bool Traversability::traversableAt(const Eigen::Vector3d& p) const {
+  const SurfacePoint s = occupant(p);
+  return s && traversable(s.surfel);
 }
 
 const std::vector<std::int32_t>& Traversability::regions() const {

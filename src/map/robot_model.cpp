@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-#include "surfel_nav/ompl/robot_model.hpp"
+#include "surfel_nav/map/robot_model.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -31,6 +31,14 @@ SurfelMapParams RobotModel::mapParams(SurfelMapParams base) const {
   base.elevation_m = elevation_m;
   base.min_headroom_m = height_m;
   return base;
+}
+
+RobotModel RobotModel::fromMapParams(const SurfelMapParams& p) {
+  RobotModel robot;
+  robot.critics = p.critics;
+  robot.elevation_m = p.elevation_m;
+  robot.height_m = p.min_headroom_m;
+  return robot;
 }
 
 void RobotModel::validate() const {
