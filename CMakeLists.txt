@@ -76,6 +76,7 @@ surfel_nav_library(surfel_nav_core core map
   src/map/column_grid.cpp
   src/map/cost_critics.cpp
   src/map/large_buffer.cpp
+  src/map/parameters.cpp
   src/map/plane_fit.cpp
   src/map/preprocess.cpp
   src/map/preprocess_api.cpp
@@ -110,6 +111,7 @@ if(SURFEL_NAV_WITH_OMPL)
   surfel_nav_library(surfel_nav_ompl ompl ompl
     src/ompl/dubins_space.cpp
     src/ompl/elevation_state_space.cpp
+    src/ompl/planner_parameters.cpp
     src/ompl/planning.cpp
     src/ompl/surfel_cost_objective.cpp
     src/ompl/surfel_samplers.cpp

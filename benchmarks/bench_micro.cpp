@@ -3,7 +3,7 @@
 
 // bench_micro: Google Benchmark micro-benchmarks of the planning primitives on a 1 M-point terrain map
 // (benchmarks/terrain.hpp, d_s 0.2 m, r_s 0.6 m): state validity check, motion check (per metre), surfel
-// sampling and the nearest-surface query. Targets (issue 5): a validity check under 1 us median, a sample under
+// sampling and the nearest-surface query. Targets: a validity check under 1 us median, a sample under
 // 0.5 us. Our own options are translated into Google Benchmark's; any --benchmark_* option passes through.
 // --json FILE writes Google Benchmark's JSON plus the medians and the targets' verdicts.
 

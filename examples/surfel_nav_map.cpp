@@ -56,10 +56,17 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(100, 8000).description(""))
       ->capture_default_str();
   app.add_flag("--print-config", print_config, "Print the default configuration (documented YAML) and exit");
+  bool print_markdown = false;
+  app.add_flag("--print-config-markdown", print_markdown,
+               "Print the configuration keys as README.md's Markdown tables (between their marker lines) and exit");
   st::parseArgs(app, argc, argv, {});
 
   if (print_config) {
     std::cout << st::defaultConfigYaml();
+    return st::kExitOk;
+  }
+  if (print_markdown) {
+    std::cout << st::configMarkdownTables();
     return st::kExitOk;
   }
   if (cloud.empty()) throw st::UsageError("--cloud is required (a .pcd or .ply file)");

@@ -76,6 +76,8 @@ std::string formatPose(const Eigen::Vector4d& p) {
 int run(int argc, char** argv) {
   CLI::App app;
   app.name(kTool);
+  // The defaults the help states come from the configuration table (a default-constructed ToolConfig).
+  const auto dflt = [](const char* key) { return st::configDefault(key); };
   st::configureApp(
       app,
       "Plans a ground-robot path on the surfel map of a point cloud with OMPL (elevation state space).\n\n"
@@ -83,13 +85,17 @@ int run(int argc, char** argv) {
       "                  [--config FILE.yaml] [--model se2|dubins|reeds_shepp] [--planner NAME]\n"
       "                  [--objective length|cost|combined] [--time SECONDS] [--seed N]\n\n"
       "The map is built from --cloud with the config, or loaded from surfel_nav_map's map.surfels. Writes into\n"
-      "DIR: path.csv (header x,y,z,yaw; one state per row, at most robot.motion_resolution_m = 0.05 m apart),\n"
+      "DIR: path.csv (header x,y,z,yaw; one state per row, at most robot.motion_resolution_m = " +
+          dflt("robot.motion_resolution_m") + " m apart),\n"
       "path.ply (the path as a polyline), plan.png (the map with the path, start S, goal G and the elevation\n"
       "along the path) and summary.json. Poses: metres in the cloud's frame, yaw in radians (0 = +x); where\n"
       "surfaces overlap (a deck above a road) z picks the surface. Start and goal move onto the nearest\n"
-      "traversable surface within planner.snap_tolerance_m = 1 m.\n"
-      "Defaults: planner RRTConnect with a 5 s budget (it returns at its first solution, well under a second\n"
-      "on a 100 m map, then the path is shortcut and smoothed), objective length, model se2, seed 1.",
+      "traversable surface within planner.snap_tolerance_m = " +
+          dflt("planner.snap_tolerance_m") + " m.\n"
+          "Defaults: planner " + dflt("planner.planner") + " with a " + dflt("planner.time_s") +
+          " s budget (it returns at its first solution, well under a second\n"
+          "on a 100 m map, then the path is shortcut and smoothed), objective " + dflt("planner.objective") +
+          ", model " + dflt("robot.motion_model") + ", seed 1.",
       "  0  an exact solution: the path reaches the goal (within planner.goal_tolerance_m)\n"
       "  2  an approximate solution: the path ends short of the goal (goal_gap_m in summary.json)\n"
       "  1  no solution, or bad input: missing or malformed file, start or goal off the map or on\n"
@@ -107,15 +113,21 @@ int run(int argc, char** argv) {
   app.add_option("--goal", goal_text, "Goal pose [m, rad]")->type_name("x,y,z[,yaw]");
   app.add_option("--config", config, "YAML configuration (see --print-config); defaults otherwise")
       ->type_name("FILE");
-  app.add_option("--model", model, "Motion model: se2, dubins or reeds_shepp (default: robot.motion_model, se2)")
+  app.add_option("--model", model,
+                 "Motion model: se2, dubins or reeds_shepp (default: robot.motion_model, " +
+                     dflt("robot.motion_model") + ")")
       ->type_name("MODEL");
   app.add_option("--planner", planner_name,
-                 "OMPL planner (default: planner.planner, RRTConnect); e.g. PRMstar, RRTstar, BITstar, "
+                 "OMPL planner (default: planner.planner, " + dflt("planner.planner") +
+                     "); e.g. PRMstar, RRTstar, BITstar, "
                  "InformedRRTstar, LazyPRMstar, KPIECE1 (the full list in --print-config)")
       ->type_name("NAME");
-  app.add_option("--objective", objective, "length, cost or combined (default: planner.objective, length)")
+  app.add_option("--objective", objective,
+                 "length, cost or combined (default: planner.objective, " + dflt("planner.objective") + ")")
       ->type_name("OBJECTIVE");
-  app.add_option("--time", time_text, "Planning time budget [s] (default: planner.time_s, 5)")->type_name("SECONDS");
+  app.add_option("--time", time_text,
+                 "Planning time budget [s] (default: planner.time_s, " + dflt("planner.time_s") + ")")
+      ->type_name("SECONDS");
   app.add_option("--seed", seed_text, "Seed of OMPL's random numbers, an integer >= 1; the same seed gives the same "
                                       "path with the single-threaded planners")
       ->type_name("N")

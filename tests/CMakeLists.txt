@@ -5,6 +5,7 @@ include(GoogleTest)
 function(surfel_nav_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE surfel_nav::surfel_nav GTest::gtest_main)
+  surfel_nav_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
@@ -23,6 +24,8 @@ function(surfel_nav_test_uses_tools name work_macro work_dir)
 endfunction()
 
 surfel_nav_test(test_cost_critics test_cost_critics.cpp)
+# The parameter table and the validators that use it.
+surfel_nav_test(test_parameters test_parameters.cpp)
 surfel_nav_test(test_surfel_map test_surfel_map.cpp)
 surfel_nav_test(test_surface_layers test_surface_layers.cpp)
 surfel_nav_test(test_bad_input test_bad_input.cpp)
@@ -64,7 +67,7 @@ if(TARGET surfel_nav_plan)
   surfel_nav_test_uses_tools(test_approximate_paths SURFEL_NAV_APPROX_WORK_DIR approx_work)
 endif()
 
-# ---- Reliability (issue 6): bad-input matrix, numerical robustness, thread safety, determinism -------------
+# ---- Reliability: bad-input matrix, numerical robustness, thread safety, determinism -------------
 surfel_nav_test(test_bad_input_matrix test_bad_input_matrix.cpp)
 target_include_directories(test_bad_input_matrix PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(test_bad_input_matrix PRIVATE ${PCL_LIBRARIES})
@@ -73,6 +76,7 @@ surfel_nav_test(test_thread_safety test_thread_safety.cpp)
 # Determinism across processes: test_determinism launches determinism_probe (fresh processes, seeded OMPL).
 add_executable(determinism_probe determinism_probe.cpp)
 target_link_libraries(determinism_probe PRIVATE surfel_nav::surfel_nav)
+surfel_nav_warnings(determinism_probe)
 surfel_nav_test(test_determinism test_determinism.cpp)
 target_compile_definitions(test_determinism PRIVATE SURFEL_NAV_DETERMINISM_PROBE="$<TARGET_FILE:determinism_probe>")
 add_dependencies(test_determinism determinism_probe)
@@ -84,6 +88,12 @@ target_compile_definitions(test_fuzz_corpus PRIVATE SURFEL_NAV_FUZZ_CORPUS="${PR
 if(TARGET surfel_nav_plan)
   surfel_nav_test(test_tools test_tools.cpp)
   surfel_nav_test_uses_tools(test_tools SURFEL_NAV_TOOLS_WORK_DIR tools_work)
+endif()
+# README.md's parameter tables are the ones generated from the tools' configuration table.
+if(TARGET surfel_nav_tools_common)
+  surfel_nav_test(test_readme_tables test_readme_tables.cpp)
+  target_link_libraries(test_readme_tables PRIVATE surfel_nav_tools_common)
+  target_compile_definitions(test_readme_tables PRIVATE SURFEL_NAV_README="${PROJECT_SOURCE_DIR}/README.md")
 endif()
 # TSan builds: a canary proving that a race in an OpenMP loop is still reported with the stage's OpenMP
 # set-up and suppressions (it passes when TSan reports exactly that race, after the race-free parts ran).

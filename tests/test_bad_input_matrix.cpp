@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// The bad-input matrix (issue 6): every public entry point of the library walked through the bad inputs of
+// The bad-input matrix: every public entry point of the library walked through the bad inputs of
 // issues 2, 3 and 6, each giving its documented exception type with a message that names the problem; and
 // "nothing already saved is damaged by a failed call": a failed save or export leaves an existing file byte
 // for byte as it was and no temporary behind, and a map, planner or path in memory is unchanged by a later
@@ -33,25 +33,6 @@ namespace fs = std::filesystem;
 
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const double kInf = std::numeric_limits<double>::infinity();
-
-/// Runs f, which must throw exactly E (or a subclass) whose message contains every needle.
-template <class E>
-void expectThrows(const std::string& what, const std::function<void()>& f, std::initializer_list<std::string> needles) {
-  SCOPED_TRACE(what);
-  try {
-    f();
-    ADD_FAILURE() << what << ": no exception";
-  } catch (const E& e) {
-    const std::string msg = e.what();
-    EXPECT_FALSE(msg.empty());
-    EXPECT_EQ(msg.find('\n'), std::string::npos) << "multi-line message: " << msg;
-    for (const std::string& n : needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-  } catch (const Error& e) {
-    ADD_FAILURE() << what << ": wrong surfel_nav::Error subclass: " << e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << what << ": not a surfel_nav::Error: " << e.what();
-  }
-}
 
 fs::path scratchDir() {
   static const fs::path dir = [] {
@@ -99,37 +80,38 @@ TEST(BadInputMatrix, BuildRefusesCloudsThatCannotGiveAMap) {
   for (int i = 0; i < 60; ++i) line.emplace_back(0.1 * i, -0.05 * i, 0.01 * i);
   std::vector<Eigen::Vector3d> nonfinite = {{kNaN, 0, 0}, {0, kInf, 0}, {0, 0, -kInf}, {kNaN, kNaN, kNaN}};
   std::vector<Eigen::Vector3d> two = {{0, 0, 0}, {1, 0, 0}, {kNaN, 1, 0}, {1, kInf, 0}};
-  expectThrows<CloudError>("empty", [] { SurfelMap::build({}); }, {"empty"});
-  expectThrows<CloudError>("all NaN/Inf", [&] { SurfelMap::build(nonfinite); }, {"all 4 points", "NaN or Inf"});
-  expectThrows<CloudError>("two finite", [&] { SurfelMap::build(two); }, {"2 finite point", "at least 3"});
-  expectThrows<CloudError>("collinear", [&] { SurfelMap::build(line); }, {"collinear"});
-  expectThrows<CloudError>("identical (UTM)", [&] { SurfelMap::build(same); }, {"identical"});
+  test::expectThrowsWith<CloudError>("empty", [] { SurfelMap::build({}); }, {"empty"});
+  test::expectThrowsWith<CloudError>("all NaN/Inf", [&] { SurfelMap::build(nonfinite); },
+                                     {"all 4 points", "NaN or Inf"});
+  test::expectThrowsWith<CloudError>("two finite", [&] { SurfelMap::build(two); }, {"2 finite point", "at least 3"});
+  test::expectThrowsWith<CloudError>("collinear", [&] { SurfelMap::build(line); }, {"collinear"});
+  test::expectThrowsWith<CloudError>("identical (UTM)", [&] { SurfelMap::build(same); }, {"identical"});
   // Preprocessing that leaves fewer than 3 points says so too.
   SurfelMapParams voxel;
   voxel.preprocess.voxel_leaf_m = 100.0;
-  expectThrows<CloudError>("voxel leaf swallows the cloud", [&] { SurfelMap::build(smallPlane(), voxel); },
-                           {"after preprocessing", "at least 3"});
+  test::expectThrowsWith<CloudError>("voxel leaf swallows the cloud", [&] { SurfelMap::build(smallPlane(), voxel); },
+                                     {"after preprocessing", "at least 3"});
 }
 
 TEST(BadInputMatrix, PclAdapterRefusesNullAndEmptyClouds) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr null_ptr;
   pcl::PointCloud<pcl::PointXYZ>::ConstPtr null_const;
-  expectThrows<CloudError>("null Ptr", [&] { buildSurfelMap<pcl::PointXYZ>(null_ptr); }, {"null"});
-  expectThrows<CloudError>("null ConstPtr", [&] { buildSurfelMap<pcl::PointXYZ>(null_const); }, {"null"});
+  test::expectThrowsWith<CloudError>("null Ptr", [&] { buildSurfelMap<pcl::PointXYZ>(null_ptr); }, {"null"});
+  test::expectThrowsWith<CloudError>("null ConstPtr", [&] { buildSurfelMap<pcl::PointXYZ>(null_const); }, {"null"});
   const pcl::PointCloud<pcl::PointXYZI> empty;
-  expectThrows<CloudError>("empty PCL cloud", [&] { buildSurfelMap(empty); }, {"empty"});
+  test::expectThrowsWith<CloudError>("empty PCL cloud", [&] { buildSurfelMap(empty); }, {"empty"});
   pcl::PointCloud<pcl::PointXYZRGB> nan_cloud;
   pcl::PointXYZRGB p;
   p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
   nan_cloud.push_back(p);
-  expectThrows<CloudError>("NaN PCL cloud", [&] { buildSurfelMap(nan_cloud); }, {"NaN or Inf"});
+  test::expectThrowsWith<CloudError>("NaN PCL cloud", [&] { buildSurfelMap(nan_cloud); }, {"NaN or Inf"});
 }
 
 TEST(BadInputMatrix, MemoryLimitIsRefusedUpFrontSayingHowMuch) {
   SurfelMapParams p;
   p.memory_limit_bytes = 64 << 10;  // 64 KiB
-  expectThrows<CloudError>("memory limit", [&] { SurfelMap::build(smallPlane(), p); },
-                           {"would need about", "MiB", "memory_limit_bytes"});
+  test::expectThrowsWith<CloudError>("memory limit", [&] { SurfelMap::build(smallPlane(), p); },
+                                     {"would need about", "MiB", "memory_limit_bytes"});
 }
 
 // ---- parameters ---------------------------------------------------------------------------------------------
@@ -205,13 +187,14 @@ TEST(BadInputMatrix, EveryBadMapParameterIsNamedByEveryEntryPoint) {
   for (const ParamCase& c : badMapParams()) {
     SurfelMapParams p;
     c.set(p);
-    expectThrows<ParameterError>("validate: " + c.name, [&] { p.validate(); }, {c.name});
-    expectThrows<ParameterError>("build: " + c.name, [&] { SurfelMap::build(smallPlane(), p); }, {c.name});
-    expectThrows<ParameterError>("fromFile: " + c.name, [&] { SurfelMap::fromFile(cloud, p); }, {c.name});
+    test::expectThrowsWith<ParameterError>("validate: " + c.name, [&] { p.validate(); }, {c.name});
+    test::expectThrowsWith<ParameterError>("build: " + c.name, [&] { SurfelMap::build(smallPlane(), p); }, {c.name});
+    test::expectThrowsWith<ParameterError>("fromFile: " + c.name, [&] { buildMapFromFile(cloud, p); }, {c.name});
     // Parameters are checked before the file is read: a bad parameter wins over a missing file.
-    expectThrows<ParameterError>("fromFile, missing file: " + c.name,
-                                 [&] { SurfelMap::fromFile("/nonexistent/cloud.pcd", p); }, {c.name});
-    expectThrows<ParameterError>("buildSurfelMap: " + c.name, [&] { buildSurfelMap(pcl_cloud, p); }, {c.name});
+    test::expectThrowsWith<ParameterError>("fromFile, missing file: " + c.name,
+                                           [&] { buildMapFromFile("/nonexistent/cloud.pcd", p); }, {c.name});
+    test::expectThrowsWith<ParameterError>("buildSurfelMap: " + c.name, [&] { buildSurfelMap(pcl_cloud, p); },
+                                           {c.name});
   }
 }
 
@@ -223,7 +206,7 @@ TEST(BadInputMatrix, CostCriticsRefusesBadRangesAndWeights) {
     for (const char* k : {"tilt_deg", "roughness_m", "height_diff_m", "clearance_m", "w_", "all zero", "max_cost"})
       critic_case |= c.name.find(k) != std::string::npos;
     if (!critic_case) continue;
-    expectThrows<ParameterError>("CostCritics: " + c.name, [&] { CostCritics{p.critics}; }, {c.name});
+    test::expectThrowsWith<ParameterError>("CostCritics: " + c.name, [&] { CostCritics{p.critics}; }, {c.name});
   }
   CriticParams ok;
   EXPECT_NO_THROW(CostCritics{ok});
@@ -275,25 +258,20 @@ TEST(BadInputMatrix, CloudFilesThatCannotBeReadNameFileAndReason) {
        {"truncated"}},
   };
   for (const Case& c : cases) {
-    std::vector<std::string> needles = c.needles;
-    expectThrows<IoError>("loadCloud " + c.what, [&] { loadCloud(c.path); }, {});
-    try {
-      loadCloud(c.path);
-    } catch (const IoError& e) {
-      for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << c.what << ": " << e.what();
-    }
-    expectThrows<IoError>("fromFile " + c.what, [&] { SurfelMap::fromFile(c.path); }, {});
+    test::expectThrowsWith<IoError>("loadCloud " + c.what, [&] { loadCloud(c.path); }, c.needles);
+    test::expectThrowsWith<IoError>("fromFile " + c.what, [&] { buildMapFromFile(c.path); }, {});
   }
 }
 
 TEST(BadInputMatrix, SaveCloudRefusesBadTargets) {
-  expectThrows<IoError>("extension", [] { saveCloud(scratch("out.xyz"), smallPlane()); }, {"out.xyz", ".pcd or .ply"});
-  expectThrows<IoError>("empty path", [] { saveCloud("", smallPlane()); }, {"extension"});
-  expectThrows<IoError>("no such directory", [] { saveCloud("/nonexistent/dir/out.ply", smallPlane()); },
-                        {"/nonexistent/dir/out.ply"});
+  test::expectThrowsWith<IoError>("extension", [] { saveCloud(scratch("out.xyz"), smallPlane()); },
+                                  {"out.xyz", ".pcd or .ply"});
+  test::expectThrowsWith<IoError>("empty path", [] { saveCloud("", smallPlane()); }, {"extension"});
+  test::expectThrowsWith<IoError>("no such directory", [] { saveCloud("/nonexistent/dir/out.ply", smallPlane()); },
+                                  {"/nonexistent/dir/out.ply"});
   const std::string dir = scratch("is_a_dir.ply");
   fs::create_directories(dir);
-  expectThrows<IoError>("target is a directory", [&] { saveCloud(dir, smallPlane()); }, {dir});
+  test::expectThrowsWith<IoError>("target is a directory", [&] { saveCloud(dir, smallPlane()); }, {dir});
   expectNoTemporaries(scratchDir());
 }
 
@@ -325,10 +303,10 @@ constexpr std::size_t kNormalOffset = kFirstSurfelOffset + 24;  // then tilt, ro
 
 TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
   const std::string good = scratch("good.surfels");
-  smallMap().save(good);
+  saveMap(smallMap(), good);
   const std::string bytes = readFile(good);
   ASSERT_GT(bytes.size(), kFirstSurfelOffset + kSurfelBytes);
-  ASSERT_EQ(SurfelMap::load(good).size(), smallMap().size());
+  ASSERT_EQ(loadMap(good).size(), smallMap().size());
   const std::uint32_t version = 99;
   const double bad_ds = -0.2, nan = kNaN, far = 1e300;
   const float two_up[3] = {0.f, 0.f, 2.f}, down[3] = {0.f, 0.f, -1.f}, minus_one = -1.f, cost_1000 = 1000.f;
@@ -371,17 +349,9 @@ TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
       {"trailing bytes", writeFile("trailing.surfels", trailing), {"trailing bytes"}},
   };
   for (const Case& c : cases) {
-    SCOPED_TRACE(c.what);
-    try {
-      SurfelMap::load(c.path);
-      ADD_FAILURE() << c.what << ": loaded";
-    } catch (const IoError& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(c.path), std::string::npos) << msg;
-      for (const auto& n : c.needles) EXPECT_NE(msg.find(n), std::string::npos) << "'" << n << "' not in: " << msg;
-    } catch (const std::exception& e) {
-      ADD_FAILURE() << c.what << ": not an IoError: " << e.what();
-    }
+    std::vector<std::string> needles = c.needles;
+    needles.push_back(c.path);
+    test::expectThrowsWith<IoError>(c.what, [&] { loadMap(c.path); }, needles);
   }
 }
 
@@ -390,15 +360,15 @@ TEST(BadInputMatrix, LoadingADirectoryIsAnIoError) {
   // basic_filebuf::underflow, which must not escape SurfelMap::load.
   const std::string dir = scratch("dir.surfels");
   fs::create_directories(dir);
-  expectThrows<IoError>("load a directory", [&] { SurfelMap::load(dir); }, {dir});
-  expectThrows<IoError>("load /proc/self (a directory)", [&] { SurfelMap::load("/proc/self"); }, {"/proc/self"});
+  test::expectThrowsWith<IoError>("load a directory", [&] { loadMap(dir); }, {dir});
+  test::expectThrowsWith<IoError>("load /proc/self (a directory)", [&] { loadMap("/proc/self"); }, {"/proc/self"});
 }
 
 TEST(BadInputMatrix, ForgedMapsWithFarCoordinatesAreAnErrorNotUndefinedBehaviour) {
   // A file with a valid checksum whose surfel centre or cloud point lies 1e20 m from the origin, on the
   // negative side: the grids bin local coordinates into int column indices.
   const std::string good = scratch("far_src.surfels");
-  smallMap().save(good);
+  saveMap(smallMap(), good);
   const std::string bytes = readFile(good);
   std::uint64_t ns = 0;
   std::memcpy(&ns, &bytes[kSurfelCountOffset], 8);
@@ -412,8 +382,8 @@ TEST(BadInputMatrix, ForgedMapsWithFarCoordinatesAreAnErrorNotUndefinedBehaviour
   for (const auto& [what, path] : files) {
     SCOPED_TRACE(what);
     try {
-      const SurfelMap map = SurfelMap::load(path);
-      for (std::size_t i = 0; i < map.size(); ++i) (void)map.costAt(map.elevatedPosition(i));
+      const SurfelMap map = loadMap(path);
+      for (std::size_t i = 0; i < map.size(); ++i) (void)map.occupant(map.elevatedPosition(i));
     } catch (const IoError& e) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
@@ -433,7 +403,7 @@ TEST(BadInputMatrix, ATinyForgedMapCannotMakeLoadAllocateHundredsOfMegabytes) {
   // (d_s = 0.2 m) would span 8000 x 8000 columns, 256 MB, for a map of a few hundred surfels. load() must
   // refuse such a file (IoError) or load it without allocating what the file cannot justify.
   const std::string good = scratch("sparse_src.surfels");
-  smallMap().save(good);
+  saveMap(smallMap(), good);
   const std::string bytes = readFile(good);
   const double far_x = smallMap().origin().x() + 1600.0, far_y = smallMap().origin().y() + 1600.0;
   std::string far = forged(bytes, kFirstSurfelOffset, &far_x, 8);
@@ -442,7 +412,7 @@ TEST(BadInputMatrix, ATinyForgedMapCannotMakeLoadAllocateHundredsOfMegabytes) {
   ASSERT_LT(far.size(), std::size_t{100000});
   const std::size_t before = residentBytes();
   try {
-    const SurfelMap map = SurfelMap::load(path);  // kept alive: its grids are what is measured
+    const SurfelMap map = loadMap(path);  // kept alive: its grids are what is measured
     const std::size_t held = residentBytes() - std::min(before, residentBytes());
     EXPECT_LT(held, std::size_t{64} << 20) << "a " << far.size() << "-byte map file holds " << (held >> 20) << " MiB";
   } catch (const IoError& e) {
@@ -457,26 +427,27 @@ TEST(BadInputMatrix, MemoryLimitCoversEveryGridOfTheBuild) {
   SurfelMapParams p;
   p.surface_reach_m = 3e-3;
   p.memory_limit_bytes = std::size_t{16} << 20;
-  expectThrows<CloudError>("tiny surface reach", [&] { SurfelMap::build(test::flatPlane(5.0, 0.1), p); },
-                           {"would need about", "memory_limit_bytes"});
+  test::expectThrowsWith<CloudError>("tiny surface reach", [&] { SurfelMap::build(test::flatPlane(5.0, 0.1), p); },
+                                     {"would need about", "memory_limit_bytes"});
 }
 
 TEST(BadInputMatrix, SaveAndExportRefuseBadTargets) {
   const SurfelMap& map = smallMap();
-  expectThrows<IoError>("save: empty path", [&] { map.save(""); }, {"empty file name"});
-  expectThrows<IoError>("save: no such directory", [&] { map.save("/nonexistent/dir/m.surfels"); },
-                        {"/nonexistent/dir/m.surfels", "No such file"});
-  expectThrows<IoError>("save: into /proc", [&] { map.save("/proc/surfel_nav_test.surfels"); },
-                        {"/proc/surfel_nav_test.surfels"});
+  test::expectThrowsWith<IoError>("save: empty path", [&] { saveMap(map, ""); }, {"empty file name"});
+  test::expectThrowsWith<IoError>("save: no such directory", [&] { saveMap(map, "/nonexistent/dir/m.surfels"); },
+                                  {"/nonexistent/dir/m.surfels", "No such file"});
+  test::expectThrowsWith<IoError>("save: into /proc", [&] { saveMap(map, "/proc/surfel_nav_test.surfels"); },
+                                  {"/proc/surfel_nav_test.surfels"});
   const std::string dir = scratch("target_dir.surfels");
   fs::create_directories(dir);
-  expectThrows<IoError>("save: target is a directory", [&] { map.save(dir); }, {dir});
-  expectThrows<IoError>("export: extension", [&] { map.exportCostCloud(scratch("cost.txt")); }, {"cost.txt", ".pcd or .ply"});
-  expectThrows<IoError>("export: no such directory", [&] { map.exportCostCloud("/nonexistent/cost.ply"); },
-                        {"/nonexistent/cost.ply"});
-  expectThrows<IoError>("export: target is a directory", [&] {
+  test::expectThrowsWith<IoError>("save: target is a directory", [&] { saveMap(map, dir); }, {dir});
+  test::expectThrowsWith<IoError>("export: extension", [&] { exportCostCloud(map, scratch("cost.txt")); },
+                                  {"cost.txt", ".pcd or .ply"});
+  test::expectThrowsWith<IoError>("export: no such directory", [&] { exportCostCloud(map, "/nonexistent/cost.ply"); },
+                                  {"/nonexistent/cost.ply"});
+  test::expectThrowsWith<IoError>("export: target is a directory", [&] {
     fs::create_directories(scratch("cost_dir.pcd"));
-    map.exportCostCloud(scratch("cost_dir.pcd"));
+    exportCostCloud(map, scratch("cost_dir.pcd"));
   }, {"cost_dir.pcd"});
   EXPECT_FALSE(fs::exists("/proc/surfel_nav_test.surfels"));
   expectNoTemporaries(scratchDir());
@@ -484,9 +455,9 @@ TEST(BadInputMatrix, SaveAndExportRefuseBadTargets) {
 
 TEST(BadInputMatrix, WriteFileAtomicallyRefusesBadTargetsAndPassesWriterErrorsOn) {
   const auto hello = [](std::ostream& out) { out << "hello"; };
-  expectThrows<IoError>("empty path", [&] { writeFileAtomically("", hello); }, {"empty file name"});
-  expectThrows<IoError>("no such directory", [&] { writeFileAtomically("/nonexistent/dir/f.txt", hello); },
-                        {"/nonexistent/dir/f.txt", "No such file"});
+  test::expectThrowsWith<IoError>("empty path", [&] { writeFileAtomically("", hello); }, {"empty file name"});
+  test::expectThrowsWith<IoError>("no such directory", [&] { writeFileAtomically("/nonexistent/dir/f.txt", hello); },
+                                  {"/nonexistent/dir/f.txt", "No such file"});
   const std::string path = scratch("atomic.txt");
   writeFileAtomically(path, hello);
   EXPECT_EQ(readFile(path), "hello");
@@ -556,21 +527,21 @@ void expectFileUntouched(const std::string& what, const std::string& path, const
 TEST(BadInputMatrix, FailedSaveLeavesTheExistingMapFileByteIdentical) {
   const SurfelMap big = SurfelMap::build(test::flatPlane(3.0, 0.05));
   const std::string path = scratch("kept.surfels");
-  smallMap().save(path);
+  saveMap(smallMap(), path);
   const std::string original = readFile(path);
   expectFileUntouched("temporary cannot be created", path, [&] {
     const TemporaryBlocked blocked(path);
-    big.save(path);
+    saveMap(big, path);
   });
   expectFileUntouched("disk full in the middle of the write", path, [&] {
     const DiskFullAfter full(4096);
     ASSERT_TRUE(full.ok());
-    big.save(path);
+    saveMap(big, path);
   });
-  EXPECT_EQ(SurfelMap::load(path).size(), smallMap().size());  // still the map saved first, and loadable
+  EXPECT_EQ(loadMap(path).size(), smallMap().size());  // still the map saved first, and loadable
   // After the failures a save works and replaces the file whole.
-  big.save(path);
-  EXPECT_EQ(SurfelMap::load(path).size(), big.size());
+  saveMap(big, path);
+  EXPECT_EQ(loadMap(path).size(), big.size());
   EXPECT_NE(readFile(path), original);
 }
 
@@ -578,15 +549,15 @@ TEST(BadInputMatrix, FailedExportAndSaveCloudLeaveExistingFilesByteIdentical) {
   const SurfelMap big = SurfelMap::build(test::flatPlane(3.0, 0.05));
   for (const char* ext : {"pcd", "ply"}) {
     const std::string cost = scratch(std::string("kept_cost.") + ext);
-    smallMap().exportCostCloud(cost);
+    exportCostCloud(smallMap(), cost);
     expectFileUntouched(std::string("export ") + ext + ", temporary blocked", cost, [&] {
       const TemporaryBlocked blocked(cost);
-      big.exportCostCloud(cost);
+      exportCostCloud(big, cost);
     });
     expectFileUntouched(std::string("export ") + ext + ", disk full", cost, [&] {
       const DiskFullAfter full(2048);
       ASSERT_TRUE(full.ok());
-      big.exportCostCloud(cost);
+      exportCostCloud(big, cost);
     });
     EXPECT_EQ(loadCloud(cost).size(), smallMap().size());
 
@@ -610,7 +581,7 @@ TEST(BadInputMatrix, FailedExportAndSaveCloudLeaveExistingFilesByteIdentical) {
 
 std::string savedBytes(const SurfelMap& map, const std::string& name) {
   const std::string path = scratch(name);
-  map.save(path);
+  saveMap(map, path);
   return readFile(path);
 }
 
@@ -619,18 +590,18 @@ TEST(BadInputMatrix, AMapInMemoryIsUnchangedByFailedCalls) {
   const SurfelMap copy = map;  // shares the immutable data
   const std::vector<Surfel> surfels = map.surfels();
   const std::string before = savedBytes(map, "mem_before.surfels");
-  EXPECT_THROW(map.save("/nonexistent/dir/x.surfels"), IoError);
-  EXPECT_THROW(map.exportCostCloud(scratch("x.txt")), IoError);
-  EXPECT_THROW(map = SurfelMap::load("/nonexistent/x.surfels"), IoError);
-  EXPECT_THROW(map = SurfelMap::load(writeFile("junk.surfels", "junk")), IoError);
+  EXPECT_THROW(saveMap(map, "/nonexistent/dir/x.surfels"), IoError);
+  EXPECT_THROW(exportCostCloud(map, scratch("x.txt")), IoError);
+  EXPECT_THROW(map = loadMap("/nonexistent/x.surfels"), IoError);
+  EXPECT_THROW(map = loadMap(writeFile("junk.surfels", "junk")), IoError);
   EXPECT_THROW(map = SurfelMap::build({}), CloudError);
   SurfelMapParams bad;
   bad.sampling_voxel_m = -1.0;
   EXPECT_THROW(map = SurfelMap::build(smallPlane(), bad), ParameterError);
-  EXPECT_THROW(map = SurfelMap::fromFile("/nonexistent/c.pcd"), IoError);
+  EXPECT_THROW(map = buildMapFromFile("/nonexistent/c.pcd"), IoError);
   {
     const TemporaryBlocked blocked(scratch("mem_before.surfels"));
-    EXPECT_THROW(map.save(scratch("mem_before.surfels")), IoError);
+    EXPECT_THROW(saveMap(map, scratch("mem_before.surfels")), IoError);
   }
   ASSERT_EQ(map.size(), surfels.size());
   for (std::size_t i = 0; i < surfels.size(); ++i) {
@@ -653,9 +624,10 @@ std::shared_ptr<const SurfelMap> groundWithCeiling() {
 TEST(BadInputMatrix, PlannerConstructionRefusesBadRobotsAndOptions) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const auto map = std::make_shared<const SurfelMap>(smallMap());
-  expectThrows<ParameterError>("null map", [] { SurfelPlanner(nullptr, RobotModel{}); }, {"null"});
-  expectThrows<ParameterError>("empty map", [] { SurfelPlanner(std::make_shared<const SurfelMap>(), RobotModel{}); },
-                               {"empty"});
+  test::expectThrowsWith<ParameterError>("null map", [] { SurfelPlanner(nullptr, RobotModel{}); }, {"null"});
+  test::expectThrowsWith<ParameterError>("empty map",
+                                         [] { SurfelPlanner(std::make_shared<const SurfelMap>(), RobotModel{}); },
+                                         {"empty"});
   struct OptCase {
     std::string name;
     std::function<void(PlannerOptions&)> set;
@@ -663,9 +635,9 @@ TEST(BadInputMatrix, PlannerConstructionRefusesBadRobotsAndOptions) {
   const std::vector<OptCase> options = {
       {"unknown planner 'Dijkstra'", [](PlannerOptions& o) { o.planner = "Dijkstra"; }},
       {"known planners", [](PlannerOptions& o) { o.planner = ""; }},
-      {"planning time", [](PlannerOptions& o) { o.time_s = -1.0; }},
-      {"planning time", [](PlannerOptions& o) { o.time_s = kNaN; }},
-      {"planning time", [](PlannerOptions& o) { o.time_s = kInf; }},
+      {"planner.time_s", [](PlannerOptions& o) { o.time_s = -1.0; }},
+      {"planner.time_s", [](PlannerOptions& o) { o.time_s = kNaN; }},
+      {"planner.time_s", [](PlannerOptions& o) { o.time_s = kInf; }},
       {"snap_tolerance_m", [](PlannerOptions& o) { o.snap_tolerance_m = 0.0; }},
       {"snap_tolerance_m", [](PlannerOptions& o) { o.snap_tolerance_m = kNaN; }},
       {"goal_tolerance_m", [](PlannerOptions& o) { o.goal_tolerance_m = -0.2; }},
@@ -676,7 +648,8 @@ TEST(BadInputMatrix, PlannerConstructionRefusesBadRobotsAndOptions) {
   for (const OptCase& c : options) {
     PlannerOptions o;
     c.set(o);
-    expectThrows<ParameterError>("options: " + c.name, [&] { SurfelPlanner(map, RobotModel{}, o); }, {c.name});
+    test::expectThrowsWith<ParameterError>("options: " + c.name, [&] { SurfelPlanner(map, RobotModel{}, o); },
+                                           {c.name});
   }
   struct RobotCase {
     std::string name;
@@ -711,31 +684,33 @@ TEST(BadInputMatrix, PlannerConstructionRefusesBadRobotsAndOptions) {
   for (const RobotCase& c : robots) {
     RobotModel r;
     c.set(r);
-    expectThrows<ParameterError>("RobotModel::validate: " + c.name, [&] { r.validate(); }, {c.name});
-    expectThrows<ParameterError>("SurfelPlanner: " + c.name, [&] { SurfelPlanner(map, r); }, {c.name});
-    expectThrows<ParameterError>("Traversability: " + c.name, [&] { Traversability(map, r); }, {c.name});
+    test::expectThrowsWith<ParameterError>("RobotModel::validate: " + c.name, [&] { r.validate(); }, {c.name});
+    test::expectThrowsWith<ParameterError>("SurfelPlanner: " + c.name, [&] { SurfelPlanner(map, r); }, {c.name});
+    test::expectThrowsWith<ParameterError>("Traversability: " + c.name, [&] { Traversability(map, r); }, {c.name});
   }
   RobotModel se2;  // an SE2 robot ignores its turning radius
   se2.turning_radius_m = -1.0;
   EXPECT_NO_THROW(se2.validate());
   RobotModel other_de;
   other_de.elevation_m = 0.35;
-  expectThrows<ParameterError>("d_e differs from the map's", [&] { SurfelPlanner(map, other_de); },
-                               {"elevation", "0.35", "mapParams"});
+  test::expectThrowsWith<ParameterError>("d_e differs from the map's", [&] { SurfelPlanner(map, other_de); },
+                                         {"elevation", "0.35", "mapParams"});
 }
 
 TEST(BadInputMatrix, NamesAreParsedStrictly) {
-  expectThrows<ParameterError>("motion model", [] { parseMotionModel("car"); }, {"'car'", "se2, dubins, reeds_shepp"});
-  expectThrows<ParameterError>("motion model, case", [] { parseMotionModel("SE2 "); }, {"'SE2 '"});
-  expectThrows<ParameterError>("objective", [] { parseObjective("fastest"); }, {"'fastest'", "length, cost, combined"});
-  expectThrows<ParameterError>("objective, empty", [] { parseObjective(""); }, {"unknown objective"});
+  test::expectThrowsWith<ParameterError>("motion model", [] { parseMotionModel("car"); },
+                                         {"'car'", "se2, dubins, reeds_shepp"});
+  test::expectThrowsWith<ParameterError>("motion model, case", [] { parseMotionModel("SE2 "); }, {"'SE2 '"});
+  test::expectThrowsWith<ParameterError>("objective", [] { parseObjective("fastest"); },
+                                         {"'fastest'", "length, cost, combined"});
+  test::expectThrowsWith<ParameterError>("objective, empty", [] { parseObjective(""); }, {"unknown objective"});
   EXPECT_EQ(parseMotionModel(toString(MotionModel::ReedsShepp)), MotionModel::ReedsShepp);
   EXPECT_EQ(parseObjective(toString(ObjectiveKind::Combined)), ObjectiveKind::Combined);
   const auto map = std::make_shared<const SurfelMap>(smallMap());
   SurfelPlanner planner(map, RobotModel{});
   const auto si = planner.simpleSetup()->getSpaceInformation();
-  expectThrows<ParameterError>("allocatePlanner", [&] { allocatePlanner(si, "RRTsharp"); },
-                               {"unknown planner 'RRTsharp'", "RRTConnect", "PRMstar"});
+  test::expectThrowsWith<ParameterError>("allocatePlanner", [&] { allocatePlanner(si, "RRTsharp"); },
+                                         {"unknown planner 'RRTsharp'", "RRTConnect", "PRMstar"});
   for (const std::string& name : plannerNames()) EXPECT_NE(allocatePlanner(si, name), nullptr) << name;
   EXPECT_NE(allocatePlanner(si, "prm*"), nullptr);
   EXPECT_EQ(canonicalPlannerName("rrt*"), "RRTstar");
@@ -743,18 +718,18 @@ TEST(BadInputMatrix, NamesAreParsedStrictly) {
   EXPECT_EQ(canonicalPlannerName("kpiece"), "KPIECE1");
   EXPECT_EQ(canonicalPlannerName("APS"), "AnytimePathShortening");
   for (const std::string& name : plannerNames()) EXPECT_EQ(canonicalPlannerName(name), name);
-  expectThrows<ParameterError>("canonicalPlannerName", [] { canonicalPlannerName("A*"); },
-                               {"unknown planner 'A*'", "RRTConnect"});
-  expectThrows<ParameterError>("scene name", [] { makeScene("moon"); }, {"'moon'", "flat"});
-  expectThrows<ParameterError>("scene spacing", [] { makeScene("flat", 1, 0.0); }, {"spacing"});
-  expectThrows<ParameterError>("scene spacing NaN", [] { makeScene("flat", 1, kNaN); }, {"spacing"});
+  test::expectThrowsWith<ParameterError>("canonicalPlannerName", [] { canonicalPlannerName("A*"); },
+                                         {"unknown planner 'A*'", "RRTConnect"});
+  test::expectThrowsWith<ParameterError>("scene name", [] { makeScene("moon"); }, {"'moon'", "flat"});
+  test::expectThrowsWith<ParameterError>("scene spacing", [] { makeScene("flat", 1, 0.0); }, {"spacing"});
+  test::expectThrowsWith<ParameterError>("scene spacing NaN", [] { makeScene("flat", 1, kNaN); }, {"spacing"});
 }
 
 TEST(BadInputMatrix, PlanarSpaceRefusesBadTurningRadii) {
   for (const MotionModel m : {MotionModel::Dubins, MotionModel::ReedsShepp})
     for (const double rho : {0.0, -1.0, kNaN, std::numeric_limits<double>::infinity()})
-      expectThrows<ParameterError>("makePlanarSpace", [&] { makePlanarSpace(m, rho); },
-                                   {"turning radius", toString(m), "finite and > 0"});
+      test::expectThrowsWith<ParameterError>("makePlanarSpace", [&] { makePlanarSpace(m, rho); },
+                                             {"turning radius", toString(m), "finite and > 0"});
   EXPECT_NE(makePlanarSpace(MotionModel::SE2, kNaN), nullptr);  // SE2 has no turning radius to check
 }
 
@@ -769,25 +744,28 @@ TEST(BadInputMatrix, SnapAndPlanRefuseImpossibleQueriesSayingWhy) {
   SurfelPlanner planner(map, tall, opt);
   const Eigen::Vector4d open(2.5, 2.5, 0.2, 0.0), under(0.0, 0.0, 0.2, 0.0);
   EXPECT_NO_THROW(planner.snap(open));
-  expectThrows<PlanningError>("NaN pose", [&] { planner.snap({kNaN, 0, 0, 0}, "start"); }, {"start", "non-finite"});
-  expectThrows<PlanningError>("Inf yaw", [&] { planner.snap({0, 0, 0.2, kInf}, "goal"); }, {"goal", "non-finite"});
-  expectThrows<PlanningError>("off the map", [&] { planner.snap({40, 40, 0, 0}, "start"); },
-                              {"start", "not within 1 m", "nearest traversable surface is", "m away"});
-  expectThrows<PlanningError>("far above", [&] { planner.snap({2.5, 2.5, 25, 0}, "goal"); }, {"goal", "not within"});
+  test::expectThrowsWith<PlanningError>("NaN pose", [&] { planner.snap({kNaN, 0, 0, 0}, "start"); },
+                                        {"start", "non-finite"});
+  test::expectThrowsWith<PlanningError>("Inf yaw", [&] { planner.snap({0, 0, 0.2, kInf}, "goal"); },
+                                        {"goal", "non-finite"});
+  test::expectThrowsWith<PlanningError>("off the map", [&] { planner.snap({40, 40, 0, 0}, "start"); },
+                                        {"start", "not within 1 m", "nearest traversable surface is", "m away"});
+  test::expectThrowsWith<PlanningError>("far above", [&] { planner.snap({2.5, 2.5, 25, 0}, "goal"); },
+                                        {"goal", "not within"});
   // The ground under the 0.8 m ceiling has no headroom for the 1 m robot: refused with that reason, not moved
   // onto the ceiling's top 0.8 m above (within the 1 m snap tolerance).
-  expectThrows<PlanningError>("ground under the ceiling", [&] { planner.snap(under, "start"); },
-                              {"start", "cannot use", "non-traversable", "no headroom"});
-  expectThrows<PlanningError>("plan: start", [&] { planner.plan(under, open); }, {"start"});
-  expectThrows<PlanningError>("plan: goal", [&] { planner.plan(open, {kNaN, 0, 0, 0}); }, {"goal"});
+  test::expectThrowsWith<PlanningError>("ground under the ceiling", [&] { planner.snap(under, "start"); },
+                                        {"start", "cannot use", "non-traversable", "no headroom"});
+  test::expectThrowsWith<PlanningError>("plan: start", [&] { planner.plan(under, open); }, {"start"});
+  test::expectThrowsWith<PlanningError>("plan: goal", [&] { planner.plan(open, {kNaN, 0, 0, 0}); }, {"goal"});
   // Non-traversable ground: a robot that accepts no tilt at all on a slightly tilted plane.
   const auto slope = std::make_shared<const SurfelMap>(SurfelMap::build(
       test::heightField(-2, 2, -2, 2, 0.05, [](double x, double) { return 0.2 * x; })));
   RobotModel flat_only;
   flat_only.critics.tilt_deg = {0.0, 1.0};
   SurfelPlanner refuses(slope, flat_only, opt);
-  expectThrows<PlanningError>("non-traversable", [&] { refuses.snap({0, 0, 0.2, 0}, "goal"); },
-                              {"goal", "non-traversable", "tilt", "no traversable surface"});
+  test::expectThrowsWith<PlanningError>("non-traversable", [&] { refuses.snap({0, 0, 0.2, 0}, "goal"); },
+                                        {"goal", "non-traversable", "tilt", "no traversable surface"});
 }
 
 TEST(BadInputMatrix, APlannerAndItsPathSurviveFailedQueries) {

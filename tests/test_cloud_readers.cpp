@@ -14,6 +14,7 @@
 
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
+#include "test_util.hpp"
 
 namespace surfel_nav {
 namespace {
@@ -32,18 +33,12 @@ std::vector<Eigen::Vector3d> load(const std::string& name, const std::string& co
   return loadCloud(writeFile(name, content));
 }
 
-/// loadCloud of `content` throws an IoError whose message contains `needle` (and is one line).
+/// loadCloud of `content` throws an IoError whose message contains `needle`, is one line and begins
+/// "cannot read '".
 void expectIoError(const std::string& name, const std::string& content, const std::string& needle) {
-  try {
-    load(name, content);
-    ADD_FAILURE() << name << ": no exception; expected one mentioning '" << needle << "'";
-  } catch (const IoError& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find(needle), std::string::npos) << name << ": " << what;
-    EXPECT_EQ(what.find('\n'), std::string::npos) << name << ": " << what;
-    EXPECT_EQ(what.rfind("cannot read '", 0), 0u) << what;
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << name << ": wrong exception type: " << e.what();
+  const std::string msg = test::expectThrowsWith<IoError>(name, [&] { load(name, content); }, {needle});
+  if (!msg.empty()) {
+    EXPECT_EQ(msg.rfind("cannot read '", 0), 0u) << name << ": " << msg;
   }
 }
 

@@ -44,7 +44,9 @@ TEST_P(TiltMatchesInclinedPlane, WithinHalfADegree) {
   const double limit = map.params().critics.tilt_deg.max;
   if (std::abs(expected - limit) > 0.5) {  // at the limit itself either answer is right
     EXPECT_EQ((s.failed & kTiltFailed) != 0, expected > limit);
-    if (expected < limit) EXPECT_TRUE(s.traversable()) << CostCritics::describe(s.failed);
+    if (expected < limit) {
+      EXPECT_TRUE(s.traversable()) << CostCritics::describe(s.failed);
+    }
   }
 }
 

@@ -257,7 +257,7 @@ TEST(SurfelSampling, DrawsTraversableSurfelsWithRandomHeadings) {
   // The deck holds 48 of ~624 m^2 of surface: about 7 % of the samples.
   EXPECT_NEAR(static_cast<double>(deck) / n, 48.0 / (576.0 + 48.0), 0.025);
   // OMPL's uniform sampling (the comparison switch) lands mostly off the thin surface volume.
-  f.planner.space()->setUniformSampling(true);
+  f.planner.space()->setStateSamplerAllocator(uniformStateSamplerAllocator());
   auto uniform = f.planner.space()->allocStateSampler();
   int uniform_valid = 0;
   for (int k = 0; k < 1000; ++k) {
@@ -316,7 +316,8 @@ TEST(SurfelSampling, CanBeRestrictedToTheStartRegion) {
   const auto ground = map->surfaceNear({-5, 0, 0.2}, 0.5), plateau = map->surfaceNear({4, 0, 2.2}, 0.5);
   ASSERT_TRUE(ground && plateau);
   EXPECT_NE(regions[ground.surfel], regions[plateau.surfel]);
-  f.planner.space()->setSamplingRegion(regions[ground.surfel]);
+  f.planner.space()->setStateSamplerAllocator(surfelStateSamplerAllocator(
+      std::make_shared<const SurfelDistribution>(f.planner.traversability(), false, regions[ground.surfel])));
   auto sampler = f.planner.space()->allocStateSampler();
   auto s = f.state(0, 0, 0);
   for (int k = 0; k < 2000; ++k) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
 
@@ -39,7 +40,7 @@ TEST(FuzzCorpus, MapSeedsLoad) {
   EXPECT_GE(files.size(), 2u);
   for (const auto& f : files) {
     surfel_nav::SurfelMap map;
-    EXPECT_NO_THROW(map = surfel_nav::SurfelMap::load(f.string())) << f;
+    EXPECT_NO_THROW(map = surfel_nav::loadMap(f.string())) << f;
     EXPECT_GT(map.size(), 0u) << f;
   }
 }

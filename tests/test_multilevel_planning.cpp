@@ -146,7 +146,9 @@ void expectOnSurface(const Outcome& o) {
     ASSERT_TRUE(trav.traversable(occ.surfel))
         << where(k, r.states[k]) << " is on a non-traversable surfel ("
         << CostCritics::describe(trav.failed(occ.surfel)) << ")";
-    if (k > 0) ASSERT_LE((p - r.states[k - 1].head<3>()).norm(), kStepLimitM) << where(k, r.states[k]);
+    if (k > 0) {
+      ASSERT_LE((p - r.states[k - 1].head<3>()).norm(), kStepLimitM) << where(k, r.states[k]);
+    }
   }
   EXPECT_NEAR((r.states.front().head<3>() - r.start.pose.head<3>()).norm(), 0.0, 1e-9);
   EXPECT_LE((r.states.back().head<3>() - r.goal.pose.head<3>()).norm(), o.planner->options().goal_tolerance_m);
@@ -251,7 +253,9 @@ TEST_P(Multilevel, CarParkRampFootToDeckClimbsTheGradient) {
   // Straight up between the parapets: never below the ramp once on it, never out of the lane over x in [20, 45].
   for (std::size_t k = 0; k < o.r.states.size(); ++k) {
     const auto& s = o.r.states[k];
-    if (s.x() > 20.5 && s.x() < 44.5) EXPECT_TRUE(kCarParkLane.contains(s.x(), s.y(), 0.05)) << where(k, s);
+    if (s.x() > 20.5 && s.x() < 44.5) {
+      EXPECT_TRUE(kCarParkLane.contains(s.x(), s.y(), 0.05)) << where(k, s);
+    }
   }
 }
 
@@ -359,7 +363,9 @@ void expectUpTheHelix(const PlanResult& r, double top_z, bool monotone) {
   for (std::size_t k = 0; k < r.states.size(); ++k) {
     const auto& s = r.states[k];
     const double z = surfaceZ(s), rad = std::hypot(s.x(), s.y());
-    if (k > 0) ASSERT_LT(std::abs(s.z() - r.states[k - 1].z()), 0.3) << where(k, s) << ": jump in z";
+    if (k > 0) {
+      ASSERT_LT(std::abs(s.z() - r.states[k - 1].z()), 0.3) << where(k, s) << ": jump in z";
+    }
     const double theta = angleOf(s.x(), s.y()), helix = 4.0 * theta / (2.0 * kPi);  // first turn's height there
     // The flat top deck: the core's roof and the annulus half theta in [0, 180] deg (the ramp's last half turn,
     // theta in (180, 360) deg, comes up to it at theta = 360).
@@ -374,7 +380,9 @@ void expectUpTheHelix(const PlanResult& r, double top_z, bool monotone) {
     climbing |= z >= kZTolM;
     if (climbing && monotone) {
       ASSERT_GE(h, max_h - 0.02) << where(k, s) << ": back down the helix (" << h << " after " << max_h << ")";
-      if (!on_top) ASSERT_GE(z, max_z - kDipTolM) << where(k, s) << ": going down (running maximum " << max_z << ")";
+      if (!on_top) {
+        ASSERT_GE(z, max_z - kDipTolM) << where(k, s) << ": going down (running maximum " << max_z << ")";
+      }
     }
     max_z = std::max(max_z, z);
     max_h = std::max(max_h, h);

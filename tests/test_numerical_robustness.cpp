@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// Numerical robustness (issue 6): a map in UTM coordinates judges, costs and answers queries as the same map
+// Numerical robustness: a map in UTM coordinates judges, costs and answers queries as the same map
 // at the origin; degenerate neighbourhoods (lines, stacks of duplicates, walls, needles, micro-scale clusters,
 // exactly min_neighbors points) never give NaN; every planner returns states inside the space bounds and on
 // traversable surface only, on several scenes; and huge or far-off coordinates are an error or a map, never
@@ -36,7 +36,8 @@ std::vector<Eigen::Vector3d> shifted(std::vector<Eigen::Vector3d> pts, const Eig
 void expectFiniteMap(const SurfelMap& map, const std::string& what) {
   SCOPED_TRACE(what);
   const double M = map.params().critics.max_cost;
-  ASSERT_EQ(map.traversableIndices().size(), map.stats().traversable);
+  const Traversability view = test::buildTimeView(map);
+  ASSERT_EQ(view.traversableIndices().size(), map.stats().traversable);
   for (std::size_t i = 0; i < map.size(); ++i) {
     const Surfel& s = map.surfel(i);
     ASSERT_TRUE(s.center.allFinite()) << i;
@@ -54,7 +55,9 @@ void expectFiniteMap(const SurfelMap& map, const std::string& what) {
     }
     const Eigen::Vector3d e = map.elevatedPosition(i);
     ASSERT_TRUE(e.allFinite()) << i;
-    ASSERT_FALSE(std::isnan(map.costAt(e))) << i;
+    ASSERT_FALSE(std::isnan(view.costAt(e))) << i;
+    ASSERT_EQ(view.cost(static_cast<std::uint32_t>(i)), s.cost) << i;  // the build judged as the robot view does
+    ASSERT_EQ(view.failed(static_cast<std::uint32_t>(i)), s.failed) << i;
   }
   // The robot's view of the map is as finite.
   const Traversability trav(std::make_shared<const SurfelMap>(map), RobotModel{});
@@ -89,7 +92,7 @@ TEST(Robustness, UtmMapJudgesCostsAndAnswersQueriesAsAtTheOrigin) {
   for (double x = -7.5; x <= 7.5; x += 1.7)
     for (double y = -7.5; y <= 7.5; y += 2.3) {
       const Eigen::Vector3d q(x, y, 0.25);
-      const SurfacePoint sa = a->snap(q, 1.0), sb = b->snap(q + utm, 1.0);
+      const SurfacePoint sa = ta.snap(q, 1.0), sb = tb.snap(q + utm, 1.0);
       ASSERT_EQ(sa.surfel, sb.surfel) << x << " " << y;
       if (sa) {
         EXPECT_NEAR((sb.position - utm - sa.position).norm(), 0.0, 1e-5);
@@ -114,7 +117,7 @@ TEST(Robustness, UtmMapJudgesCostsAndAnswersQueriesAsAtTheOrigin) {
   EXPECT_NEAR((nb.pose - offset - na.pose).norm(), 0.0, 1e-5);
   std::vector<Eigen::Vector4d> line_a, line_b;
   for (int k = 0; k <= 100; ++k) {
-    const Eigen::Vector3d p = a->snap(Eigen::Vector3d(-6 + 0.1 * k, -6 + 0.08 * k, 0.3), 1.0, false).position;
+    const Eigen::Vector3d p = a->snap(Eigen::Vector3d(-6 + 0.1 * k, -6 + 0.08 * k, 0.3), 1.0).position;
     line_a.emplace_back(p.x(), p.y(), p.z(), 0.0);
     line_b.push_back(line_a.back() + offset);
   }
@@ -332,23 +335,24 @@ TEST(Robustness, QueriesAtNonFinitePositionsFindNothing) {
   // NaN or Inf in a query (a planner's uninitialised state, a user's bad input) answers "nothing here": no
   // surface, no surfel, cost M, never an out-of-range column index.
   const SurfelMap map = SurfelMap::build(test::flatPlane(2.0, 0.05));
+  const Traversability view = test::buildTimeView(map);
   const double M = map.params().critics.max_cost;
-  for (const Eigen::Vector3d p : {Eigen::Vector3d(kNaN, 0, 0.2), Eigen::Vector3d(0, kNaN, 0.2), Eigen::Vector3d(0, 0, kNaN),
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(kNaN, 0, 0.2), Eigen::Vector3d(0, kNaN, 0.2), Eigen::Vector3d(0, 0, kNaN),
                                   Eigen::Vector3d(kInf, 0, 0.2), Eigen::Vector3d(0, -kInf, 0.2)}) {
     SCOPED_TRACE(testing::Message() << p.transpose());
     EXPECT_FALSE(map.surfaceNear(p, 1.0));
-    EXPECT_FALSE(map.snap(p, 1.0));
+    EXPECT_FALSE(view.snap(p, 1.0));
     EXPECT_FALSE(map.occupant(p));
     EXPECT_TRUE(map.nearestSurfels(p, 4, 1.0).empty());
-    EXPECT_EQ(map.costAt(p), M);
-    EXPECT_FALSE(map.traversableAt(p));
+    EXPECT_EQ(view.costAt(p), M);
+    EXPECT_FALSE(view.traversableAt(p));
     EXPECT_TRUE(map.layersAt(p.x(), p.y()).empty() || std::isfinite(p.x() + p.y()));
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.translation() = p;
     EXPECT_FALSE(map.anyPointInBox(pose, {0.5, 0.5, 0.5}));
   }
   EXPECT_FALSE(map.surfaceNear({0, 0, 0.2}, kNaN));
-  EXPECT_FALSE(map.snap({0, 0, 0.2}, kNaN));
+  EXPECT_FALSE(view.snap({0, 0, 0.2}, kNaN));
 }
 
 TEST(Robustness, SubMillimetreVoxelIsAParameterError) {
@@ -357,12 +361,9 @@ TEST(Robustness, SubMillimetreVoxelIsAParameterError) {
   for (const double ds : {1e-300, 1e-9, 5e-5, 0.99e-3}) {
     p.sampling_voxel_m = ds;
     p.neighbor_radius_m = 3.0 * ds;
-    try {
-      SurfelMap::build(test::flatPlane(1.0, 0.05), p);
-      ADD_FAILURE() << "d_s = " << ds << " m was accepted";
-    } catch (const ParameterError& e) {
-      EXPECT_NE(std::string(e.what()).find("sampling_voxel_m"), std::string::npos) << e.what();
-    }
+    test::expectThrowsWith<ParameterError>("d_s = " + std::to_string(ds) + " m",
+                                           [&] { SurfelMap::build(test::flatPlane(1.0, 0.05), p); },
+                                           {"sampling_voxel_m"});
   }
 }
 
@@ -374,12 +375,8 @@ TEST(Robustness, TinyVoxelOverAWideCloudWithAMemoryLimitIsRefused) {
   p.memory_limit_bytes = std::size_t{1} << 30;
   auto pts = test::flatPlane(1.0, 0.05);
   pts.emplace_back(200.0, 200.0, 0.0);
-  try {
-    SurfelMap::build(pts, p);
-    ADD_FAILURE() << "a 1 mm voxel over 200 m was accepted under a 1 GiB limit";
-  } catch (const CloudError& e) {
-    EXPECT_NE(std::string(e.what()).find("memory"), std::string::npos) << e.what();
-  }
+  test::expectThrowsWith<CloudError>("a 1 mm voxel over 200 m under a 1 GiB limit", [&] { SurfelMap::build(pts, p); },
+                                     {"memory"});
 }
 
 TEST(Robustness, OutlierRemovalDropsAPointWhoseDistancesOverflow) {

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/pcl/from_pcl.hpp"
 #include "test_util.hpp"
@@ -72,11 +73,11 @@ TEST(FromFile, PcdAndPlyWrittenByPclGiveTheSameMap) {
   ASSERT_EQ(pcl::io::savePLYFileBinary(ply, *cloud), 0);
   const SurfelMap reference = buildSurfelMap(*cloud);
   for (const auto& path : {pcd, pcd_z, ply}) {
-    const SurfelMap m = SurfelMap::fromFile(path);
+    const SurfelMap m = buildMapFromFile(path);
     ASSERT_EQ(m.size(), reference.size()) << path;
     EXPECT_EQ(m.surfel(5).center, reference.surfel(5).center) << path;
   }
-  EXPECT_NEAR(SurfelMap::fromFile(pcd_ascii).size(), reference.size(), reference.size() * 0.01);
+  EXPECT_NEAR(buildMapFromFile(pcd_ascii).size(), reference.size(), reference.size() * 0.01);
   // Double-precision clouds keep UTM-sized coordinates exactly (our PLY writer stores doubles).
   std::vector<Eigen::Vector3d> utm = terrain();
   for (auto& p : utm) p += Eigen::Vector3d(612345.0, 6612345.0, 80.0);

@@ -52,7 +52,9 @@ void expectOnSurface(const SurfelPlanner& planner, const PlanResult& r) {
     const SurfacePoint occ = trav.occupant(p);
     ASSERT_TRUE(occ) << "state " << k << " off the surface: " << p.transpose();
     ASSERT_TRUE(trav.traversable(occ.surfel)) << "state " << k << " on non-traversable ground";
-    if (k > 0) ASSERT_LE((r.states[k].head<3>() - r.states[k - 1].head<3>()).norm(), 0.25) << k;
+    if (k > 0) {
+      ASSERT_LE((r.states[k].head<3>() - r.states[k - 1].head<3>()).norm(), 0.25) << k;
+    }
   }
   EXPECT_NEAR((r.states.front().head<3>() - r.start.pose.head<3>()).norm(), 0.0, 1e-9);
 }
@@ -169,7 +171,9 @@ TEST(Planning, DubinsPathsRespectTheTurningRadius) {
   for (std::size_t k = 1; k < r.states.size(); ++k) {
     const double ds = (r.states[k].head<2>() - r.states[k - 1].head<2>()).norm();
     double dyaw = std::remainder(r.states[k][3] - r.states[k - 1][3], 2 * M_PI);
-    if (ds > 1e-6) ASSERT_LE(std::abs(dyaw) / ds, 1.0 / robot.turning_radius_m * 1.02 + 1e-3) << k;
+    if (ds > 1e-6) {
+      ASSERT_LE(std::abs(dyaw) / ds, 1.0 / robot.turning_radius_m * 1.02 + 1e-3) << k;
+    }
   }
 }
 
@@ -192,13 +196,8 @@ TEST(Planning, AwkwardQueriesGiveClearResults) {
   SurfelPlanner planner(map, RobotModel{}, PlannerOptions{});
   const SceneQuery& q = query("ramp_steep", "ground_to_plateau");
   // Off the map, and floating high above it.
-  try {
-    planner.plan({500, 500, 0, 0}, q.goal);
-    FAIL() << "no error for a start off the map";
-  } catch (const PlanningError& e) {
-    EXPECT_NE(std::string(e.what()).find("start"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("nearest traversable surface is"), std::string::npos) << e.what();
-  }
+  test::expectThrowsWith<PlanningError>("a start off the map", [&] { planner.plan({500, 500, 0, 0}, q.goal); },
+                                        {"start", "nearest traversable surface is"});
   EXPECT_THROW(planner.plan(q.start, {q.goal[0], q.goal[1], q.goal[2] + 30.0, 0}), PlanningError);
   // On the steep ramp itself: the error names the failed critic.
   try {

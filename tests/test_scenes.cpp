@@ -125,7 +125,9 @@ TEST(Scenes, QueriesStandOnTheSurfaceWithHeadroom) {
                      "," + std::to_string(pose.z()));
         const std::vector<double> z = column(s.points, pose.x(), pose.y(), 0.15);
         EXPECT_GT(countIn(z, pose.z() - 0.15, pose.z() + 0.03), 0u);
-        if (q.solvable) EXPECT_EQ(countIn(column(s.points, pose.x(), pose.y(), 0.3), pose.z() + 0.2, pose.z() + 1.0), 0u);
+        if (q.solvable) {
+          EXPECT_EQ(countIn(column(s.points, pose.x(), pose.y(), 0.3), pose.z() + 0.2, pose.z() + 1.0), 0u);
+        }
       }
     }
     EXPECT_TRUE(any_unsolvable || name == "spiral") << name;
@@ -187,7 +189,9 @@ TEST(Scenes, FootbridgeIsTheOnlyCrossingAndScannedOnBothFaces) {
   // Railings: a handrail at 1.0-1.1 m on both sides, the 2.3 m between them clear.
   for (const double side : {-1.2, 1.2}) EXPECT_GT(countIn(column(pts, 0.3, side, 0.05), 0.95, 1.15), 0u);
   for (const auto& p : pts)
-    if (std::abs(p.x()) < 4.9 && std::abs(p.y()) < 1.1) ASSERT_LT(p.z(), 0.05) << p.transpose();
+    if (std::abs(p.x()) < 4.9 && std::abs(p.y()) < 1.1) {
+      ASSERT_LT(p.z(), 0.05) << p.transpose();
+    }
 }
 
 TEST(Scenes, GalleryRampStairsSlabAndTables) {
@@ -268,7 +272,9 @@ TEST(Scenes, SpiralTurnsAreOnePitchApartAndTheRampIsTheOnlyWayUp) {
   // Top deck z = 12 over the core and the half annulus; the core's face is solid (no points inside r < 5.4 below 11.9).
   expectSlab(pts, 0.0, 7.5, 12.0, 11.7, "top deck over the third turn");
   for (const auto& p : pts) {
-    if (std::hypot(p.x(), p.y()) < 5.4) ASSERT_GT(p.z(), 11.9) << p.transpose();
+    if (std::hypot(p.x(), p.y()) < 5.4) {
+      ASSERT_GT(p.z(), 11.9) << p.transpose();
+    }
     ASSERT_LT(p.z(), 13.05);
   }
   // Outer parapet: 1 m above the ramp at r = 9.5.

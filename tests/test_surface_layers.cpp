@@ -12,10 +12,11 @@
 #include <iterator>
 #include <set>
 
+#include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
 #include "surfel_nav/ompl/planning.hpp"
-#include "surfel_nav/ompl/traversability.hpp"
+#include "surfel_nav/map/traversability.hpp"
 #include "test_util.hpp"
 
 namespace surfel_nav {
@@ -169,12 +170,9 @@ TEST(Ceilings, ALowRoofIsJudgedByTheRobotsHeight) {
   PlannerOptions near;
   near.snap_tolerance_m = 0.3;  // the roof's own face, 0.8 m up, is not where the start is
   SurfelPlanner planner(map, tall, near);
-  try {
-    planner.plan(Eigen::Vector4d(0.0, 0.0, 0.0, 0.0), Eigen::Vector4d(0.0, 3.5, 0.0, 0.0));
-    ADD_FAILURE() << "a start under a 0.8 m roof was accepted for a 1 m robot";
-  } catch (const PlanningError& e) {
-    EXPECT_NE(std::string(e.what()).find("no headroom"), std::string::npos) << e.what();
-  }
+  test::expectThrowsWith<PlanningError>(
+      "a start under a 0.8 m roof for a 1 m robot",
+      [&] { planner.plan(Eigen::Vector4d(0.0, 0.0, 0.0, 0.0), Eigen::Vector4d(0.0, 3.5, 0.0, 0.0)); }, {"no headroom"});
 
   RobotModel giant;
   giant.height_m = 2.5;  // taller than the map measured (headroomSearch, 2 m)
@@ -365,7 +363,7 @@ TEST(HeightDiff, AStepIsAStepAtAnyRadius) {
 
 std::string bytesOf(const SurfelMap& map, const std::string& name) {
   const std::string path = ::testing::TempDir() + name;
-  map.save(path);
+  saveMap(map, path);
   std::ifstream in(path, std::ios::binary);
   std::string b((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::remove(path.c_str());
@@ -381,8 +379,8 @@ TEST(SurfaceLayers, SlabMapsAreIdenticalWithOneAndTwoThreadsAndSurviveSaveLoad) 
   const std::string bytes = bytesOf(a, "slab1.surfels");
   EXPECT_EQ(bytes, bytesOf(b, "slab2.surfels"));
   const std::string path = ::testing::TempDir() + "slab.surfels";
-  a.save(path);
-  const SurfelMap loaded = SurfelMap::load(path);
+  saveMap(a, path);
+  const SurfelMap loaded = loadMap(path);
   std::remove(path.c_str());
   ASSERT_EQ(loaded.size(), a.size());
   for (std::size_t i = 0; i < a.size(); ++i) {

@@ -12,6 +12,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
 #include "test_util.hpp"
@@ -65,13 +66,14 @@ TEST(SurfelMap, BridgeKeepsTwoLayers) {
 
 TEST(SurfelMap, SnapPrefersTheNearestLayer) {
   const SurfelMap map = SurfelMap::build(roadUnderDeck());
+  const Traversability view = test::buildTimeView(map);
   const double de = map.params().elevation_m;
   // (0, 0, 3.0): the deck's elevated layer is 2.2 m above, the road's 2.8 m below.
-  EXPECT_NEAR(map.snap({0.0, 0.0, 3.0}, 3.0).position.z(), 5.0 + de, 0.02);
-  EXPECT_NEAR(map.snap({0.0, 0.0, 2.0}, 3.0).position.z(), de, 0.02);
-  EXPECT_FALSE(map.snap({0.0, 0.0, 2.0}, 1.0));
+  EXPECT_NEAR(view.snap({0.0, 0.0, 3.0}, 3.0).position.z(), 5.0 + de, 0.02);
+  EXPECT_NEAR(view.snap({0.0, 0.0, 2.0}, 3.0).position.z(), de, 0.02);
+  EXPECT_FALSE(view.snap({0.0, 0.0, 2.0}, 1.0));
   // Beside the map the nearest surfel's elevated centre is returned.
-  const auto edge = map.snap({15.4, 0.0, 0.2}, 1.0);
+  const auto edge = view.snap({15.4, 0.0, 0.2}, 1.0);
   ASSERT_TRUE(edge);
   EXPECT_LE(edge.position.x(), 15.05);
 }
@@ -117,11 +119,12 @@ TEST(SurfelMap, CostsAndQueriesAtPoints) {
   for (auto& p : pts)
     if (p.x() > 1.0) p.z() = std::tan(test::rad(30.0)) * (p.x() - 1.0);  // too steep beyond x = 1
   const SurfelMap map = SurfelMap::build(pts);
+  const Traversability view = test::buildTimeView(map);
   const double de = map.params().elevation_m;
-  EXPECT_TRUE(map.traversableAt({-2.0, 0.0, de}));
-  EXPECT_LT(map.costAt({-2.0, 0.0, de}), 5.0);
-  EXPECT_FALSE(map.traversableAt({3.0, 0.0, std::tan(test::rad(30.0)) * 2.0 + de / std::cos(test::rad(30.0))}));
-  EXPECT_DOUBLE_EQ(map.costAt({-2.0, 0.0, 3.0}), map.params().critics.max_cost);  // off the volume
+  EXPECT_TRUE(view.traversableAt({-2.0, 0.0, de}));
+  EXPECT_LT(view.costAt({-2.0, 0.0, de}), 5.0);
+  EXPECT_FALSE(view.traversableAt({3.0, 0.0, std::tan(test::rad(30.0)) * 2.0 + de / std::cos(test::rad(30.0))}));
+  EXPECT_DOUBLE_EQ(view.costAt({-2.0, 0.0, 3.0}), map.params().critics.max_cost);  // off the volume
   const auto near = map.nearestSurfels({-2.0, 0.0, de}, 5, 1.0);
   ASSERT_EQ(near.size(), 5u);
   double last = 0.0;
@@ -131,7 +134,7 @@ TEST(SurfelMap, CostsAndQueriesAtPoints) {
     last = d;
   }
   std::size_t trav = 0;
-  for (auto i : map.traversableIndices()) trav += map.surfel(i).traversable();
+  for (auto i : view.traversableIndices()) trav += map.surfel(i).traversable();
   EXPECT_EQ(trav, map.stats().traversable);
   EXPECT_GT(map.stats().traversable, 0u);
   EXPECT_LT(map.stats().traversable, map.size());
@@ -212,7 +215,9 @@ TEST(SurfelMap, ReportsProgressInOrderOnTheCallingThread) {
     fitting_calls += calls[k].first == "fitting";
     EXPECT_GE(calls[k].second, 0.0);
     EXPECT_LE(calls[k].second, 1.0);
-    if (k > 0) EXPECT_GE(calls[k].second, calls[k - 1].second) << k;
+    if (k > 0) {
+      EXPECT_GE(calls[k].second, calls[k - 1].second) << k;
+    }
   }
   EXPECT_GE(fitting_calls, 5u);  // the long phase moves the bar
   EXPECT_EQ(calls.back().second, 1.0);
@@ -262,8 +267,8 @@ TEST(SurfelMap, LargeCoordinatesGiveTheSameCritics) {
 TEST(SurfelMap, SaveLoadRoundTripsAndFailedSaveKeepsTheOldFile) {
   const SurfelMap map = SurfelMap::build(roadUnderDeck());
   const std::string path = tmpPath("bridge.surfels");
-  map.save(path);
-  const SurfelMap back = SurfelMap::load(path);
+  saveMap(map, path);
+  const SurfelMap back = loadMap(path);
   expectSameSurfels(map, back);
   EXPECT_EQ(back.pointCount(), map.pointCount());
   EXPECT_EQ(back.stats().max_layers, 2u);
@@ -271,36 +276,36 @@ TEST(SurfelMap, SaveLoadRoundTripsAndFailedSaveKeepsTheOldFile) {
   EXPECT_EQ(back.origin(), map.origin());
   const auto size_before = fs::file_size(path);
   // A save into a directory that does not exist fails and leaves no stray file.
-  EXPECT_THROW(map.save(tmpPath("no/such/dir/x.surfels")), IoError);
+  EXPECT_THROW(saveMap(map, tmpPath("no/such/dir/x.surfels")), IoError);
   // A save whose final rename fails (the target is a directory) throws and removes its temporary file.
   fs::create_directories(path + ".d");
-  EXPECT_THROW(map.save(path + ".d"), IoError);
+  EXPECT_THROW(saveMap(map, path + ".d"), IoError);
   for (const auto& entry : fs::directory_iterator(fs::path(path).parent_path()))
     EXPECT_EQ(entry.path().string().find(".tmp."), std::string::npos) << entry.path();
   // Saving a different map over the file replaces it whole; loading it gives that map.
   const SurfelMap small = SurfelMap::build(test::flatPlane(2.0));
-  small.save(path);
+  saveMap(small, path);
   EXPECT_NE(fs::file_size(path), size_before);
-  expectSameSurfels(SurfelMap::load(path), small);
-  EXPECT_NO_THROW(SurfelMap::load(path));
+  expectSameSurfels(loadMap(path), small);
+  EXPECT_NO_THROW(loadMap(path));
 }
 
 TEST(SurfelMap, ExportsCostCloudAsPcdAndPly) {
   const SurfelMap map = SurfelMap::build(roadUnderDeck());
   for (const char* ext : {"pcd", "ply"}) {
     const std::string path = tmpPath(std::string("cost.") + ext);
-    map.exportCostCloud(path);
+    exportCostCloud(map, path);
     const auto pts = loadCloud(path);  // read back with PCL's readers
     ASSERT_EQ(pts.size(), map.size()) << ext;
     EXPECT_NEAR((pts[7] - map.surfel(7).center).norm(), 0.0, 1e-3) << ext;
   }
-  EXPECT_THROW(map.exportCostCloud(tmpPath("cost.txt")), IoError);
+  EXPECT_THROW(exportCostCloud(map, tmpPath("cost.txt")), IoError);
   Surfel red;
   red.failed = kTiltFailed;
-  EXPECT_EQ(SurfelMap::costColor(red, 255.0), (Eigen::Matrix<std::uint8_t, 3, 1>(255, 0, 0)));
+  EXPECT_EQ(costColor(red, 255.0), (Eigen::Matrix<std::uint8_t, 3, 1>(255, 0, 0)));
   Surfel green;
-  EXPECT_EQ(SurfelMap::costColor(green, 255.0)[0], 0);
-  EXPECT_GT(SurfelMap::costColor(green, 255.0)[1], 150);
+  EXPECT_EQ(costColor(green, 255.0)[0], 0);
+  EXPECT_GT(costColor(green, 255.0)[1], 150);
 }
 
 TEST(SurfelMap, PreprocessingRemovesOutliersAndThinsTheCloud) {

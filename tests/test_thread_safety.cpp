@@ -61,9 +61,10 @@ double queryDigest(const SurfelMap& map) {
         const Eigen::Vector3d p(x, y, z);
         const SurfacePoint s = map.surfaceNear(p, 1.0);
         if (s) sum += s.position.z() + s.surfel;
-        const SurfacePoint n = map.snap(p, 0.5);
+        const SurfacePoint n = map.snap(p, 0.5, [&](std::uint32_t i) { return map.surfel(i).traversable(); });
         if (n) sum += 0.5 * n.position.z();
-        sum += map.costAt(p) * 1e-3 + map.traversableAt(p);
+        const SurfacePoint c = map.occupant(p);
+        if (c) sum += map.surfel(c.surfel).cost * 1e-3 + map.surfel(c.surfel).traversable();
         const SurfacePoint o = map.occupant(p, VolumeModel::Waffle);
         if (o) sum += o.offset_m;
         for (std::uint32_t i : map.nearestSurfels(p, 3, 0.5)) sum += 1e-6 * i;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// The command-line tools as a user runs them (issue 4's contract): --help and --version, scene -> map -> plan
+// The command-line tools as a user runs them: --help and --version, scene -> map -> plan
 // with every output file, exit statuses, determinism for a seed, --print-config round trips, the density
 // warning, and one line on stderr with exit status 1 for every class of bad input.
 #include <gtest/gtest.h>

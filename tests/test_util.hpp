@@ -1,18 +1,26 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
 #pragma once
-// Synthetic clouds with analytic answers, shared by the tests.
+// Synthetic clouds with analytic answers, and the tests' one error-expectation check (expectThrowsWith).
 
 #include <cmath>
 #include <cstdint>
+#include <exception>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
+#include <gtest/gtest.h>
 
+#include "surfel_nav/errors.hpp"
+#include "surfel_nav/map/robot_model.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
+#include "surfel_nav/map/traversability.hpp"
 
 namespace surfel_nav::test {
 
@@ -60,6 +68,45 @@ inline const Surfel& surfelAt(const SurfelMap& map, double x, double y, double z
 }
 
 constexpr double kPi = 3.14159265358979323846;
+/// The map seen by the robot it was built for: the judgement stored in Surfel::failed / cost.
+inline Traversability buildTimeView(const SurfelMap& map) {
+  return Traversability(std::make_shared<const SurfelMap>(map), RobotModel::fromMapParams(map.params()));
+}
+
+/// @brief The one "this call throws this error" check of the tests: runs `f()`, which must throw an E (or a
+/// subclass of E) whose message is one non-empty line containing every string of `needles`.
+///
+/// No exception, another surfel_nav::Error subclass, an exception that is no surfel_nav::Error, a multi-line or
+/// empty message, or a missing needle each add a (non-fatal) failure naming `what`.
+/// @return the message caught ("" if no E was caught), for checks of its own (e.g. how it begins).
+template <class E, class F>
+std::string expectThrowsWith(const std::string& what, F&& f, const std::vector<std::string>& needles = {}) {
+  static_assert(std::is_base_of_v<Error, E> && !std::is_same_v<Error, E>,
+                "E is the exact surfel_nav::Error subclass the call documents");
+  SCOPED_TRACE(what);
+  try {
+    std::forward<F>(f)();
+  } catch (const E& e) {
+    const std::string msg = e.what();
+    EXPECT_FALSE(msg.empty()) << what << ": empty message";
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << what << ": multi-line message: " << msg;
+    for (const std::string& n : needles)
+      EXPECT_NE(msg.find(n), std::string::npos) << what << ": '" << n << "' not in: " << msg;
+    return msg;
+  } catch (const Error& e) {
+    ADD_FAILURE() << what << ": wrong surfel_nav::Error subclass: " << e.what();
+    return {};
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << what << ": not a surfel_nav::Error: " << e.what();
+    return {};
+  } catch (...) {
+    ADD_FAILURE() << what << ": an exception that is no std::exception";
+    return {};
+  }
+  ADD_FAILURE() << what << ": no exception";
+  return {};
+}
+
 inline double deg(double rad) { return rad * 180.0 / kPi; }
 inline double rad(double deg) { return deg * kPi / 180.0; }
 

@@ -3,6 +3,7 @@
 #include "config.hpp"
 
 #include <surfel_nav/errors.hpp>
+#include <surfel_nav/map/parameters.hpp>
 #include <surfel_nav/ompl/surfel_cost_objective.hpp>
 #include <surfel_nav/version.hpp>
 #include <yaml-cpp/yaml.h>
@@ -14,6 +15,7 @@
 #include <functional>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <vector>
 
 #include "cli.hpp"
@@ -23,12 +25,14 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+/// The tools' limit on robot.motion_resolution_m, on top of the library's (> 0): path.csv rows are at most
+/// this far apart [m].
+constexpr double kMaxToolMotionResolutionM = 0.25;
+
 /// A value that does not fit its key; the reader adds file, line and key.
 struct BadValue {
   std::string what;
 };
-
-enum class Check { Finite, Positive, NonNegative, OpenUnit };
 
 std::string formatDouble(double v) {
   char buf[64];
@@ -36,37 +40,44 @@ std::string formatDouble(double v) {
   return std::string(buf, r.ptr);
 }
 
-double readDouble(const std::string& s, Check check, const std::string& unit) {
+/// The library's description of a YAML key: its entry in the map, robot or planner table
+/// (surfel_nav/map/parameters.hpp); a critic's "robot.critics.tilt_deg.min" / ".max" is its range's entry.
+const ParameterInfo& infoOf(const std::string& key) {
+  for (const ParameterInfo& p : plannerParameterTable())
+    if (p.key == key) return p;
+  for (const char* bound : {".min", ".max"}) {
+    const std::string b = bound;
+    if (key.size() > b.size() && key.compare(key.size() - b.size(), b.size(), b) == 0)
+      return parameterInfo(key.substr(0, key.size() - b.size()));
+  }
+  return parameterInfo(key);
+}
+
+/// A number as `info` accepts it; `text` as written in the file.
+double readNumber(const std::string& text, const ParameterInfo& info) {
   double v = 0.0;
   try {
-    v = parseDouble(s, "");
+    v = parseDouble(text, "");
   } catch (const UsageError&) {
-    throw BadValue{"expected a number" + (unit.empty() ? std::string() : " [" + unit + "]") + ", got '" + s + "'"};
+    throw BadValue{"expected a number" + (info.unit.empty() ? std::string() : " [" + info.unit + "]") + ", got '" +
+                   text + "'"};
   }
-  switch (check) {
-    case Check::Finite: break;
-    case Check::Positive:
-      if (!(v > 0.0)) throw BadValue{"must be > 0, got " + s};
-      break;
-    case Check::NonNegative:
-      if (v < 0.0) throw BadValue{"must be >= 0, got " + s};
-      break;
-    case Check::OpenUnit:
-      if (!(v > 0.0 && v < 1.0)) throw BadValue{"must be in (0, 1), got " + s};
-      break;
+  if (info.kind == ParameterKind::Range) {  // one bound of a critic range
+    if (!(std::isfinite(v) && v >= info.min)) throw BadValue{"must be >= " + formatDouble(info.min) + ", got " + text};
+    return v;
   }
+  const std::string why = info.refusal(v, text);
+  if (!why.empty()) throw BadValue{why};
   return v;
 }
 
-long long readInteger(const std::string& s, long long min, long long max) {
+long long readInteger(const std::string& s, const ParameterInfo& info) {
   long long v = 0;
   const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
     throw BadValue{"expected an integer, got '" + s + "'"};
-  if (v < min || v > max)
-    throw BadValue{(max >= 1000000000 ? "must be >= " + std::to_string(min)
-                                      : "must be in [" + std::to_string(min) + ", " + std::to_string(max) + "]") +
-                   ", got " + s};
+  const std::string why = info.refusal(static_cast<double>(v), s);
+  if (!why.empty()) throw BadValue{why};
   return v;
 }
 
@@ -76,60 +87,76 @@ bool readBool(const std::string& s) {
   throw BadValue{"expected true or false, got '" + s + "'"};
 }
 
-/// One configuration key: where it lives in ToolConfig, how it is read, printed and written as JSON.
+/// One configuration key: where it lives in ToolConfig and how it is read, printed and written as JSON. What
+/// it means, its unit and the values it accepts are the library's table's (`info`); its default is a
+/// default-constructed ToolConfig's.
 struct Field {
   std::string key;   ///< dotted path, e.g. "map.sampling_voxel_m"
-  std::string doc;   ///< unit and meaning (a comment in the printed file)
   bool map_build;    ///< affects the map build (written to map.json)
   std::function<std::string(ToolConfig&)> text;
   std::function<Json(ToolConfig&)> json;
   std::function<void(ToolConfig&, const std::string&)> set;
+  const ParameterInfo* info = nullptr;
+  std::string shown_default{};  ///< the default as the README writes it ("4/255"); must equal the value exactly
+
+  Field&& shownAs(std::string d) && {
+    shown_default = std::move(d);
+    return std::move(*this);
+  }
 };
 
 template <class T>
 using Ref = T& (*)(ToolConfig&);
 
-Field num(std::string key, std::string unit, std::string doc, Ref<double> ref, Check check, bool map_build) {
-  return {std::move(key), std::move(doc), map_build, [ref](ToolConfig& c) { return formatDouble(ref(c)); },
+Field num(std::string key, Ref<double> ref, bool map_build) {
+  const ParameterInfo* info = &infoOf(key);
+  return {std::move(key), map_build, [ref](ToolConfig& c) { return formatDouble(ref(c)); },
           [ref](ToolConfig& c) { return Json(ref(c)); },
-          [ref, check, unit](ToolConfig& c, const std::string& s) { ref(c) = readDouble(s, check, unit); }};
+          [ref, info](ToolConfig& c, const std::string& s) { ref(c) = readNumber(s, *info); }, info};
 }
 
-Field integer(std::string key, std::string doc, Ref<int> ref, int min, bool map_build) {
-  return {std::move(key), std::move(doc), map_build, [ref](ToolConfig& c) { return std::to_string(ref(c)); },
+Field integer(std::string key, Ref<int> ref, bool map_build) {
+  const ParameterInfo* info = &infoOf(key);
+  return {std::move(key), map_build, [ref](ToolConfig& c) { return std::to_string(ref(c)); },
           [ref](ToolConfig& c) { return Json(ref(c)); },
-          [ref, min](ToolConfig& c, const std::string& s) {
-            ref(c) = static_cast<int>(readInteger(s, min, 1000000000));
-          }};
+          [ref, info](ToolConfig& c, const std::string& s) {
+            const long long v = readInteger(s, *info);
+            if (v > 1000000000) throw BadValue{"must be <= 1000000000, got " + s};
+            ref(c) = static_cast<int>(v);
+          },
+          info};
 }
 
-Field bytes(std::string key, std::string doc, Ref<std::size_t> ref, bool map_build) {
-  return {std::move(key), std::move(doc), map_build, [ref](ToolConfig& c) { return std::to_string(ref(c)); },
+Field bytes(std::string key, Ref<std::size_t> ref, bool map_build) {
+  const ParameterInfo* info = &infoOf(key);
+  return {std::move(key), map_build, [ref](ToolConfig& c) { return std::to_string(ref(c)); },
           [ref](ToolConfig& c) { return Json(ref(c)); },
-          [ref](ToolConfig& c, const std::string& s) {
-            ref(c) = static_cast<std::size_t>(readInteger(s, 0, std::numeric_limits<long long>::max()));
-          }};
+          [ref, info](ToolConfig& c, const std::string& s) { ref(c) = static_cast<std::size_t>(readInteger(s, *info)); },
+          info};
 }
 
-Field flag(std::string key, std::string doc, Ref<bool> ref, bool map_build) {
-  return {std::move(key), std::move(doc), map_build, [ref](ToolConfig& c) { return ref(c) ? "true" : "false"; },
+Field flag(std::string key, Ref<bool> ref, bool map_build) {
+  const ParameterInfo* info = &infoOf(key);
+  return {std::move(key), map_build, [ref](ToolConfig& c) { return ref(c) ? "true" : "false"; },
           [ref](ToolConfig& c) { return Json(ref(c)); },
-          [ref](ToolConfig& c, const std::string& s) { ref(c) = readBool(s); }};
+          [ref](ToolConfig& c, const std::string& s) { ref(c) = readBool(s); }, info};
 }
 
-Field choice(std::string key, std::string doc, std::function<std::string(ToolConfig&)> get,
+Field choice(std::string key, std::function<std::string(ToolConfig&)> get,
              std::function<void(ToolConfig&, const std::string&)> set, bool map_build) {
-  return {std::move(key), std::move(doc), map_build, get, [get](ToolConfig& c) { return Json(get(c)); },
+  const ParameterInfo* info = &infoOf(key);
+  return {std::move(key), map_build, get, [get](ToolConfig& c) { return Json(get(c)); },
           [set](ToolConfig& c, const std::string& s) {
             try {
               set(c, s);
             } catch (const std::exception& e) {
               throw BadValue{e.what()};
             }
-          }};
+          },
+          info};
 }
 
-/// Comments printed above a section header.
+/// Comments printed above a section header (the critics' ranges: from the table).
 const std::vector<std::pair<std::string, std::string>>& sectionDocs() {
   static const std::vector<std::pair<std::string, std::string>> docs = {
       {"map",
@@ -145,19 +172,6 @@ const std::vector<std::pair<std::string, std::string>>& sectionDocs() {
        "Cost critics (paper eqs. 2-6). Each critic is measured on the cloud points within neighbor_radius_m of a "
        "surfel. A surfel whose critic leaves [min, max] is non-traversable (cost M, red in the pictures); "
        "otherwise its cost is M x the weighted mean of the critics, each scaled to [0, 1] by its range."},
-      {"robot.critics.tilt_deg",
-       "t_s [deg]: slope of the ground, the larger of the surfel's roll and pitch (eq. 2). max is the steepest "
-       "slope the robot may climb, cross or descend. Default [0, 20]."},
-      {"robot.critics.roughness_m",
-       "pd_s [m]: roughness, the mean distance of the points from the surfel's plane (eq. 3): gravel, grass "
-       "and rubble score high, asphalt near 0. Default [0, 0.08]."},
-      {"robot.critics.height_diff_m",
-       "hd_s [m]: highest minus lowest point within r_s (eq. 4): kerbs, steps, edges of a drop. max is about "
-       "the largest step the chassis can take inside one neighbourhood. Default [0, 0.5]."},
-      {"robot.critics.clearance_m",
-       "gc_s [m]: how far the highest point rises above the surfel's plane (eq. 5): rocks or stumps that would "
-       "hit the underside. max is the robot's ground clearance (also the bottom of the body box). "
-       "Default [0, 0.2]."},
       {"planner", "The OMPL planning query (surfel_nav_plan only)."},
   };
   return docs;
@@ -168,217 +182,146 @@ std::string toLower(std::string s) {
   return s;
 }
 
+/// "ransac" -> PlaneFit::Ransac and the like: the names of a Choice, in the order of its enum.
+template <class Enum>
+Enum parseChoice(const std::string& s, const std::string& key, std::initializer_list<std::pair<const char*, Enum>> names) {
+  const std::string l = toLower(s);
+  for (const auto& [name, value] : names)
+    if (l == name) return value;
+  throw std::runtime_error("expected " + infoOf(key).accepted() + ", got '" + s + "'");
+}
 
 const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
     std::vector<Field> f;
     // ---- map
-    f.push_back(num("map.sampling_voxel_m", "m",
-                    "d_s [m]: voxel size of the uniform sampling that places the surfel centres, about "
-                    "their spacing. Default 0.2.",
-                    [](ToolConfig& c) -> double& { return c.map.sampling_voxel_m; }, Check::Positive, true));
-    f.push_back(num("map.neighbor_radius_m", "m",
-                    "r_s [m]: radius around each surfel centre whose cloud points fit its plane and give its critics. "
-                    "Default 0.6 (3 d_s, the published configuration).",
-                    [](ToolConfig& c) -> double& { return c.map.neighbor_radius_m; }, Check::Positive, true));
-    f.push_back(num("map.disc_radius_m", "m", "Surfel disc radius [m]; <= 0 means d_s / 2 (the paper's choice). Default 0.",
-                    [](ToolConfig& c) -> double& { return c.map.disc_radius_m; }, Check::Finite, true));
-    f.push_back(integer("map.min_neighbors",
-                        "Fewest cloud points within r_s for a surfel to get a plane (>= 3); fewer and the surfel is "
-                        "non-traversable (too few points). Default 8.",
-                        [](ToolConfig& c) -> int& { return c.map.min_neighbors; }, 3, true));
+    f.push_back(num("map.sampling_voxel_m", [](ToolConfig& c) -> double& { return c.map.sampling_voxel_m; }, true));
+    f.push_back(num("map.neighbor_radius_m", [](ToolConfig& c) -> double& { return c.map.neighbor_radius_m; }, true));
+    f.push_back(num("map.disc_radius_m", [](ToolConfig& c) -> double& { return c.map.disc_radius_m; }, true));
+    f.push_back(integer("map.min_neighbors", [](ToolConfig& c) -> int& { return c.map.min_neighbors; }, true));
     f.push_back(choice(
-        "map.plane_fit", "Plane fit of each neighbourhood: ransac (the paper's, refined by least squares) or pca. Default ransac.",
-        [](ToolConfig& c) { return std::string(c.map.plane_fit == PlaneFit::Pca ? "pca" : "ransac"); },
+        "map.plane_fit", [](ToolConfig& c) { return std::string(c.map.plane_fit == PlaneFit::Pca ? "pca" : "ransac"); },
         [](ToolConfig& c, const std::string& s) {
-          const std::string l = toLower(s);
-          if (l == "ransac")
-            c.map.plane_fit = PlaneFit::Ransac;
-          else if (l == "pca")
-            c.map.plane_fit = PlaneFit::Pca;
-          else
-            throw std::runtime_error("expected ransac or pca, got '" + s + "'");
+          c.map.plane_fit = parseChoice<PlaneFit>(s, "map.plane_fit", {{"ransac", PlaneFit::Ransac}, {"pca", PlaneFit::Pca}});
         },
         true));
-    f.push_back(num("map.layer_gap_m", "m",
-                    "Vertical gap that separates two surfaces over the same x, y [m]: points under a surfel's own "
-                    "surface across a wider empty gap (a slab's underside, the road under a deck) leave its fit and "
-                    "critics; material above it across such a gap is a ceiling (robot.height_m). Default 0.08.",
-                    [](ToolConfig& c) -> double& { return c.map.layer_gap_m; }, Check::Positive, true));
+    f.push_back(num("map.layer_gap_m", [](ToolConfig& c) -> double& { return c.map.layer_gap_m; }, true));
     f.push_back(choice(
         "map.height_diff",
-        "What the height-difference critic measures: plane_step (the step across the fitted plane, the same at any "
-        "r_s and slope) or z_range (the paper's eq. 4, max z - min z, which grows with r_s on a slope). Default "
-        "plane_step.",
         [](ToolConfig& c) { return std::string(c.map.height_diff == HeightDiff::ZRange ? "z_range" : "plane_step"); },
         [](ToolConfig& c, const std::string& s) {
-          const std::string l = toLower(s);
-          if (l == "plane_step")
-            c.map.height_diff = HeightDiff::PlaneStep;
-          else if (l == "z_range")
-            c.map.height_diff = HeightDiff::ZRange;
-          else
-            throw std::runtime_error("expected plane_step or z_range, got '" + s + "'");
+          c.map.height_diff = parseChoice<HeightDiff>(s, "map.height_diff",
+                                          {{"plane_step", HeightDiff::PlaneStep}, {"z_range", HeightDiff::ZRange}});
         },
         true));
-    f.push_back(num("map.ransac_threshold_m", "m", "RANSAC inlier threshold, point-to-plane distance [m]. Default 0.05.",
-                    [](ToolConfig& c) -> double& { return c.map.ransac_threshold_m; }, Check::Positive, true));
-    f.push_back(integer("map.ransac_max_iterations",
-                        "RANSAC iterations at most (it stops earlier once ransac_confidence is reached). Default 64.",
-                        [](ToolConfig& c) -> int& { return c.map.ransac_max_iterations; }, 1, true));
-    f.push_back(num("map.ransac_confidence", "", "RANSAC stopping confidence, in (0, 1). Default 0.999.",
-                    [](ToolConfig& c) -> double& { return c.map.ransac_confidence; }, Check::OpenUnit, true));
-    f.push_back(num("map.waffle_step_m", "m",
-                    "s_size [m]: step between the stacked discs of the 'waffle' occupancy volume. Default 0.05.",
-                    [](ToolConfig& c) -> double& { return c.map.waffle_step_m; }, Check::Positive, true));
-    f.push_back(num("map.volume_thickness_m", "m",
-                    "Thickness of a surfel's occupancy volume along its normal, centred on the elevated surfel [m]: "
-                    "how far above or below the surface layer a state still counts as on it. Default 0.4.",
-                    [](ToolConfig& c) -> double& { return c.map.volume_thickness_m; }, Check::Positive, true));
-    f.push_back(num("map.surface_reach_m", "m",
-                    "Lateral reach of a surfel when asking which surfel a point is on [m]; <= 0 means d_s. Default 0.",
-                    [](ToolConfig& c) -> double& { return c.map.surface_reach_m; }, Check::Finite, true));
-    f.push_back(integer("map.num_threads", "Build threads; 0 means all cores. The map does not depend on it. Default 0.",
-                        [](ToolConfig& c) -> int& { return c.map.num_threads; }, 0, true));
-    f.push_back(bytes("map.memory_limit_bytes",
-                      "Refuse, before allocating, a build estimated to need more than this [bytes]; 0 means no limit. "
-                      "Default 0.",
-                      [](ToolConfig& c) -> std::size_t& { return c.map.memory_limit_bytes; }, true));
+    f.push_back(num("map.ransac_threshold_m", [](ToolConfig& c) -> double& { return c.map.ransac_threshold_m; }, true));
+    f.push_back(
+        integer("map.ransac_max_iterations", [](ToolConfig& c) -> int& { return c.map.ransac_max_iterations; }, true));
+    f.push_back(num("map.ransac_confidence", [](ToolConfig& c) -> double& { return c.map.ransac_confidence; }, true));
+    f.push_back(num("map.waffle_step_m", [](ToolConfig& c) -> double& { return c.map.waffle_step_m; }, true));
+    f.push_back(num("map.volume_thickness_m", [](ToolConfig& c) -> double& { return c.map.volume_thickness_m; }, true));
+    f.push_back(num("map.surface_reach_m", [](ToolConfig& c) -> double& { return c.map.surface_reach_m; }, true));
+    f.push_back(integer("map.num_threads", [](ToolConfig& c) -> int& { return c.map.num_threads; }, true));
+    f.push_back(
+        bytes("map.memory_limit_bytes", [](ToolConfig& c) -> std::size_t& { return c.map.memory_limit_bytes; }, true));
     f.push_back(flag("map.preprocess.remove_non_finite",
-                     "Drop points with a NaN or Inf coordinate. Always true (a map cannot use them); false is refused.",
                      [](ToolConfig& c) -> bool& { return c.map.preprocess.remove_non_finite; }, true));
-    f.push_back(num("map.preprocess.voxel_leaf_m", "m",
-                    "Voxel down-sampling leaf [m] (keeps each voxel's centroid); 0 disables it. Speeds up very dense "
-                    "clouds. Default 0.",
-                    [](ToolConfig& c) -> double& { return c.map.preprocess.voxel_leaf_m; }, Check::NonNegative, true));
-    f.push_back(integer("map.preprocess.sor_k",
-                        "Statistical outlier removal: neighbours per point; 0 disables it. Default 0.",
-                        [](ToolConfig& c) -> int& { return c.map.preprocess.sor_k; }, 0, true));
-    f.push_back(num("map.preprocess.sor_stddev", "",
-                    "Statistical outlier removal: drop points whose mean neighbour distance is more than this many "
-                    "standard deviations above the cloud's mean. Default 2.",
-                    [](ToolConfig& c) -> double& { return c.map.preprocess.sor_stddev; }, Check::Positive, true));
+    f.push_back(
+        num("map.preprocess.voxel_leaf_m", [](ToolConfig& c) -> double& { return c.map.preprocess.voxel_leaf_m; }, true));
+    f.push_back(integer("map.preprocess.sor_k", [](ToolConfig& c) -> int& { return c.map.preprocess.sor_k; }, true));
+    f.push_back(
+        num("map.preprocess.sor_stddev", [](ToolConfig& c) -> double& { return c.map.preprocess.sor_stddev; }, true));
     // ---- robot
     f.push_back(choice(
-        "robot.motion_model",
-        "se2 (differential or omnidirectional drive: straight lines, turns on the spot), dubins (car, forward "
-        "only) or reeds_shepp (car with reverse). Default se2. --model overrides it.",
-        [](ToolConfig& c) { return toString(c.robot.motion_model); },
+        "robot.motion_model", [](ToolConfig& c) { return toString(c.robot.motion_model); },
         [](ToolConfig& c, const std::string& s) { c.robot.motion_model = parseMotionModel(s); }, false));
-    f.push_back(num("robot.turning_radius_m", "m", "Minimum turning radius for dubins and reeds_shepp [m]. Default 2.",
-                    [](ToolConfig& c) -> double& { return c.robot.turning_radius_m; }, Check::Positive, false));
-    f.push_back(num("robot.length_m", "m", "Footprint along the heading [m] (body check). Default 1.",
-                    [](ToolConfig& c) -> double& { return c.robot.length_m; }, Check::Positive, false));
-    f.push_back(num("robot.width_m", "m", "Footprint across the heading [m] (body check). Default 0.6.",
-                    [](ToolConfig& c) -> double& { return c.robot.width_m; }, Check::Positive, false));
-    f.push_back(num("robot.height_m", "m",
-                    "Top of the body above the ground [m]: a surface with material directly above it closer than this is a "
-                    "ceiling (no headroom); the body check also uses it. Default 1.",
-                    [](ToolConfig& c) -> double& { return c.robot.height_m; }, Check::Positive, false));
-    f.push_back(num("robot.elevation_m", "m",
-                    "d_e [m]: height of the robot's reference point (its state, the path's z) above the ground along "
-                    "the normal (eq. 7); the map's surfel layer is built at this height. A map loaded with --map "
-                    "must have been built with the same value. Default 0.2.",
-                    [](ToolConfig& c) -> double& { return c.robot.elevation_m; }, Check::NonNegative, true));
-    f.push_back(num("robot.max_step_m", "m",
-                    "Highest step a motion may climb or drop between two checked states [m]; also keeps paths from "
-                    "jumping between layers (road and deck). Default 0.15.",
-                    [](ToolConfig& c) -> double& { return c.robot.max_step_m; }, Check::Positive, false));
-    f.push_back(Field{
-        "robot.motion_resolution_m",
-        "Distance between states checked along a motion [m], in (0, 0.25]; also the spacing of path.csv rows. Default 0.05.",
-        false, [](ToolConfig& c) { return formatDouble(c.robot.motion_resolution_m); },
-        [](ToolConfig& c) { return Json(c.robot.motion_resolution_m); },
-        [](ToolConfig& c, const std::string& s) {
-          const double v = readDouble(s, Check::Positive, "m");
-          if (v > 0.25) throw BadValue{"must be in (0, 0.25] (path.csv rows are at most 0.25 m apart), got " + s};
-          c.robot.motion_resolution_m = v;
-        }});
-    f.push_back(flag("robot.check_body",
-                     "Check that the body box (length x width, from the ground clearance up to height_m) holds no cloud "
-                     "point at every checked state: needed for low ceilings. Default false.",
-                     [](ToolConfig& c) -> bool& { return c.robot.check_body; }, false));
-    struct RangeSpec {
-      const char* name;
-      const char* unit;
-      CriticRange& (*ref)(ToolConfig&);
+    f.push_back(num("robot.turning_radius_m", [](ToolConfig& c) -> double& { return c.robot.turning_radius_m; }, false));
+    f.push_back(num("robot.length_m", [](ToolConfig& c) -> double& { return c.robot.length_m; }, false));
+    f.push_back(num("robot.width_m", [](ToolConfig& c) -> double& { return c.robot.width_m; }, false));
+    f.push_back(num("robot.height_m", [](ToolConfig& c) -> double& { return c.robot.height_m; }, false));
+    f.push_back(num("robot.elevation_m", [](ToolConfig& c) -> double& { return c.robot.elevation_m; }, true));
+    f.push_back(num("robot.max_step_m", [](ToolConfig& c) -> double& { return c.robot.max_step_m; }, false));
+    Field resolution =
+        num("robot.motion_resolution_m", [](ToolConfig& c) -> double& { return c.robot.motion_resolution_m; }, false);
+    resolution.set = [info = resolution.info](ToolConfig& c, const std::string& s) {
+      const double v = readNumber(s, *info);
+      // The tools' own rule, on top of the library's: path.csv rows are at most 0.25 m apart.
+      if (v > kMaxToolMotionResolutionM)
+        throw BadValue{"must be in (0, 0.25] (path.csv rows are at most 0.25 m apart), got " + s};
+      c.robot.motion_resolution_m = v;
     };
-    const RangeSpec ranges[] = {
-        {"tilt_deg", "deg", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.tilt_deg; }},
-        {"roughness_m", "m", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.roughness_m; }},
-        {"height_diff_m", "m", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.height_diff_m; }},
-        {"clearance_m", "m", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.clearance_m; }},
+    f.push_back(std::move(resolution));
+    f.push_back(flag("robot.check_body", [](ToolConfig& c) -> bool& { return c.robot.check_body; }, false));
+    using RangeRef = CriticRange& (*)(ToolConfig&);
+    const std::pair<const char*, RangeRef> ranges[] = {
+        {"tilt_deg", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.tilt_deg; }},
+        {"roughness_m", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.roughness_m; }},
+        {"height_diff_m", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.height_diff_m; }},
+        {"clearance_m", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.clearance_m; }},
     };
-    for (const RangeSpec& r : ranges) {
-      const std::string base = std::string("robot.critics.") + r.name;
+    for (const auto& [name, ref] : ranges) {
+      const std::string base = std::string("robot.critics.") + name;
+      const ParameterInfo* info = &infoOf(base);
       for (const bool is_max : {false, true}) {
-        const auto ref = r.ref;
-        const std::string unit = r.unit;
-        f.push_back(Field{base + (is_max ? ".max" : ".min"), "", true,
-                          [ref, is_max](ToolConfig& c) { return formatDouble(is_max ? ref(c).max : ref(c).min); },
-                          [ref, is_max](ToolConfig& c) { return Json(is_max ? ref(c).max : ref(c).min); },
-                          [ref, is_max, unit](ToolConfig& c, const std::string& s) {
-                            (is_max ? ref(c).max : ref(c).min) = readDouble(s, Check::NonNegative, unit);
-                          }});
+        const RangeRef r = ref;
+        f.push_back(Field{base + (is_max ? ".max" : ".min"), true,
+                          [r, is_max](ToolConfig& c) { return formatDouble(is_max ? r(c).max : r(c).min); },
+                          [r, is_max](ToolConfig& c) { return Json(is_max ? r(c).max : r(c).min); },
+                          [r, is_max, info](ToolConfig& c, const std::string& s) {
+                            (is_max ? r(c).max : r(c).min) = readNumber(s, *info);
+                          },
+                          info});
       }
     }
-    const char* weight_doc =
-        "Weights of the critics in the cost (eq. 6), >= 0; only their ratios matter. Default 0.25 each.";
-    f.push_back(num("robot.critics.w_tilt", "", std::string("w_t: the weight of the tilt. ") + weight_doc,
-                    [](ToolConfig& c) -> double& { return c.robot.critics.w_tilt; }, Check::NonNegative, true));
-    f.push_back(num("robot.critics.w_roughness", "", "w_pd: weight of the roughness.",
-                    [](ToolConfig& c) -> double& { return c.robot.critics.w_roughness; }, Check::NonNegative, true));
-    f.push_back(num("robot.critics.w_height_diff", "", "w_hd: weight of the height difference.",
-                    [](ToolConfig& c) -> double& { return c.robot.critics.w_height_diff; }, Check::NonNegative, true));
-    f.push_back(num("robot.critics.w_clearance", "", "w_gc: weight of the ground clearance critic.",
-                    [](ToolConfig& c) -> double& { return c.robot.critics.w_clearance; }, Check::NonNegative, true));
-    f.push_back(num("robot.critics.max_cost", "",
-                    "M: costs range over [0, M]; non-traversable surfels cost M. Default 255 (the paper's RGB encoding).",
-                    [](ToolConfig& c) -> double& { return c.robot.critics.max_cost; }, Check::Positive, true));
+    f.push_back(num("robot.critics.w_tilt", [](ToolConfig& c) -> double& { return c.robot.critics.w_tilt; }, true));
+    f.push_back(
+        num("robot.critics.w_roughness", [](ToolConfig& c) -> double& { return c.robot.critics.w_roughness; }, true));
+    f.push_back(
+        num("robot.critics.w_height_diff", [](ToolConfig& c) -> double& { return c.robot.critics.w_height_diff; }, true));
+    f.push_back(
+        num("robot.critics.w_clearance", [](ToolConfig& c) -> double& { return c.robot.critics.w_clearance; }, true));
+    f.push_back(num("robot.critics.max_cost", [](ToolConfig& c) -> double& { return c.robot.critics.max_cost; }, true));
     // ---- planner
     f.push_back(choice(
-        "planner.planner",
-        "OMPL geometric planner (case-insensitive): RRTConnect, PRM, PRMstar, LazyPRM, LazyPRMstar, RRT, RRTstar, "
-        "InformedRRTstar, BITstar, FMT, KPIECE1, BKPIECE1, LBKPIECE1, SBL, EST, ProjEST, SST, TRRT, "
-        "AnytimePathShortening. Default RRTConnect: stops at its first solution, then the path is shortcut and "
-        "smoothed; the optimizing planners (PRMstar, RRTstar, BITstar, ...) use the whole time_s. --planner overrides it.",
-        [](ToolConfig& c) { return c.planner.planner; },
+        "planner.planner", [](ToolConfig& c) { return c.planner.planner; },
         [](ToolConfig& c, const std::string& s) { c.planner.planner = canonicalPlanner(s); }, false));
     f.push_back(choice(
-        "planner.objective",
-        "What the optimizing planners and the path simplification minimise: length (3-D path length), cost "
-        "(SCOO, the surfel cost integrated along the path, cost x m) or combined (length + cost_weight x "
-        "cost). Default length. --objective overrides it.",
-        [](ToolConfig& c) { return toString(c.planner.objective); },
+        "planner.objective", [](ToolConfig& c) { return toString(c.planner.objective); },
         [](ToolConfig& c, const std::string& s) { c.planner.objective = parseObjective(s); }, false));
-    f.push_back(num("planner.cost_weight", "",
-                    "Weight of the surfel cost in the combined objective [m per cost x m]. Default 4/255: crossing 1 m "
-                    "of ground of cost M counts like a 4 m detour.",
-                    [](ToolConfig& c) -> double& { return c.planner.cost_weight; }, Check::NonNegative, false));
-    f.push_back(num("planner.time_s", "s",
-                    "Planning time budget [s], > 0. Default 5: RRTConnect solves 100 m scenes well within it. --time "
-                    "overrides it.",
-                    [](ToolConfig& c) -> double& { return c.planner.time_s; }, Check::Positive, false));
-    f.push_back(flag("planner.surfel_sampling",
-                     "Sample states on traversable surfels (the paper's surfel sampler); false: OMPL's uniform "
-                     "sampling, for comparisons only. Default true.",
-                     [](ToolConfig& c) -> bool& { return c.planner.surfel_sampling; }, false));
-    f.push_back(flag("planner.cost_weighted_sampling", "Sample cheap surfels more often. Default false.",
+    f.push_back(num("planner.cost_weight", [](ToolConfig& c) -> double& { return c.planner.cost_weight; }, false)
+                    .shownAs("4/255"));
+    f.push_back(num("planner.time_s", [](ToolConfig& c) -> double& { return c.planner.time_s; }, false));
+    f.push_back(flag("planner.surfel_sampling", [](ToolConfig& c) -> bool& { return c.planner.surfel_sampling; }, false));
+    f.push_back(flag("planner.cost_weighted_sampling",
                      [](ToolConfig& c) -> bool& { return c.planner.cost_weighted_sampling; }, false));
     f.push_back(flag("planner.restrict_to_start_region",
-                     "Sample only the traversable region connected to the start. Default false.",
                      [](ToolConfig& c) -> bool& { return c.planner.restrict_to_start_region; }, false));
-    f.push_back(num("planner.snap_tolerance_m", "m",
-                    "Start and goal must lie within this of traversable ground; they are moved onto it [m]. Default 1.",
-                    [](ToolConfig& c) -> double& { return c.planner.snap_tolerance_m; }, Check::Positive, false));
-    f.push_back(num("planner.goal_tolerance_m", "m",
-                    "A solution is exact when its end is within this of the goal [m]. Default 0.2 (the paper's).",
-                    [](ToolConfig& c) -> double& { return c.planner.goal_tolerance_m; }, Check::Positive, false));
-    f.push_back(flag("planner.simplify", "Shortcut and smooth exact solutions (they stay valid). Default true.",
-                     [](ToolConfig& c) -> bool& { return c.planner.simplify; }, false));
+    f.push_back(num("planner.snap_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.snap_tolerance_m; }, false));
+    f.push_back(num("planner.goal_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.goal_tolerance_m; }, false));
+    f.push_back(flag("planner.simplify", [](ToolConfig& c) -> bool& { return c.planner.simplify; }, false));
     return f;
   }();
   return table;
+}
+
+/// "d_s [m]" / "[m]" / "": the symbol and unit that open a key's comment.
+std::string symbolAndUnit(const ParameterInfo& info) {
+  std::string s = info.symbol;
+  if (!info.unit.empty()) s += (s.empty() ? "[" : " [") + info.unit + "]";
+  return s;
+}
+
+/// The comment above a key in --print-config: symbol [unit]: meaning; accepted values; the default.
+std::string yamlDoc(const ParameterInfo& info, const std::string& default_text) {
+  std::string meaning = info.meaning;
+  const std::string head = symbolAndUnit(info);
+  // A sentence of its own starts with a capital, unless it starts with a name (`ransac`).
+  if (head.empty() && !meaning.empty() && meaning[0] != '`')
+    meaning[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(meaning[0])));
+  meaning.erase(std::remove(meaning.begin(), meaning.end(), '`'), meaning.end());
+  return (head.empty() ? "" : head + ": ") + meaning + ". " +
+         (info.kind == ParameterKind::Choice || info.kind == ParameterKind::Flag ? "" : "Accepted: " + info.accepted() + ". ") +
+         "Default " + default_text + ".";
 }
 
 const Field* findField(const std::string& key) {
@@ -501,6 +444,108 @@ void putJson(Json& root, const std::string& key, Json value) {
   (*node)[parts.back()] = std::move(value);
 }
 
+// ---- the README's parameter tables
+
+std::string markdownRow(const std::vector<std::string>& cells) {
+  std::string row;
+  for (const std::string& c : cells) {
+    if (c.find('|') != std::string::npos) throw std::logic_error("configuration table: '|' in a README cell: " + c);
+    row += c.empty() ? "| " : "| " + c + " ";
+  }
+  return row + "|\n";
+}
+
+std::string leafOf(const std::string& key) { return key.substr(key.rfind('.') + 1); }
+
+/// The default of `f` (a default-constructed ToolConfig's value) as the README shows it.
+std::string shownDefault(const Field& f) {
+  ToolConfig cfg;
+  const std::string value = f.text(cfg);
+  if (f.shown_default.empty()) return value;
+  // A fraction n/d, which must be exactly the value.
+  const std::size_t slash = f.shown_default.find('/');
+  bool same = false;
+  if (slash != std::string::npos) {
+    try {
+      same = parseDouble(f.shown_default.substr(0, slash), "") / parseDouble(f.shown_default.substr(slash + 1), "") ==
+             parseDouble(value, "");
+    } catch (const UsageError&) {
+    }
+  }
+  if (!same)
+    throw std::logic_error("configuration table: " + f.key + " is shown as '" + f.shown_default +
+                           "' but its default is " + value);
+  return f.shown_default;
+}
+
+/// key | unit | default | meaning, for the fields under `section` ("map", "robot", "planner"). Consecutive
+/// fields with the same meaning and unit share a row; the critics' ranges (their own table) get one row.
+std::string keysTable(const std::string& section) {
+  std::string out = markdownRow({"key", "unit", "default", "accepted", "meaning"}) + "|---|---|---|---|---|\n";
+  const std::string prefix = section + ".";
+  std::vector<const Field*> group;
+  const auto flush = [&] {
+    if (group.empty()) return;
+    std::string keys = "`" + group.front()->key.substr(prefix.size()) + "`";
+    std::string defaults = shownDefault(*group.front());
+    bool all_same = true;
+    for (std::size_t k = 1; k < group.size(); ++k) {
+      keys += ", `" + leafOf(group[k]->key) + "`";
+      all_same = all_same && shownDefault(*group[k]) == shownDefault(*group.front());
+    }
+    if (group.size() > 1) {
+      if (all_same) {
+        defaults += " each";
+      } else {
+        for (std::size_t k = 1; k < group.size(); ++k) defaults += ", " + shownDefault(*group[k]);
+      }
+    }
+    const ParameterInfo& info = *group.front()->info;
+    out += markdownRow({keys, info.unit, defaults, info.accepted(),
+                        (info.symbol.empty() ? "" : info.symbol + ": ") + info.meaning});
+    group.clear();
+  };
+  bool ranges_listed = false;
+  for (const Field& f : fields()) {
+    if (f.key.compare(0, prefix.size(), prefix) != 0) continue;
+    if (f.info->meaning.empty()) throw std::logic_error("configuration table: " + f.key + " has no meaning");
+    if (f.info->kind == ParameterKind::Range) {  // a critic's min or max: listed in the critics' table
+      flush();
+      if (!ranges_listed) {
+        const std::string sub = f.key.substr(prefix.size(), f.key.find('.', prefix.size()) - prefix.size());
+        out += markdownRow({"`" + sub + ".*`", "", "", "", "the four critics, below"});
+      }
+      ranges_listed = true;
+      continue;
+    }
+    if (!group.empty() && group.front()->info->meaning != f.info->meaning) flush();
+    group.push_back(&f);
+  }
+  flush();
+  return out;
+}
+
+/// key | paper | default range | meaning, for the critics' ranges (robot.critics.*.min / max).
+std::string criticsTable() {
+  std::string out = markdownRow({"key", "paper", "default range",
+                                 "what it measures, and what its `max` means for the robot"}) +
+                    "|---|---|---|---|\n";
+  const std::vector<Field>& all = fields();
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    const Field& lo = all[k];
+    if (lo.info->kind != ParameterKind::Range) continue;
+    const Field& hi = all.at(k + 1);
+    if (leafOf(lo.key) != "min" || leafOf(hi.key) != "max")
+      throw std::logic_error("configuration table: " + lo.key + " is not followed by its max");
+    const std::string robot = "robot.", min = ".min";
+    const std::string name = lo.key.substr(robot.size(), lo.key.size() - robot.size() - min.size());
+    out += markdownRow({"`" + name + "`", lo.info->symbol,
+                        "[" + shownDefault(lo) + ", " + shownDefault(hi) + "] " + lo.info->unit, lo.info->meaning});
+    ++k;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string canonicalPlanner(const std::string& name) {
@@ -567,10 +612,15 @@ std::string defaultConfigYaml() {
       if (d == 0) out << "\n";
       for (const auto& [name, doc] : sectionDocs())
         if (name == section) wrapComment(out, doc, indent);
+      if (d + 2 == parts.size() && f.info->kind == ParameterKind::Range) {  // a critic's range, from the table
+        const Field* lo = findField(section + ".min");
+        const Field* hi = findField(section + ".max");
+        wrapComment(out, yamlDoc(*f.info, "[" + lo->text(cfg) + ", " + hi->text(cfg) + "]"), indent);
+      }
       out << indent << parts[d] << ":\n";
     }
     const std::string indent(2 * (parts.size() - 1), ' ');
-    if (!f.doc.empty()) wrapComment(out, f.doc, indent);
+    if (f.info->kind != ParameterKind::Range) wrapComment(out, yamlDoc(*f.info, f.text(cfg)), indent);
     out << indent << parts.back() << ": " << f.text(cfg) << "\n";
     prev.assign(parts.begin(), parts.end() - 1);
   }
@@ -592,6 +642,37 @@ nlohmann::ordered_json mapParamsJson(const SurfelMapParams& params) {
   cfg.robot.elevation_m = params.elevation_m;
   cfg.robot.height_m = params.min_headroom_m;
   return configJson(cfg, true);
+}
+
+}  // namespace surfel_nav::tools
+
+namespace surfel_nav::tools {
+
+std::string configDefault(const std::string& key) {
+  const Field* f = findField(key);
+  if (!f) throw std::logic_error("no configuration key '" + key + "'");
+  ToolConfig cfg;
+  return f->text(cfg);
+}
+
+std::vector<std::string> configMarkdownSections() { return {"map", "robot", "critics", "planner"}; }
+
+std::string configMarkdownBlock(const std::string& section) {
+  std::string table;
+  if (section == "critics")
+    table = criticsTable();
+  else if (section == "map" || section == "robot" || section == "planner")
+    table = keysTable(section);
+  else
+    throw std::invalid_argument("no parameter table '" + section + "'");
+  return "<!-- parameters:" + section + ":begin -->\n\n" + table + "\n<!-- parameters:" + section + ":end -->\n";
+}
+
+std::string configMarkdownTables() {
+  std::string out;
+  for (const std::string& section : configMarkdownSections())
+    out += (out.empty() ? "" : "\n") + configMarkdownBlock(section);
+  return out;
 }
 
 }  // namespace surfel_nav::tools

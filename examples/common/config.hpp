@@ -8,9 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <surfel_nav/map/surfel_map_params.hpp>
 #include <surfel_nav/ompl/planning.hpp>
-#include <surfel_nav/ompl/robot_model.hpp>
+#include <surfel_nav/map/robot_model.hpp>
 
 #include <string>
+#include <vector>
 
 namespace surfel_nav::tools {
 
@@ -31,6 +32,24 @@ ToolConfig loadConfig(const std::string& path);
 
 /// @brief The defaults as a commented, valid YAML file (what --print-config prints).
 std::string defaultConfigYaml();
+
+/// @brief The default of `key` (e.g. "planner.time_s") as --print-config prints it, e.g. "5".
+/// @throws std::logic_error for an unknown key.
+std::string configDefault(const std::string& key);
+
+/// @brief The names of the README's parameter tables, in README order: "map", "robot", "critics" (the
+/// critics' ranges), "planner".
+std::vector<std::string> configMarkdownSections();
+
+/// @brief One of the README's parameter tables (Markdown: key, unit, default, meaning), generated from the
+/// configuration table with the defaults of a default-constructed ToolConfig, between the marker lines
+/// `<!-- parameters:SECTION:begin -->` and `<!-- parameters:SECTION:end -->` that delimit it in README.md.
+/// @throws std::invalid_argument for an unknown section.
+std::string configMarkdownBlock(const std::string& section);
+
+/// @brief All of configMarkdownSections()' blocks, separated by blank lines (what --print-config-markdown
+/// prints).
+std::string configMarkdownTables();
 
 /// @brief The values of `cfg` as JSON, nested like the YAML file. `map_only`: only the keys that affect the
 /// map build (map.*, robot.critics.*, robot.elevation_m).

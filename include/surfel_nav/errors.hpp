@@ -32,7 +32,8 @@ public:
   explicit IoError(const std::string& what) : Error(what) {}
 };
 
-/// @brief A planning query is impossible as posed (start/goal off the surface, unknown planner name, ...).
+/// @brief A planning query is impossible as posed: a start or goal with no traversable surface within the snap
+/// tolerance, or one whose snapped state is invalid (an unknown planner name is a ParameterError).
 class SURFEL_NAV_CORE_EXPORT PlanningError : public Error {
 public:
   explicit PlanningError(const std::string& what) : Error(what) {}

@@ -8,6 +8,7 @@
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
+#include "surfel_nav/map/parameters.hpp"
 #include "surfel_nav/map/preprocess.hpp"
 #include "surfel_nav/map/surfel.hpp"
 #include "surfel_nav/map/surfel_map.hpp"

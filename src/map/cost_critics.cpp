@@ -8,31 +8,25 @@
 #include <sstream>
 
 #include "surfel_nav/errors.hpp"
+#include "surfel_nav/map/parameters.hpp"
 
 namespace surfel_nav {
 namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
 
-void checkRange(const char* name, const CriticRange& r) {
-  if (!std::isfinite(r.min) || !std::isfinite(r.max)) {
-    std::ostringstream m;
-    m << "critic range '" << name << "' must be finite, got [" << r.min << ", " << r.max << "]";
-    throw ParameterError(m.str());
-  }
-  if (r.min > r.max) {
-    std::ostringstream m;
-    m << "critic range '" << name << "' has min " << r.min << " > max " << r.max;
-    throw ParameterError(m.str());
-  }
-}
-
-void checkWeight(const char* name, double w) {
-  if (!std::isfinite(w) || w < 0.0) {
-    std::ostringstream m;
-    m << "critic weight '" << name << "' must be finite and >= 0, got " << w;
-    throw ParameterError(m.str());
-  }
+/// A critic range: both ends within the table's bounds (finite, >= 0), min <= max.
+void checkRange(const char* key, const CriticRange& r) {
+  const ParameterInfo& info = parameterInfo(key);
+  const bool bounded = std::isfinite(r.min) && std::isfinite(r.max) && r.min >= info.min && r.max <= info.max;
+  std::ostringstream m;
+  if (!bounded)
+    m << "critic range '" << key << "' must be " << info.accepted() << ", got [" << r.min << ", " << r.max << "]";
+  else if (r.min > r.max)
+    m << "critic range '" << key << "' has min " << r.min << " > max " << r.max;
+  else
+    return;
+  throw ParameterError(m.str());
 }
 
 /// Critic normalised by its range to [0, 1].
@@ -47,22 +41,19 @@ bool outside(double v, const CriticRange& r) { return !(v >= r.min && v <= r.max
 }  // namespace
 
 CostCritics::CostCritics(const CriticParams& p) : params_(p) {
-  checkRange("tilt_deg", p.tilt_deg);
-  checkRange("roughness_m", p.roughness_m);
-  checkRange("height_diff_m", p.height_diff_m);
-  checkRange("clearance_m", p.clearance_m);
-  checkWeight("w_tilt", p.w_tilt);
-  checkWeight("w_roughness", p.w_roughness);
-  checkWeight("w_height_diff", p.w_height_diff);
-  checkWeight("w_clearance", p.w_clearance);
+  // Ranges and messages: the parameter table (surfel_nav/map/parameters.hpp).
+  checkRange("robot.critics.tilt_deg", p.tilt_deg);
+  checkRange("robot.critics.roughness_m", p.roughness_m);
+  checkRange("robot.critics.height_diff_m", p.height_diff_m);
+  checkRange("robot.critics.clearance_m", p.clearance_m);
+  parameterInfo("robot.critics.w_tilt").check(p.w_tilt);
+  parameterInfo("robot.critics.w_roughness").check(p.w_roughness);
+  parameterInfo("robot.critics.w_height_diff").check(p.w_height_diff);
+  parameterInfo("robot.critics.w_clearance").check(p.w_clearance);
   if (p.w_tilt + p.w_roughness + p.w_height_diff + p.w_clearance <= 0.0)
     throw ParameterError("critic weights are all zero: at least one of w_tilt, w_roughness, w_height_diff, "
                          "w_clearance must be > 0");
-  if (!std::isfinite(p.max_cost) || p.max_cost <= 0.0) {
-    std::ostringstream m;
-    m << "max_cost (M) must be finite and > 0, got " << p.max_cost;
-    throw ParameterError(m.str());
-  }
+  parameterInfo("robot.critics.max_cost").check(p.max_cost);
 }
 
 double CostCritics::tiltDeg(const Eigen::Vector3f& n) {

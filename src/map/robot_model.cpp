@@ -7,6 +7,7 @@
 
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
+#include "surfel_nav/map/parameters.hpp"
 
 namespace surfel_nav {
 
@@ -42,21 +43,15 @@ RobotModel RobotModel::fromMapParams(const SurfelMapParams& p) {
 }
 
 void RobotModel::validate() const {
-  const auto positive = [](const char* name, double v) {
-    if (!std::isfinite(v) || v <= 0.0) {
-      std::ostringstream m;
-      m << "robot parameter '" << name << "' must be finite and > 0, got " << v;
-      throw ParameterError(m.str());
-    }
-  };
-  positive("length_m", length_m);
-  positive("width_m", width_m);
-  positive("height_m", height_m);
-  positive("max_step_m", max_step_m);
-  positive("motion_resolution_m", motion_resolution_m);
-  if (motion_model != MotionModel::SE2) positive("turning_radius_m", turning_radius_m);
-  if (!std::isfinite(elevation_m) || elevation_m < 0.0)
-    throw ParameterError("robot parameter 'elevation_m' (d_e) must be finite and >= 0");
+  // Ranges and messages: the parameter table (surfel_nav/map/parameters.hpp).
+  const auto check = [](const char* key, double v) { parameterInfo(key).check(v); };
+  check("robot.length_m", length_m);
+  check("robot.width_m", width_m);
+  check("robot.height_m", height_m);
+  check("robot.max_step_m", max_step_m);
+  check("robot.motion_resolution_m", motion_resolution_m);
+  if (motion_model != MotionModel::SE2) check("robot.turning_radius_m", turning_radius_m);
+  check("robot.elevation_m", elevation_m);
   CostCritics{critics};
   if (check_body && !(height_m > groundClearance()))
     throw ParameterError("robot height_m must exceed its ground clearance (critics.clearance_m.max)");

@@ -9,6 +9,13 @@
 #include "surfel_nav/errors.hpp"
 
 namespace surfel_nav {
+namespace {
+/// Two traversable surfels are neighbours of one region within this many d_s horizontally: the diagonal
+/// neighbour of a d_s grid (sqrt 2 = 1.41) with a margin for centres off the voxel centres.
+constexpr double kRegionReachVoxels = 1.5;
+/// Candidates looked at per surfel: the 3 x 3 columns of 1.5 d_s hold at most a few surfels per layer.
+constexpr std::size_t kRegionNeighbours = 32;
+}  // namespace
 
 Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const RobotModel& robot)
     : map_(std::move(map)), robot_(robot) {
@@ -54,11 +61,11 @@ const std::vector<std::int32_t>& Traversability::regions() const {
       while (parent[a] != a) a = parent[a] = parent[parent[a]];
       return a;
     };
-    const double ds = map_->params().sampling_voxel_m, reach = 1.5 * ds;
+    const double ds = map_->params().sampling_voxel_m, reach = kRegionReachVoxels * ds;
     const double max_dz = robot_.max_step_m + reach * std::tan(robot_.maxTiltDeg() * M_PI / 180.0);
     for (std::uint32_t i : traversable_) {
       const Eigen::Vector3d e = map_->elevatedPosition(i);
-      for (std::uint32_t j : map_->nearestSurfels(e, 32, reach + max_dz)) {
+      for (std::uint32_t j : map_->nearestSurfels(e, kRegionNeighbours, reach + max_dz)) {
         if (j == i || failed_[j]) continue;
         const Eigen::Vector3d d = map_->elevatedPosition(j) - e;
         if (d.head<2>().norm() <= reach && std::abs(d.z()) <= max_dz) {

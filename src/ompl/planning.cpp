@@ -185,12 +185,15 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
                              const PlannerOptions& options)
     : robot_(robot), options_(options) {
   if (!findPlanner(options.planner, &options_.planner)) throw ParameterError(unknownPlanner(options.planner));
-  if (!std::isfinite(options.time_s) || options.time_s < 0.0)
-    throw ParameterError("planning time must be finite and >= 0 s, got " + std::to_string(options.time_s));
-  if (!(options.snap_tolerance_m > 0.0) || !std::isfinite(options.snap_tolerance_m))
-    throw ParameterError("snap_tolerance_m must be finite and > 0");
-  if (!(options.goal_tolerance_m > 0.0) || !std::isfinite(options.goal_tolerance_m))
-    throw ParameterError("goal_tolerance_m must be finite and > 0");
+  // Ranges and messages: plannerParameterTable().
+  const auto check = [](const char* key, double v) {
+    for (const ParameterInfo& p : plannerParameterTable())
+      if (p.key == key) return p.check(v);
+  };
+  check("planner.time_s", options.time_s);
+  check("planner.snap_tolerance_m", options.snap_tolerance_m);
+  check("planner.goal_tolerance_m", options.goal_tolerance_m);
+  check("planner.cost_weight", options.cost_weight);
   trav_ = std::make_shared<Traversability>(std::move(map), robot);
   space_ = std::make_shared<ElevationStateSpace>(trav_);
   ss_ = std::make_shared<og::SimpleSetup>(space_);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "surfel_nav/errors.hpp"
+#include "surfel_nav/map/parameters.hpp"
 #include "surfel_nav/ompl/elevation_state_space.hpp"
 #include "surfel_nav/ompl/surfel_cost_objective.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
@@ -117,6 +118,10 @@ private:
   std::shared_ptr<ompl::geometric::SimpleSetup> ss_;
   std::shared_ptr<SurfelValidityChecker> checker_;
 };
+
+/// @brief PlannerOptions described as the map's and the robot's parameters are (surfel_nav/map/parameters.hpp),
+/// keys "planner.*"; SurfelPlanner checks its options against it.
+SURFEL_NAV_OMPL_EXPORT const std::vector<ParameterInfo>& plannerParameterTable();
 
 /// @brief Names accepted by PlannerOptions::planner (canonical spelling).
 SURFEL_NAV_OMPL_EXPORT std::vector<std::string> plannerNames();

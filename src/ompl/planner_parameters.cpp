@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+#include "surfel_nav/ompl/planning.hpp"
+
+namespace surfel_nav {
+namespace {
+
+ParameterInfo entry(std::string key, ParameterKind kind, std::string unit, double min, bool min_open,
+                    std::string meaning) {
+  ParameterInfo p;
+  p.key = std::move(key);
+  p.kind = kind;
+  p.unit = std::move(unit);
+  p.min = min;
+  p.min_open = min_open;
+  p.meaning = std::move(meaning);
+  return p;
+}
+
+ParameterInfo choice(std::string key, std::string choices, std::string meaning) {
+  ParameterInfo p = entry(std::move(key), ParameterKind::Choice, "", 0.0, false, std::move(meaning));
+  p.choices = std::move(choices);
+  return p;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+}  // namespace
+
+const std::vector<ParameterInfo>& plannerParameterTable() {
+  static const std::vector<ParameterInfo> table = [] {
+    using K = ParameterKind;
+    std::vector<ParameterInfo> t;
+    t.push_back(choice("planner.planner", joined(plannerNames()),
+                       "OMPL planner by name, case-insensitive (see `surfel_nav_plan`): RRTConnect stops at its "
+                       "first solution, the optimizing planners (PRMstar, RRTstar, BITstar, ...) use the whole "
+                       "`time_s`"));
+    t.push_back(choice("planner.objective", "length, cost, combined",
+                       "what the optimizing planners and the simplification minimise: `length`, `cost` (SCOO, the "
+                       "surfel cost along the path, cost·m) or `combined` (length + `cost_weight` × cost)"));
+    t.push_back(entry("planner.cost_weight", K::Real, "m per cost·m", 0.0, false,
+                      "weight of SCOO in `combined`: 1 m over ground of cost M counts like a 4 m detour"));
+    t.push_back(entry("planner.time_s", K::Real, "s", 0.0, false, "planning time budget (0: set up, do not plan)"));
+    t.push_back(entry("planner.surfel_sampling", K::Flag, "", 0.0, false,
+                      "sample states on traversable surfels (the paper's SVSS); false: OMPL's uniform sampling"));
+    t.push_back(entry("planner.cost_weighted_sampling", K::Flag, "", 0.0, false, "sample cheap surfels more often"));
+    t.push_back(entry("planner.restrict_to_start_region", K::Flag, "", 0.0, false,
+                      "sample only the traversable region connected to the start"));
+    t.push_back(entry("planner.snap_tolerance_m", K::Real, "m", 0.0, true,
+                      "how far the start and goal may be from traversable ground"));
+    t.push_back(entry("planner.goal_tolerance_m", K::Real, "m", 0.0, true,
+                      "a solution is exact when it ends this close to the goal (the paper's 0.2 m)"));
+    t.push_back(entry("planner.simplify", K::Flag, "", 0.0, false,
+                      "shortcut and smooth exact solutions (a fixed amount of work after `time_s`)"));
+    return t;
+  }();
+  return table;
+}
+
+}  // namespace surfel_nav
