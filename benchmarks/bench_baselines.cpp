@@ -203,7 +203,8 @@ public:
     const int nl = std::max(1, static_cast<int>(std::ceil(length / step)));
     const int nw = std::max(1, static_cast<int>(std::ceil(width / step)));
     for (int i = 0; i <= nl; ++i)
-      for (int j = 0; j <= nw; ++j) offsets_.emplace_back(-0.5 * length + length * i / nl, -0.5 * width + width * j / nw);
+      for (int j = 0; j <= nw; ++j)
+        offsets_.emplace_back(-0.5 * length + length * i / nl, -0.5 * width + width * j / nw);
   }
   bool isValid(const ob::State* state) const override {
     if (!si_->satisfiesBounds(state)) return false;
@@ -224,10 +225,10 @@ private:
 
 /// The result of one method on one problem.
 struct Outcome {
-  bool solved = false;         ///< exact solution in the method's own model
+  bool solved = false;  ///< exact solution in the method's own model
   bool physically_valid = false;
-  std::string reason;          ///< why not solved / not valid ("ok" when valid)
-  double length_m = kNaN;      ///< 3-D length along the surface points when valid, else the method's 2-D length
+  std::string reason;      ///< why not solved / not valid ("ok" when valid)
+  double length_m = kNaN;  ///< 3-D length along the surface points when valid, else the method's 2-D length
   double time_s = kNaN;
   std::vector<Eigen::Vector4d> states;  ///< x, y, z (surface / grid height + d_e), yaw
 };
@@ -315,22 +316,25 @@ int main(int argc, char** argv) {
   bool no_queries = false;
   std::string unknown = "free";
 
-  CLI::App app{"The elevation state space against a 2-D occupancy grid (per-cell floor, and one flat floor) and a "
-               "2.5-D elevation grid built from the same cloud, planned with the same OMPL planner and budget; every "
-               "path checked against the surfel map (paper Sec. IV-A)."};
+  CLI::App app{
+      "The elevation state space against a 2-D occupancy grid (per-cell floor, and one flat floor) and a "
+      "2.5-D elevation grid built from the same cloud, planned with the same OMPL planner and budget; every "
+      "path checked against the surfel map (paper Sec. IV-A)."};
   addMapOptions(app, map_opt);
   addProblemOptions(app, prob_opt, problems_file);
   app.add_option("--time", time_s, "Planning time per problem and method [s] (each stops at its first exact solution)")
       ->capture_default_str();
   app.add_option("--planner", planner, "OMPL planner for every method")->capture_default_str();
-  app.add_option("--model", model_arg, "Motion model for every method: se2, dubins, reeds_shepp")->capture_default_str();
+  app.add_option("--model", model_arg, "Motion model for every method: se2, dubins, reeds_shepp")
+      ->capture_default_str();
   app.add_option("--grid-resolution", grid_res,
                  "Cell size of the baseline grids [m] (default: d_s, or twice the mean point spacing if larger)");
   app.add_option("--floor-height", floor_h,
                  "2-D grid: points this far above the floor and up to the robot height are obstacles [m] (default: "
                  "the robot's ground clearance)");
-  app.add_option("--unknown", unknown, "2-D grids: cells without a point are 'free' (Navigation2's allow_unknown) or "
-                                       "'obstacle'")
+  app.add_option("--unknown", unknown,
+                 "2-D grids: cells without a point are 'free' (Navigation2's allow_unknown) or "
+                 "'obstacle'")
       ->check(CLI::IsMember({"free", "obstacle"}))
       ->capture_default_str();
   app.add_flag("--no-scene-queries", no_queries, "Do not add the scene's own solvable queries to the problems");
@@ -381,11 +385,12 @@ int main(int argc, char** argv) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const Grid grid = makeGrid(m.points, res);
-    const std::vector<std::uint8_t> free2d = occupancy2d(grid, m.points, floor, m.robot.height_m, true, 0.0, unknown_free);
+    const std::vector<std::uint8_t> free2d =
+        occupancy2d(grid, m.points, floor, m.robot.height_m, true, 0.0, unknown_free);
     Grid dem_grid = grid;
     fillDemHoles(dem_grid);
-    const std::vector<std::uint8_t> dem = demTraversable(dem_grid, m.map->params().neighbor_radius_m,
-                                                         m.robot.maxTiltDeg(), m.robot.max_step_m);
+    const std::vector<std::uint8_t> dem =
+        demTraversable(dem_grid, m.map->params().neighbor_radius_m, m.robot.maxTiltDeg(), m.robot.max_step_m);
     const double grid_build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::size_t known = 0, free_cells = 0, dem_cells = 0, free_known = 0, dem_known = 0;
     for (std::size_t c = 0; c < grid.count.size(); ++c) {
@@ -398,8 +403,10 @@ int main(int argc, char** argv) {
       for (std::size_t c = 0; c < grid.count.size(); ++c) usable += grid.count[c] > 0 && ok[c];
       return known ? 1.0 - static_cast<double>(usable) / static_cast<double>(known) : 0.0;
     };
-    std::fprintf(stderr, "grids: %d x %d cells of %.2f m, %zu known; grid_2d free %zu, elevation_grid traversable %zu (%.2f s)\n",
-                 grid.nx, grid.ny, res, known, free_cells, dem_cells, grid_build_s);
+    std::fprintf(
+        stderr,
+        "grids: %d x %d cells of %.2f m, %zu known; grid_2d free %zu, elevation_grid traversable %zu (%.2f s)\n",
+        grid.nx, grid.ny, res, known, free_cells, dem_cells, grid_build_s);
 
     const std::vector<std::string> methods = {"elevation_state_space", "grid_2d", "grid_2d_flat", "elevation_grid"};
     std::map<std::string, MethodStats> stats;
@@ -456,11 +463,14 @@ int main(int argc, char** argv) {
         ++st.reasons[o.reason];
         if (method != "elevation_state_space") st.blocked.push_back(blocked);
         if (o.physically_valid) st.lengths.push_back(o.length_m);
-        pj[method] = {{"solved", o.solved}, {"physically_valid", o.physically_valid}, {"reason", o.reason},
-                      {"length_m", numberOrNull(o.length_m)}, {"time_s", numberOrNull(o.time_s)}};
+        pj[method] = {{"solved", o.solved},
+                      {"physically_valid", o.physically_valid},
+                      {"reason", o.reason},
+                      {"length_m", numberOrNull(o.length_m)},
+                      {"time_s", numberOrNull(o.time_s)}};
         char line[256];
-        std::snprintf(line, sizeof(line), "%s,%s,%s,%d,%d,\"%s\",%.3f,%.3f\n", m.name.c_str(), p.name.c_str(), method.c_str(),
-                      o.solved, o.physically_valid, o.reason.c_str(), o.length_m, o.time_s);
+        std::snprintf(line, sizeof(line), "%s,%s,%s,%d,%d,\"%s\",%.3f,%.3f\n", m.name.c_str(), p.name.c_str(),
+                      method.c_str(), o.solved, o.physically_valid, o.reason.c_str(), o.length_m, o.time_s);
         csv += line;
         std::fprintf(stderr, "  %-12s %-22s solved %d, physically valid %d (%s)\n", p.name.c_str(), method.c_str(),
                      o.solved, o.physically_valid, o.reason.c_str());
@@ -489,10 +499,15 @@ int main(int argc, char** argv) {
     out["planner"] = planner;
     out["time_budget_s"] = time_s;
     out["model"] = toString(model);
-    out["grid"] = {{"resolution_m", res},      {"floor_height_m", floor}, {"robot_height_m", m.robot.height_m},
+    out["grid"] = {{"resolution_m", res},
+                   {"floor_height_m", floor},
+                   {"robot_height_m", m.robot.height_m},
                    {"unknown_cells", unknown_free ? "free" : "obstacle"},
-                   {"cells_x", grid.nx},       {"cells_y", grid.ny},      {"known_cells", known},
-                   {"grid_2d_free_cells", free_cells}, {"elevation_grid_traversable_cells", dem_cells},
+                   {"cells_x", grid.nx},
+                   {"cells_y", grid.ny},
+                   {"known_cells", known},
+                   {"grid_2d_free_cells", free_cells},
+                   {"elevation_grid_traversable_cells", dem_cells},
                    {"build_s", grid_build_s}};
     out["scene_queries"] = !no_queries && m.is_scene;
     if (prob_opt.count > 0) {

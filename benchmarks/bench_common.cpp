@@ -37,9 +37,9 @@ namespace bench {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDefaultRadius = 0.6;  // r_s of the published configuration
-constexpr double kDefaultVoxel = 0.2;   // d_s of the published configuration
-constexpr double kPointsPerDisc = 20.0; // wanted points within r_s
+constexpr double kDefaultRadius = 0.6;   // r_s of the published configuration
+constexpr double kDefaultVoxel = 0.2;    // d_s of the published configuration
+constexpr double kPointsPerDisc = 20.0;  // wanted points within r_s
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -65,8 +65,9 @@ Eigen::Vector4d vec4(const nlohmann::json& j) {
 
 void addMapOptions(CLI::App& app, MapOptions& opt, bool required) {
   auto* cloud = app.add_option("--cloud", opt.cloud, "Point cloud file (PCD or PLY, z up, metres)");
-  auto* scene = app.add_option("--scene", opt.scene, "Built-in synthetic scene (flat, ramp_gentle, ramp_steep, hills, "
-                                                     "pit, bridge, pier, tunnel, rough_patch, rocks)");
+  auto* scene = app.add_option("--scene", opt.scene,
+                               "Built-in synthetic scene (flat, ramp_gentle, ramp_steep, hills, "
+                               "pit, bridge, pier, tunnel, rough_patch, rocks)");
   cloud->excludes(scene);
   scene->excludes(cloud);
   if (required) {
@@ -178,11 +179,12 @@ LoadedMap loadMap(const MapOptions& opt) {
   m.build_s = since(t0);
   Traversability trav(m.map, m.robot);
   m.traversable = trav.traversableIndices().size();
-  std::fprintf(stderr, "map %s: %zu points (%.1f pts/m^2), d_s %.2f m (%s), r_s %.2f m (%s), %zu surfels, %zu traversable, "
-                       "built in %.2f s; robot: %s\n",
+  std::fprintf(stderr,
+               "map %s: %zu points (%.1f pts/m^2), d_s %.2f m (%s), r_s %.2f m (%s), %zu surfels, %zu traversable, "
+               "built in %.2f s; robot: %s\n",
                m.name.c_str(), m.points.size(), m.automatic.density_pts_per_m2, voxel,
-               m.voxel_overridden ? "--voxel" : "auto", radius, m.radius_overridden ? "--radius" : "auto", m.map->size(),
-               m.traversable, m.build_s, m.robot_note.c_str());
+               m.voxel_overridden ? "--voxel" : "auto", radius, m.radius_overridden ? "--radius" : "auto",
+               m.map->size(), m.traversable, m.build_s, m.robot_note.c_str());
   return m;
 }
 
@@ -257,8 +259,10 @@ ProblemSet ProblemSet::fromJson(const nlohmann::json& j) {
 
 void addProblemOptions(CLI::App& app, ProblemOptions& opt, std::string& problems_file) {
   app.add_option("--problems", opt.count, "Number of random problems")->capture_default_str();
-  app.add_option("--min-distance", opt.min_distance_m, "Minimum start-goal Euclidean distance [m]")->capture_default_str();
-  app.add_option("--max-distance", opt.max_distance_m, "Maximum start-goal Euclidean distance [m]")->capture_default_str();
+  app.add_option("--min-distance", opt.min_distance_m, "Minimum start-goal Euclidean distance [m]")
+      ->capture_default_str();
+  app.add_option("--max-distance", opt.max_distance_m, "Maximum start-goal Euclidean distance [m]")
+      ->capture_default_str();
   app.add_option("--verify-time", opt.verify_time_s,
                  "Time of the verification run (PRM* with surfel sampling, stops at the first exact solution) [s]")
       ->capture_default_str();
@@ -288,7 +292,8 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
   std::size_t largest_size = 0;
   for (const auto& [r, n] : region_size)
     if (n > largest_size || (n == largest_size && r < largest)) largest = r, largest_size = n;
-  if (largest < 0) throw PlanningError("the map has no traversable surface for this robot: no problem can be generated");
+  if (largest < 0)
+    throw PlanningError("the map has no traversable surface for this robot: no problem can be generated");
   Eigen::AlignedBox3d box;
   for (std::uint32_t i : trav.traversableIndices())
     if (regions[i] == largest) box.extend(m.map->elevatedPosition(i));
@@ -351,8 +356,8 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
       const PlanResult r = verifier.plan(p.start, p.goal);
       if (!r.exact) {
         ++set.rejected_verify;
-        std::fprintf(stderr, "  candidate %zu (%.1f m): no exact solution in %.1f s, rejected\n", verified, p.distance_m,
-                     opt.verify_time_s);
+        std::fprintf(stderr, "  candidate %zu (%.1f m): no exact solution in %.1f s, rejected\n", verified,
+                     p.distance_m, opt.verify_time_s);
         continue;
       }
       p.verify_time_s = r.time_s;
@@ -365,8 +370,8 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
     std::snprintf(name, sizeof(name), "random_%03zu", set.problems.size());
     p.name = name;
     set.problems.push_back(p);
-    std::fprintf(stderr, "  problem %zu/%zu: %.1f m, verified in %.2f s (path %.1f m)\n", set.problems.size(), opt.count,
-                 p.distance_m, p.verify_time_s, p.verify_length_m);
+    std::fprintf(stderr, "  problem %zu/%zu: %.1f m, verified in %.2f s (path %.1f m)\n", set.problems.size(),
+                 opt.count, p.distance_m, p.verify_time_s, p.verify_length_m);
   }
   set.generation_s = since(t0);
   if (set.problems.size() < opt.count)
@@ -388,8 +393,9 @@ ProblemSet loadOrGenerateProblems(const LoadedMap& m, const ProblemOptions& opt,
     ProblemSet s = ProblemSet::fromJson(j);
     const double voxel = m.map->params().sampling_voxel_m, radius = m.map->params().neighbor_radius_m;
     if (s.map_source != m.source || std::abs(s.voxel_m - voxel) > 1e-9 || std::abs(s.radius_m - radius) > 1e-9)
-      throw ParameterError("problems file " + file + " was made for " + s.map_source + " (d_s " + std::to_string(s.voxel_m) +
-                           ", r_s " + std::to_string(s.radius_m) + "), not for " + m.source);
+      throw ParameterError("problems file " + file + " was made for " + s.map_source + " (d_s " +
+                           std::to_string(s.voxel_m) + ", r_s " + std::to_string(s.radius_m) + "), not for " +
+                           m.source);
     std::fprintf(stderr, "problems: %zu loaded from %s\n", s.problems.size(), file.c_str());
     return s;
   }

@@ -34,13 +34,13 @@ namespace bench {
 
 /// Command-line choice of the map: a cloud file or a built-in scene, and the map parameters.
 struct MapOptions {
-  std::string cloud;            ///< --cloud FILE (PCD / PLY)
-  std::string scene;            ///< --scene NAME
-  double voxel_m = 0.0;         ///< --voxel: d_s; 0 = automatic from the cloud's density
-  double radius_m = 0.0;        ///< --radius: r_s; 0 = automatic
-  double robot_height_m = 0.0;  ///< --robot-height: > 0 sets the height and turns the body check on
-  int threads = 0;              ///< --threads: map build threads (0 = all cores)
-  std::uint64_t scene_seed = 1; ///< seed of the scene's noise (not of the planners)
+  std::string cloud;             ///< --cloud FILE (PCD / PLY)
+  std::string scene;             ///< --scene NAME
+  double voxel_m = 0.0;          ///< --voxel: d_s; 0 = automatic from the cloud's density
+  double radius_m = 0.0;         ///< --radius: r_s; 0 = automatic
+  double robot_height_m = 0.0;   ///< --robot-height: > 0 sets the height and turns the body check on
+  int threads = 0;               ///< --threads: map build threads (0 = all cores)
+  std::uint64_t scene_seed = 1;  ///< seed of the scene's noise (not of the planners)
 };
 
 /// Adds --cloud / --scene (one of them required unless `required` is false), --voxel, --radius,
@@ -66,8 +66,8 @@ struct LoadedMap {
   std::vector<SceneQuery> queries;  ///< the scene's own queries (empty for a cloud)
   AutoParams automatic;             ///< what the automatic rule chose (also when overridden)
   bool voxel_overridden = false, radius_overridden = false;
-  RobotModel robot;                 ///< the robot, adapted to the map (see robotFor)
-  std::string robot_note;           ///< what was adapted and why
+  RobotModel robot;        ///< the robot, adapted to the map (see robotFor)
+  std::string robot_note;  ///< what was adapted and why
   std::shared_ptr<const SurfelMap> map;
   double build_s = 0.0;
   std::size_t traversable = 0;
@@ -111,10 +111,10 @@ struct ProblemSet {
   double min_distance_m = 0.0, max_distance_m = 0.0;  ///< the range actually used (maybe scaled down)
   bool distance_scaled = false;
   std::string distance_note;
-  std::size_t candidates = 0;         ///< start/goal pairs drawn
-  std::size_t rejected_region = 0;    ///< start and goal in different connected regions (not verified)
-  std::size_t rejected_snap = 0;      ///< start or goal refused by the planner (body collision, ...)
-  std::size_t rejected_verify = 0;    ///< no exact solution within the verification time
+  std::size_t candidates = 0;       ///< start/goal pairs drawn
+  std::size_t rejected_region = 0;  ///< start and goal in different connected regions (not verified)
+  std::size_t rejected_snap = 0;    ///< start or goal refused by the planner (body collision, ...)
+  std::size_t rejected_verify = 0;  ///< no exact solution within the verification time
   double generation_s = 0.0;
   std::vector<Problem> problems;
 
@@ -152,7 +152,7 @@ struct PhysicalCheck {
   bool valid = false;
   /// "ok", "off_surface", "non_traversable (critics)", "body_collision", "layer_jump", "wrong_start", "wrong_goal"
   std::string reason;
-  std::size_t index = 0; ///< first failing state
+  std::size_t index = 0;  ///< first failing state
 };
 
 /// Checks a path as a robot would drive it: each state (x, y, z_hint, yaw) is put on the surfel layer at x, y

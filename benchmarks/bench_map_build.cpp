@@ -104,12 +104,12 @@ struct Row {
   std::string source = "synthetic terrain";  ///< "synthetic terrain" or the cloud file
   double voxel_m = 0.2, radius_m = 0.6;
   std::size_t points = 0;
-  double baseline_rss_mb = 0.0;  ///< Parent RSS before the cloud was generated (program and shared libraries).
-  double cloud_rss_mb = 0.0;     ///< Parent RSS right after the cloud was generated.
-  Measured library;                   ///< The run with the median build time of the --repeat runs.
-  std::vector<double> library_runs_s; ///< Build time of every library run, in run order.
-  std::optional<Measured> reference;  ///< Empty when skipped.
-  std::string reference_note;         ///< Why the reference was skipped or failed.
+  double baseline_rss_mb = 0.0;        ///< Parent RSS before the cloud was generated (program and shared libraries).
+  double cloud_rss_mb = 0.0;           ///< Parent RSS right after the cloud was generated.
+  Measured library;                    ///< The run with the median build time of the --repeat runs.
+  std::vector<double> library_runs_s;  ///< Build time of every library run, in run order.
+  std::optional<Measured> reference;   ///< Empty when skipped.
+  std::string reference_note;          ///< Why the reference was skipped or failed.
 };
 
 /// Angle between a fitted normal and the analytic one, ignoring orientation [deg].
@@ -131,7 +131,7 @@ PipelineResult runLibrary(const std::vector<Eigen::Vector3d>& points, int thread
 
   double sum = 0.0;
   for (const surfel_nav::Surfel& s : map.surfels()) {
-    if (!g_analytic) break;                               // a real cloud: no ground truth
+    if (!g_analytic) break;                              // a real cloud: no ground truth
     if (s.failed & surfel_nav::kTooFewPoints) continue;  // no plane fitted: its normal is a placeholder
     sum += normalErrorDeg(s.normal.cast<double>(), s.center);
     ++r.fitted;
@@ -211,14 +211,14 @@ CriticValues referenceCritics(const Eigen::Vector4f& plane, const Cloud& patch) 
   double above = -std::numeric_limits<double>::infinity();
   for (const pcl::PointXYZ& q : patch) {
     const double dist = n.x() * q.x + n.y() * q.y + n.z() * q.z + d;  // signed distance (A P + D) / |(A,B,C)|
-    sum_abs += std::abs(dist);                                      // eq. 3
-    z_min = std::min(z_min, static_cast<double>(q.z));              // eq. 4
+    sum_abs += std::abs(dist);                                        // eq. 3
+    z_min = std::min(z_min, static_cast<double>(q.z));                // eq. 4
     z_max = std::max(z_max, static_cast<double>(q.z));
-    above = std::max(above, dist);                                  // eq. 5
+    above = std::max(above, dist);  // eq. 5
   }
   c.roughness_m = sum_abs / static_cast<double>(patch.size());  // eq. 3: pd_s = 1/j sum |dist|
-  c.height_diff_m = z_max - z_min;                             // eq. 4: hd_s = max P_z - min P_z
-  c.clearance_m = above;                                       // eq. 5: gc_s = max signed dist
+  c.height_diff_m = z_max - z_min;                              // eq. 4: hd_s = max P_z - min P_z
+  c.clearance_m = above;                                        // eq. 5: gc_s = max signed dist
   return c;
 }
 
@@ -266,7 +266,8 @@ PipelineResult runReference(const std::vector<Eigen::Vector3d>& points) {
 
   double sum = 0.0;
   if (g_analytic)
-    for (const ReferenceSurfel& s : surfels) sum += normalErrorDeg(s.plane.head<3>().cast<double>(), s.center.cast<double>());
+    for (const ReferenceSurfel& s : surfels)
+      sum += normalErrorDeg(s.plane.head<3>().cast<double>(), s.center.cast<double>());
   r.surfels = surfels.size();
   r.fitted = g_analytic ? surfels.size() : 0;
   r.normal_error_deg = r.fitted > 0 ? sum / static_cast<double>(r.fitted) : 0.0;
@@ -344,8 +345,7 @@ Measured runInChild(const std::function<PipelineResult()>& job) {
   close(fds[0]);
   int status = 0;
   struct rusage usage {};
-  while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
-  }
+  while (wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {}
   m.peak_rss_mb = static_cast<double>(usage.ru_maxrss) / kKiBPerMiB;  // Linux: KiB
   if (got == sizeof(r)) {
     m.result = r;
@@ -403,18 +403,19 @@ nlohmann::json rowJson(const Row& r) {
   j["reference_peak_rss_mb"] = orNull(r.reference, [](const Measured& m) { return m.peak_rss_mb; });
   j["normal_error_deg"] = normalErrorJson(lib);
   j["reference_normal_error_deg"] = normalErrorJson(r.reference);
-  j["build_s_per_mpoint"] = r.library.result.ok ? nlohmann::json(r.library.result.seconds / mpoints) : nlohmann::json(nullptr);
+  j["build_s_per_mpoint"] =
+      r.library.result.ok ? nlohmann::json(r.library.result.seconds / mpoints) : nlohmann::json(nullptr);
   j["surfels_per_s"] = r.library.result.ok && r.library.result.seconds > 0.0
-                          ? nlohmann::json(static_cast<double>(r.library.result.surfels) / r.library.result.seconds)
-                          : nlohmann::json(nullptr);
+                           ? nlohmann::json(static_cast<double>(r.library.result.surfels) / r.library.result.seconds)
+                           : nlohmann::json(nullptr);
   j["reference_surfels_per_s"] =
       (r.reference && r.reference->result.ok && r.reference->result.seconds > 0.0)
           ? nlohmann::json(static_cast<double>(r.reference->result.surfels) / r.reference->result.seconds)
           : nlohmann::json(nullptr);
   j["cloud_rss_mb"] = r.cloud_rss_mb;
   j["baseline_rss_mb"] = r.baseline_rss_mb;
-  j["reference_surfels"] = (r.reference && r.reference->result.ok) ? nlohmann::json(r.reference->result.surfels)
-                                                                   : nlohmann::json(nullptr);
+  j["reference_surfels"] =
+      (r.reference && r.reference->result.ok) ? nlohmann::json(r.reference->result.surfels) : nlohmann::json(nullptr);
   if (!r.library.result.ok) j["error"] = r.library.result.error;
   if (!r.reference_note.empty()) j["reference_note"] = r.reference_note;
   return j;
@@ -454,7 +455,7 @@ void printRow(const Row& r) {
 
 struct Options {
   std::vector<std::size_t> sizes{100000, 1000000, 4000000};
-  std::vector<std::string> clouds;  ///< real clouds, benchmarked after the sizes
+  std::vector<std::string> clouds;       ///< real clouds, benchmarked after the sizes
   double voxel_m = 0.0, radius_m = 0.0;  ///< --voxel / --radius for the clouds (0: automatic)
   bool reference = true;
   std::size_t reference_max_points = 1000000;
@@ -504,7 +505,8 @@ Row benchmarkSize(std::size_t n, const Options& opt, const std::string& cloud_pa
   } else {
     row.library = runs.back();
   }
-  if (!row.library.result.ok) std::fprintf(stderr, "library build failed at %zu points: %s\n", n, row.library.result.error);
+  if (!row.library.result.ok)
+    std::fprintf(stderr, "library build failed at %zu points: %s\n", n, row.library.result.error);
 
   if (!opt.reference) {
     row.reference_note = "skipped (--no-reference)";
@@ -529,10 +531,12 @@ int main(int argc, char** argv) {
   bool no_reference = false;
   bool no_synthetic = false;
 
-  CLI::App app{"Times SurfelMap::build() (d_s 0.2 m, r_s 0.6 m; per cloud for --cloud) against a single-threaded plain-PCL reference "
-               "pipeline in the style of vox_nav, on a synthetic 0.1 m-grid terrain; reports time, speedup, "
-               "peak RSS of each (measured in separate child processes) and mean normal error against the "
-               "analytic terrain normals."};
+  CLI::App app{
+      "Times SurfelMap::build() (d_s 0.2 m, r_s 0.6 m; per cloud for --cloud) against a single-threaded plain-PCL "
+      "reference "
+      "pipeline in the style of vox_nav, on a synthetic 0.1 m-grid terrain; reports time, speedup, "
+      "peak RSS of each (measured in separate child processes) and mean normal error against the "
+      "analytic terrain normals."};
   app.add_option("--points", points, "Benchmark only this cloud size (default: 100000, 1000000 and 4000000)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{200000000}));
   app.add_option("--sizes", opt.sizes, "Synthetic cloud sizes, comma-separated (e.g. 100000,1000000,4000000,10000000)")
@@ -551,7 +555,8 @@ int main(int argc, char** argv) {
   app.add_option("--threads", opt.threads, "Library worker threads, 0 = all cores")
       ->check(CLI::Range(0, 4096))
       ->capture_default_str();
-  app.add_option("--repeat", opt.repeat, "Library builds per cloud, each in its own child process; the median is reported")
+  app.add_option("--repeat", opt.repeat,
+                 "Library builds per cloud, each in its own child process; the median is reported")
       ->check(CLI::Range(1, 100))
       ->capture_default_str();
   app.add_option("--seed", opt.seed, "Seed of the terrain noise")->capture_default_str();
@@ -563,13 +568,14 @@ int main(int argc, char** argv) {
 
   const nlohmann::json machine = machineJson(opt.threads);
   std::printf("bench_map_build: surfel_nav %s, %s, %u cores, library threads %s, reference 1 thread\n",
-              SURFEL_NAV_VERSION_STRING, machine.value("compiler", "unknown").c_str(), std::thread::hardware_concurrency(),
-              opt.threads == 0 ? "all" : std::to_string(opt.threads).c_str());
+              SURFEL_NAV_VERSION_STRING, machine.value("compiler", "unknown").c_str(),
+              std::thread::hardware_concurrency(), opt.threads == 0 ? "all" : std::to_string(opt.threads).c_str());
   std::printf("build_s = median of %d library runs (fresh child processes); the reference runs once\n", opt.repeat);
-  std::printf("d_s 0.2 m, r_s 0.6 m; MB = 2^20 bytes; rss_MB, ref_MB = peak RSS (ru_maxrss) of the pipeline's own\n"
-              "child process, which inherits the cloud; cloud_MB = parent RSS after generating the cloud, shared\n"
-              "library pages included (a child counts only the library pages it touches itself);\n"
-              "nerr = mean angle between fitted and analytic normals [deg]\n\n");
+  std::printf(
+      "d_s 0.2 m, r_s 0.6 m; MB = 2^20 bytes; rss_MB, ref_MB = peak RSS (ru_maxrss) of the pipeline's own\n"
+      "child process, which inherits the cloud; cloud_MB = parent RSS after generating the cloud, shared\n"
+      "library pages included (a child counts only the library pages it touches itself);\n"
+      "nerr = mean angle between fitted and analytic normals [deg]\n\n");
   printHeader();
 
   std::vector<Row> rows;

@@ -37,11 +37,11 @@ constexpr std::size_t kStates = 4096;
 struct Fixture {
   std::shared_ptr<const SurfelMap> map;
   std::unique_ptr<SurfelPlanner> planner;
-  std::vector<ob::State*> valid_states;    // on traversable surfels (sampled)
-  std::vector<ob::State*> random_states;   // uniform in the space's bounds (mostly invalid)
+  std::vector<ob::State*> valid_states;                    // on traversable surfels (sampled)
+  std::vector<ob::State*> random_states;                   // uniform in the space's bounds (mostly invalid)
   std::vector<std::pair<ob::State*, ob::State*>> motions;  // valid states 1-5 m apart
-  double motion_metres = 0.0;              // total SE2 length of `motions`
-  std::vector<Eigen::Vector3d> surface_queries;  // x, y on the map, z within +-0.3 m of the elevated layer
+  double motion_metres = 0.0;                              // total SE2 length of `motions`
+  std::vector<Eigen::Vector3d> surface_queries;            // x, y on the map, z within +-0.3 m of the elevated layer
   double build_s = 0.0;
 };
 
@@ -163,9 +163,10 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 20260101;
   int repetitions = 5;
   double min_time = 0.2;
-  CLI::App app{"Google Benchmark micro-benchmarks on a synthetic terrain map (default 1 M points, d_s 0.2 m, r_s 0.6 m): "
-               "validity check, motion check per metre, surfel sampling, nearest-surface query. Targets: validity < 1 us "
-               "median, sample < 0.5 us. Options --benchmark_* are passed to Google Benchmark."};
+  CLI::App app{
+      "Google Benchmark micro-benchmarks on a synthetic terrain map (default 1 M points, d_s 0.2 m, r_s 0.6 m): "
+      "validity check, motion check per metre, surfel sampling, nearest-surface query. Targets: validity < 1 us "
+      "median, sample < 0.5 us. Options --benchmark_* are passed to Google Benchmark."};
   app.add_option("--json", json_path, "Write Google Benchmark's JSON plus medians and target verdicts here");
   app.add_option("--points", points, "Cloud size")->capture_default_str();
   app.add_option("--seed", seed, "Seed of the terrain and of the query data")->capture_default_str();
@@ -242,8 +243,8 @@ int main(int argc, char** argv) {
   out["benchmark"] = "bench_micro";
   out["command"] = commandLine(argc, argv);
   out["machine"] = machineJson();
-  out["map"] = {{"points", points}, {"surfels", fixture().map->size()}, {"voxel_m", 0.2}, {"radius_m", 0.6},
-                {"build_s", fixture().build_s}, {"seed", seed}};
+  out["map"] = {{"points", points}, {"surfels", fixture().map->size()}, {"voxel_m", 0.2},
+                {"radius_m", 0.6},  {"build_s", fixture().build_s},     {"seed", seed}};
   out["repetitions"] = repetitions;
   out["results"] = medians;
   const auto target = [&](const std::string& name, double limit_ns) {

@@ -67,7 +67,8 @@ nlohmann::json costRaster(const SurfelMap& map, const Traversability& trav, doub
   j["ny"] = ny;
   j["max_cost"] = trav.maxCost();
   nlohmann::json cells = nlohmann::json::array();
-  for (double v : value) cells.push_back(std::isfinite(v) ? nlohmann::json(static_cast<int>(std::lround(v))) : nlohmann::json(nullptr));
+  for (double v : value)
+    cells.push_back(std::isfinite(v) ? nlohmann::json(static_cast<int>(std::lround(v))) : nlohmann::json(nullptr));
   j["cost"] = std::move(cells);  // row-major, row iy = 0 first
   return j;
 }
@@ -177,20 +178,23 @@ int main(int argc, char** argv) {
   MapOptions map_opt;
   ProblemOptions prob_opt;
   prob_opt.count = 100;
-  std::string problems_file, out_dir = "bench_out", json_path, objectives_arg = "length,cost,combined", planner = "PRMstar";
+  std::string problems_file, out_dir = "bench_out", json_path, objectives_arg = "length,cost,combined",
+                             planner = "PRMstar";
   double time_s = 5.0, cost_weight = PlannerOptions{}.cost_weight;
   std::uint64_t seed = 1;
   int example = -1;
 
-  CLI::App app{"PRM* with the length objective against SCOO (integrated surfel cost) and the combined objective "
-               "on the same verified random problems (paper Sec. IV-C-1): median length, median cost, their ratios; "
-               "one problem's paths over the cost map for scripts/bench-plots."};
+  CLI::App app{
+      "PRM* with the length objective against SCOO (integrated surfel cost) and the combined objective "
+      "on the same verified random problems (paper Sec. IV-C-1): median length, median cost, their ratios; "
+      "one problem's paths over the cost map for scripts/bench-plots."};
   addMapOptions(app, map_opt);
   addProblemOptions(app, prob_opt, problems_file);
   app.add_option("--time", time_s, "Planning time per problem and objective [s]")->capture_default_str();
   app.add_option("--planner", planner, "OMPL planner")->capture_default_str();
   app.add_option("--objectives", objectives_arg, "Comma-separated: length, cost, combined")->capture_default_str();
-  app.add_option("--cost-weight", cost_weight, "Weight of SCOO in the combined objective (per cost unit)")->capture_default_str();
+  app.add_option("--cost-weight", cost_weight, "Weight of SCOO in the combined objective (per cost unit)")
+      ->capture_default_str();
   app.add_option("--example", example, "Problem drawn in the picture (default: the largest cost reduction)");
   app.add_option("--seed", seed, "Seed of the problem generator and of OMPL")->capture_default_str();
   app.add_option("--out", out_dir, "Output directory")->capture_default_str();
@@ -235,8 +239,8 @@ int main(int argc, char** argv) {
           csv += line;
         }
         std::fprintf(stderr, "  %-8s problem %zu: %s, length %.1f m, cost %.0f (simplified: %.1f m, %.0f)\n",
-                     toString(objectives[o]).c_str(), i, r.raw.exact ? "exact" : "not exact", r.raw.length_m, r.raw.cost,
-                     r.simplified.length_m, r.simplified.cost);
+                     toString(objectives[o]).c_str(), i, r.raw.exact ? "exact" : "not exact", r.raw.length_m,
+                     r.raw.cost, r.simplified.length_m, r.simplified.cost);
         results[o].push_back(std::move(r));
       }
     }
@@ -249,7 +253,8 @@ int main(int argc, char** argv) {
       if (all) common.push_back(i);
     }
     const auto length_index = std::find(objectives.begin(), objectives.end(), ObjectiveKind::Length);
-    const std::size_t ref = length_index == objectives.end() ? 0 : static_cast<std::size_t>(length_index - objectives.begin());
+    const std::size_t ref =
+        length_index == objectives.end() ? 0 : static_cast<std::size_t>(length_index - objectives.begin());
 
     nlohmann::json per_objective = nlohmann::json::array();
     for (std::size_t o = 0; o < objectives.size(); ++o) {
@@ -259,8 +264,9 @@ int main(int argc, char** argv) {
       j["time_budget_s"] = time_s;
       j["simplified"] = summarise(results, o, ref, common, true);
       per_objective.push_back(j);
-      std::fprintf(stderr, "%-8s exact %s/%zu, median length %s m, median cost %s; on %zu common: length x%s, cost x%s "
-                           "(simplified: x%s, x%s)\n",
+      std::fprintf(stderr,
+                   "%-8s exact %s/%zu, median length %s m, median cost %s; on %zu common: length x%s, cost x%s "
+                   "(simplified: x%s, x%s)\n",
                    toString(objectives[o]).c_str(), j["exact"].dump().c_str(), n, j["median_length_m"].dump().c_str(),
                    j["median_cost"].dump().c_str(), common.size(), j["median_length_ratio_vs_length"].dump().c_str(),
                    j["median_cost_ratio_vs_length"].dump().c_str(),
@@ -291,11 +297,12 @@ int main(int argc, char** argv) {
     picture["paths"] = nlohmann::json::object();
     for (std::size_t o = 0; o < objectives.size(); ++o) {
       const Outcome& r = results[o][ex];
-      picture["paths"][toString(objectives[o])] = {{"exact", r.raw.exact}, {"length_m", r.raw.length_m},
-                                                   {"cost", r.raw.cost}, {"xyz", xyPath(r.raw.states)}};
-      picture["simplified_paths"][toString(objectives[o])] = {
-          {"exact", r.simplified.exact}, {"length_m", r.simplified.length_m}, {"cost", r.simplified.cost},
-          {"xyz", xyPath(r.simplified.states)}};
+      picture["paths"][toString(objectives[o])] = {
+          {"exact", r.raw.exact}, {"length_m", r.raw.length_m}, {"cost", r.raw.cost}, {"xyz", xyPath(r.raw.states)}};
+      picture["simplified_paths"][toString(objectives[o])] = {{"exact", r.simplified.exact},
+                                                              {"length_m", r.simplified.length_m},
+                                                              {"cost", r.simplified.cost},
+                                                              {"xyz", xyPath(r.simplified.states)}};
     }
     const std::string base = out_dir + "/objectives_" + slug(m.name);
     writeJson(base + "_example.json", picture);

@@ -55,8 +55,8 @@ using namespace surfel_nav::bench;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kExactGap = 0.2;   // paper: exact if the gap to the goal is under 0.2 m
-constexpr double kApproxGap = 10.0; // paper: approximate if under 10 m
+constexpr double kExactGap = 0.2;    // paper: exact if the gap to the goal is under 0.2 m
+constexpr double kApproxGap = 10.0;  // paper: approximate if under 10 m
 
 struct Config {
   std::string planner;
@@ -140,8 +140,10 @@ std::string checkPlannerName(const std::string& name) {
   const auto norm = [](const std::string& s) {
     std::string out;
     for (char c : s) {
-      if (c == '*') out += "star";
-      else if (c != '_' && c != '-' && c != ' ') out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      if (c == '*')
+        out += "star";
+      else if (c != '_' && c != '-' && c != ' ')
+        out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     }
     return out;
   };
@@ -191,8 +193,6 @@ nlohmann::json summarise(const Config& c, const std::vector<RunResult>& runs, co
   j["median_cost"] = numberOrNull(median(costs));
   return j;
 }
-
-
 
 /// Access to a planner's progress-property table (protected in ob::Planner), through a pointer to member.
 struct ProgressAccess : ob::Planner {
@@ -267,7 +267,8 @@ void runConfig(const Experiment& e, const Config& c, std::size_t first, int fd, 
     p->clear();  // forget anything set up for the previous problem
     // Benchmark simplifies every solution with the SimpleSetup's simplifier, which OMPL 1.5.2 leaves null here
     // and which must know the current goal: one per problem.
-    ss->getPathSimplifier() = std::make_shared<og::PathSimplifier>(si, pdef->getGoal(), pdef->getOptimizationObjective());
+    ss->getPathSimplifier() =
+        std::make_shared<og::PathSimplifier>(si, pdef->getGoal(), pdef->getOptimizationObjective());
     timer.start(p, pdef);
   });
   bench.setPostRunEvent([&](const ob::PlannerPtr& p, ot::Benchmark::RunProperties& props) {
@@ -362,8 +363,7 @@ std::vector<RunResult> runConfigInChildren(const Experiment& e, const Config& c,
     }
     close(fds[0]);
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
     *seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     // The child's messages (OMPL errors, the assertion that killed it).
     std::string err_text;
@@ -445,16 +445,18 @@ int main(int argc, char** argv) {
   MapOptions map_opt;
   ProblemOptions prob_opt;
   prob_opt.count = 100;
-  std::string problems_file, out_dir = "bench_out", json_path, planners_arg = "RRTstar,PRMstar,RRTConnect,BITstar,LazyPRMstar";
+  std::string problems_file, out_dir = "bench_out", json_path,
+                             planners_arg = "RRTstar,PRMstar,RRTConnect,BITstar,LazyPRMstar";
   std::string samplers_arg = "surfel,uniform", models_arg = "se2,dubins", budgets_arg = "1,5", tag;
   double time_s = 0.0;
   std::uint64_t seed = 1;
   bool generate_only = false;
 
-  CLI::App app{"Success rates of OMPL planners in the elevation state space with surfel sampling (SVSS) and with "
-               "uniform sampling, on verified random problems (paper Sec. IV-C). Writes one OMPL benchmark log per "
-               "map x model x budget (ompl_benchmark_statistics turns them into a Planner Arena database), a CSV of "
-               "every run, a CSV and a JSON summary per configuration."};
+  CLI::App app{
+      "Success rates of OMPL planners in the elevation state space with surfel sampling (SVSS) and with "
+      "uniform sampling, on verified random problems (paper Sec. IV-C). Writes one OMPL benchmark log per "
+      "map x model x budget (ompl_benchmark_statistics turns them into a Planner Arena database), a CSV of "
+      "every run, a CSV and a JSON summary per configuration."};
   addMapOptions(app, map_opt);
   addProblemOptions(app, prob_opt, problems_file);
   app.add_option("--planners", planners_arg, "Comma-separated OMPL planners")->capture_default_str();
@@ -546,10 +548,12 @@ int main(int argc, char** argv) {
                           cell(r.time_total_s) + "," + cell(r.length_m) + "," + cell(r.cost) + "\n";
             }
             const nlohmann::json s = summarise(c, runs, m.name);
-            std::fprintf(stderr, "  %-24s %-7s %4gs: exact %zu/%zu, approx %zu/%zu, crashed %zu, median first %s s, length %s m\n",
-                         c.label().c_str(), toString(model).c_str(), budget, s["exact"].get<std::size_t>(), n,
-                         s["approximate"].get<std::size_t>(), n, s["crashed"].get<std::size_t>(),
-                         s["median_time_s"].dump().c_str(), s["median_length_m"].dump().c_str());
+            std::fprintf(
+                stderr,
+                "  %-24s %-7s %4gs: exact %zu/%zu, approx %zu/%zu, crashed %zu, median first %s s, length %s m\n",
+                c.label().c_str(), toString(model).c_str(), budget, s["exact"].get<std::size_t>(), n,
+                s["approximate"].get<std::size_t>(), n, s["crashed"].get<std::size_t>(),
+                s["median_time_s"].dump().c_str(), s["median_length_m"].dump().c_str());
             results.push_back({c, std::move(runs)});
           }
         writeOmplLog(log_path, log, n, seconds);
@@ -560,13 +564,14 @@ int main(int argc, char** argv) {
     // Outputs.
     nlohmann::json configs = nlohmann::json::array();
     std::string summary_csv =
-        "map,planner,sampler,model,time_budget_s,problems,exact,approximate,crashed,median_time_s,median_length_m,median_cost\n";
+        "map,planner,sampler,model,time_budget_s,problems,exact,approximate,crashed,median_time_s,median_length_m,"
+        "median_cost\n";
     for (const auto& [c, runs] : results) {
       const nlohmann::json s = summarise(c, runs, m.name);
       configs.push_back(s);
       const auto jc = [](const nlohmann::json& v) { return v.is_null() ? std::string() : v.dump(); };
-      summary_csv += m.name + "," + c.planner + "," + (c.surfel ? "surfel" : "uniform") + "," + toString(c.model) + "," +
-                     fmtBudget(c.budget_s) + "," + std::to_string(runs.size()) + "," + s["exact"].dump() + "," +
+      summary_csv += m.name + "," + c.planner + "," + (c.surfel ? "surfel" : "uniform") + "," + toString(c.model) +
+                     "," + fmtBudget(c.budget_s) + "," + std::to_string(runs.size()) + "," + s["exact"].dump() + "," +
                      s["approximate"].dump() + "," + s["crashed"].dump() + "," + jc(s["median_time_s"]) + "," +
                      jc(s["median_length_m"]) + "," + jc(s["median_cost"]) + "\n";
     }

@@ -159,7 +159,8 @@ void writeOmplLog(const std::string& path, const OmplLog& log, std::size_t runs_
       out << pl.progress_properties.size() << " progress properties for each run\n";
       for (const std::string& p : pl.progress_properties) out << p << "\n";
       out << pl.runs.size() << " runs\n";
-      for (std::size_t k = 0; k < pl.runs.size(); ++k) out << (k < pl.progress_runs.size() ? pl.progress_runs[k] : "") << "\n";
+      for (std::size_t k = 0; k < pl.runs.size(); ++k)
+        out << (k < pl.progress_runs.size() ? pl.progress_runs[k] : "") << "\n";
     }
     out << ".\n";
   }

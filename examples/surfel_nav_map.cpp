@@ -48,8 +48,7 @@ int run(int argc, char** argv) {
   bool print_config = false;
   int image_px = 900;
   app.add_option("--cloud", cloud, "Input cloud, .pcd (any PCL encoding) or .ply")->type_name("FILE");
-  app.add_option("--config", config, "YAML configuration (see --print-config); defaults otherwise")
-      ->type_name("FILE");
+  app.add_option("--config", config, "YAML configuration (see --print-config); defaults otherwise")->type_name("FILE");
   app.add_option("--out", out, "Output directory (created if missing)")->type_name("DIR");
   app.add_option("--image-size", image_px, "Longer side of a map.png panel [pixels], 100 to 8000")
       ->type_name("PX")
@@ -124,9 +123,9 @@ int run(int argc, char** argv) {
   progress.finish();
   const double write_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::printf("%s: %zu points -> %zu surfels (%zu traversable, %zu layers); read %.2f s, built %.2f s, wrote %.2f s -> %s\n",
-              kTool, s.points_in, s.surfels, s.traversable, s.max_layers, built.read_s, s.build_seconds, write_s,
-              out.c_str());
+  std::printf(
+      "%s: %zu points -> %zu surfels (%zu traversable, %zu layers); read %.2f s, built %.2f s, wrote %.2f s -> %s\n",
+      kTool, s.points_in, s.surfels, s.traversable, s.max_layers, built.read_s, s.build_seconds, write_s, out.c_str());
   return st::kExitOk;
 }
 

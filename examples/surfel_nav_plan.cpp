@@ -39,7 +39,10 @@ public:
 };
 
 Json poseJson(const Eigen::Vector4d& p) {
-  return {{"x", st::rounded(p[0], 4)}, {"y", st::rounded(p[1], 4)}, {"z", st::rounded(p[2], 4)}, {"yaw", st::rounded(p[3], 4)}};
+  return {{"x", st::rounded(p[0], 4)},
+          {"y", st::rounded(p[1], 4)},
+          {"z", st::rounded(p[2], 4)},
+          {"yaw", st::rounded(p[3], 4)}};
 }
 
 void writePathCsv(const std::string& path, const std::vector<Eigen::Vector4d>& states) {
@@ -86,16 +89,19 @@ int run(int argc, char** argv) {
       "                  [--objective length|cost|combined] [--time SECONDS] [--seed N]\n\n"
       "The map is built from --cloud with the config, or loaded from surfel_nav_map's map.surfels. Writes into\n"
       "DIR: path.csv (header x,y,z,yaw; one state per row, at most robot.motion_resolution_m = " +
-          dflt("robot.motion_resolution_m") + " m apart),\n"
-      "path.ply (the path as a polyline), plan.png (the map with the path, start S, goal G and the elevation\n"
-      "along the path) and summary.json. Poses: metres in the cloud's frame, yaw in radians (0 = +x); where\n"
-      "surfaces overlap (a deck above a road) z picks the surface. Start and goal move onto the nearest\n"
-      "traversable surface within planner.snap_tolerance_m = " +
-          dflt("planner.snap_tolerance_m") + " m.\n"
-          "Defaults: planner " + dflt("planner.planner") + " with a " + dflt("planner.time_s") +
+          dflt("robot.motion_resolution_m") +
+          " m apart),\n"
+          "path.ply (the path as a polyline), plan.png (the map with the path, start S, goal G and the elevation\n"
+          "along the path) and summary.json. Poses: metres in the cloud's frame, yaw in radians (0 = +x); where\n"
+          "surfaces overlap (a deck above a road) z picks the surface. Start and goal move onto the nearest\n"
+          "traversable surface within planner.snap_tolerance_m = " +
+          dflt("planner.snap_tolerance_m") +
+          " m.\n"
+          "Defaults: planner " +
+          dflt("planner.planner") + " with a " + dflt("planner.time_s") +
           " s budget (it returns at its first solution, well under a second\n"
-          "on a 100 m map, then the path is shortcut and smoothed), objective " + dflt("planner.objective") +
-          ", model " + dflt("robot.motion_model") + ", seed 1.",
+          "on a 100 m map, then the path is shortcut and smoothed), objective " +
+          dflt("planner.objective") + ", model " + dflt("robot.motion_model") + ", seed 1.",
       "  0  an exact solution: the path reaches the goal (within planner.goal_tolerance_m)\n"
       "  2  an approximate solution: the path ends short of the goal (goal_gap_m in summary.json)\n"
       "  1  no solution, or bad input: missing or malformed file, start or goal off the map or on\n"
@@ -111,16 +117,15 @@ int run(int argc, char** argv) {
   cloud_opt->excludes(map_opt);
   app.add_option("--start", start_text, "Start pose [m, rad]")->type_name("x,y,z[,yaw]");
   app.add_option("--goal", goal_text, "Goal pose [m, rad]")->type_name("x,y,z[,yaw]");
-  app.add_option("--config", config, "YAML configuration (see --print-config); defaults otherwise")
-      ->type_name("FILE");
-  app.add_option("--model", model,
-                 "Motion model: se2, dubins or reeds_shepp (default: robot.motion_model, " +
-                     dflt("robot.motion_model") + ")")
+  app.add_option("--config", config, "YAML configuration (see --print-config); defaults otherwise")->type_name("FILE");
+  app.add_option(
+         "--model", model,
+         "Motion model: se2, dubins or reeds_shepp (default: robot.motion_model, " + dflt("robot.motion_model") + ")")
       ->type_name("MODEL");
   app.add_option("--planner", planner_name,
                  "OMPL planner (default: planner.planner, " + dflt("planner.planner") +
                      "); e.g. PRMstar, RRTstar, BITstar, "
-                 "InformedRRTstar, LazyPRMstar, KPIECE1 (the full list in --print-config)")
+                     "InformedRRTstar, LazyPRMstar, KPIECE1 (the full list in --print-config)")
       ->type_name("NAME");
   app.add_option("--objective", objective,
                  "length, cost or combined (default: planner.objective, " + dflt("planner.objective") + ")")
@@ -128,8 +133,9 @@ int run(int argc, char** argv) {
   app.add_option("--time", time_text,
                  "Planning time budget [s] (default: planner.time_s, " + dflt("planner.time_s") + ")")
       ->type_name("SECONDS");
-  app.add_option("--seed", seed_text, "Seed of OMPL's random numbers, an integer >= 1; the same seed gives the same "
-                                      "path with the single-threaded planners")
+  app.add_option("--seed", seed_text,
+                 "Seed of OMPL's random numbers, an integer >= 1; the same seed gives the same "
+                 "path with the single-threaded planners")
       ->type_name("N")
       ->capture_default_str();
   app.add_option("--out", out, "Output directory (created if missing)")->type_name("DIR");
@@ -194,8 +200,9 @@ int run(int argc, char** argv) {
       st::mapParamsJson(map->params())["map"] != st::configJson(cfg, true)["map"])
     warnings.push_back("the map section of " + config + " is not used with --map: " + map_file +
                        " keeps the parameters it was built with (rebuild it with surfel_nav_map --config)");
-  const bool optimizing =
-      surfel_nav::allocatePlanner(planner.simpleSetup()->getSpaceInformation(), cfg.planner.planner)->getSpecs().optimizingPaths;
+  const bool optimizing = surfel_nav::allocatePlanner(planner.simpleSetup()->getSpaceInformation(), cfg.planner.planner)
+                              ->getSpecs()
+                              .optimizingPaths;
   if (!optimizing && cfg.planner.objective != surfel_nav::ObjectiveKind::Length)
     warnings.push_back(cfg.planner.planner + " does not optimise: the " + surfel_nav::toString(cfg.planner.objective) +
                        " objective only guides the path simplification; use an optimizing planner (PRMstar, RRTstar, "
@@ -232,7 +239,8 @@ int run(int argc, char** argv) {
   char title[256];
   if (r.solved)
     std::snprintf(title, sizeof title, "%s path: %.1f m, cost %.0f, %s %s, %.2f s", r.exact ? "exact" : "approximate",
-                  r.length_m, r.cost, r.planner.c_str(), surfel_nav::toString(cfg.robot.motion_model).c_str(), r.time_s);
+                  r.length_m, r.cost, r.planner.c_str(), surfel_nav::toString(cfg.robot.motion_model).c_str(),
+                  r.time_s);
   else
     std::snprintf(title, sizeof title, "no path found: %s %s, %.1f s", r.planner.c_str(),
                   surfel_nav::toString(cfg.robot.motion_model).c_str(), cfg.planner.time_s);
@@ -281,8 +289,8 @@ int run(int argc, char** argv) {
   if (r.solved)
     std::printf("%s: %s solution, %.2f m, cost %.1f, goal gap %.3f m, %zu states, %s/%s/%s, %.2f s -> %s\n", kTool,
                 r.exact ? "exact" : "approximate", r.length_m, r.cost, r.goal_gap_m, r.states.size(), r.planner.c_str(),
-                surfel_nav::toString(cfg.robot.motion_model).c_str(), surfel_nav::toString(cfg.planner.objective).c_str(),
-                r.time_s, out.c_str());
+                surfel_nav::toString(cfg.robot.motion_model).c_str(),
+                surfel_nav::toString(cfg.planner.objective).c_str(), r.time_s, out.c_str());
   else
     std::printf("%s: no solution from %s to %s within %.1f s (%s) -> %s\n", kTool, formatPose(r.start.pose).c_str(),
                 formatPose(r.goal.pose).c_str(), cfg.planner.time_s, r.planner.c_str(), out.c_str());

@@ -45,14 +45,16 @@ int run(int argc, char** argv) {
   app.add_option("--spacing", spacing_text, "Point spacing on the surfaces [m]; the scenes are designed for 0.1")
       ->type_name("M")
       ->capture_default_str();
-  CLI::Option* voxel_opt = app.add_option("--voxel", voxel_text,
-                 "Write the scene voxel-downsampled: one point per occupied voxel of side LEAF [m] (> 0), the "
-                 "centroid of its points, like PCL's VoxelGrid")
-      ->type_name("LEAF");
-  CLI::Option* quantize_opt = app.add_option("--quantize-z", quantize_text,
-                 "Round every z to the nearest multiple of Q [m] (> 0), as a cloud stored on a height grid; after "
-                 "--voxel")
-      ->type_name("Q");
+  CLI::Option* voxel_opt =
+      app.add_option("--voxel", voxel_text,
+                     "Write the scene voxel-downsampled: one point per occupied voxel of side LEAF [m] (> 0), the "
+                     "centroid of its points, like PCL's VoxelGrid")
+          ->type_name("LEAF");
+  CLI::Option* quantize_opt =
+      app.add_option("--quantize-z", quantize_text,
+                     "Round every z to the nearest multiple of Q [m] (> 0), as a cloud stored on a height grid; after "
+                     "--voxel")
+          ->type_name("Q");
   app.add_flag("--list", list, "Print the scene names, one a line, and exit");
   app.add_flag("--queries", queries,
                "Print the scene's start/goal queries (name start goal solvable why; poses x,y,z,yaw) and exit");
@@ -80,8 +82,8 @@ int run(int argc, char** argv) {
   surfel_nav::Scene s = surfel_nav::makeScene(scene, seed, spacing);
   if (queries) {
     for (const auto& q : s.queries)
-      std::cout << q.name << " " << pose(q.start) << " " << pose(q.goal) << " " << (q.solvable ? "solvable" : "unsolvable")
-                << " " << q.why << "\n";
+      std::cout << q.name << " " << pose(q.start) << " " << pose(q.goal) << " "
+                << (q.solvable ? "solvable" : "unsolvable") << " " << q.why << "\n";
     return st::kExitOk;
   }
   std::string degraded;

@@ -97,7 +97,8 @@ Eigen::Vector3d offsetOf(FuzzedDataProvider& in) {
     case 2: return {-4.0e6, 1.0e7, -400.0};
     case 3: return {1e9, -1e9, 1e6};
     case 4: return {0.0, 0.0, in.ConsumeFloatingPoint<double>()};
-    default: return {in.ConsumeFloatingPoint<double>(), in.ConsumeFloatingPoint<double>(), in.ConsumeFloatingPoint<double>()};
+    default:
+      return {in.ConsumeFloatingPoint<double>(), in.ConsumeFloatingPoint<double>(), in.ConsumeFloatingPoint<double>()};
   }
 }
 
@@ -137,7 +138,9 @@ std::vector<Eigen::Vector3d> makeCloud(FuzzedDataProvider& in, std::size_t max_p
         switch (in.ConsumeIntegralInRange(0, 3)) {
           case 0: pts[i][in.ConsumeIntegralInRange(0, 2)] = specialValue(in); break;
           case 1: pts[i].z() += in.ConsumeFloatingPointInRange(-5.0, 5.0); break;
-          case 2: if (pts.size() < max_points) pts.push_back(pts[i]); break;
+          case 2:
+            if (pts.size() < max_points) pts.push_back(pts[i]);
+            break;
           default: pts[i] = pts[in.ConsumeIntegralInRange<std::size_t>(0, pts.size() - 1)]; break;
         }
       }
@@ -148,7 +151,8 @@ std::vector<Eigen::Vector3d> makeCloud(FuzzedDataProvider& in, std::size_t max_p
       const int nb = in.ConsumeIntegralInRange(1, 12);
       const Eigen::Vector3d o = offsetOf(in);
       for (int b = 0; b < nb; ++b)
-        base.push_back(o + Eigen::Vector3d(0.1 * in.ConsumeIntegral<std::int8_t>(), 0.1 * in.ConsumeIntegral<std::int8_t>(),
+        base.push_back(o + Eigen::Vector3d(0.1 * in.ConsumeIntegral<std::int8_t>(),
+                                           0.1 * in.ConsumeIntegral<std::int8_t>(),
                                            0.1 * in.ConsumeIntegral<std::int8_t>()));
       const std::size_t n = in.ConsumeIntegralInRange<std::size_t>(1, max_points);
       const double jitter = in.ConsumeBool() ? 0.0 : in.ConsumeFloatingPointInRange(0.0, 1e-3);
@@ -162,7 +166,8 @@ std::vector<Eigen::Vector3d> makeCloud(FuzzedDataProvider& in, std::size_t max_p
       const double scale = in.ConsumeFloatingPointInRange(1e-4, 10.0);
       const Eigen::Vector3d o = offsetOf(in);
       while (pts.size() < max_points && in.remaining_bytes() >= 6)
-        pts.push_back(o + scale * Eigen::Vector3d(in.ConsumeIntegral<std::int16_t>(), in.ConsumeIntegral<std::int16_t>(),
+        pts.push_back(o + scale * Eigen::Vector3d(in.ConsumeIntegral<std::int16_t>(),
+                                                  in.ConsumeIntegral<std::int16_t>(),
                                                   in.ConsumeIntegral<std::int16_t>()));
       break;
     }
@@ -177,12 +182,14 @@ void checkMap(const surfel_nav::SurfelMap& map, const surfel_nav::SurfelMapParam
   std::size_t traversable = 0;
   for (const surfel_nav::Surfel& s : map.surfels()) {
     if (!s.center.allFinite()) fail("a non-finite surfel centre");
-    if (!(s.cost >= 0.f && s.cost <= static_cast<float>(M) * 1.0001f)) fail("a cost outside [0, M]: " + std::to_string(s.cost));
+    if (!(s.cost >= 0.f && s.cost <= static_cast<float>(M) * 1.0001f))
+      fail("a cost outside [0, M]: " + std::to_string(s.cost));
     if (!std::isfinite(s.tilt_deg) || !std::isfinite(s.roughness_m) || !std::isfinite(s.height_diff_m) ||
         !std::isfinite(s.clearance_m))
       fail("a non-finite critic");
     if (!(s.failed & surfel_nav::kTooFewPoints)) {
-      if (!(std::abs(s.normal.norm() - 1.f) < 1e-3f) || s.normal.z() < 0.f) fail("a normal that is not unit and upward");
+      if (!(std::abs(s.normal.norm() - 1.f) < 1e-3f) || s.normal.z() < 0.f)
+        fail("a normal that is not unit and upward");
     } else if (s.cost != static_cast<float>(M)) {
       fail("a too-few-points surfel whose cost is not M");
     }

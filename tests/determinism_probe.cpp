@@ -49,11 +49,12 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string out = argv[1];
-  const Eigen::Vector3d offset = argc == 6 ? Eigen::Vector3d(std::atof(argv[3]), std::atof(argv[4]), std::atof(argv[5]))
-                                           : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d offset =
+      argc == 6 ? Eigen::Vector3d(std::atof(argv[3]), std::atof(argv[4]), std::atof(argv[5])) : Eigen::Vector3d::Zero();
   try {
     auto pts = surfel_nav::test::heightField(
-        -12, 12, -12, 12, 0.1, [](double x, double y) { return 0.8 * std::sin(x / 3.0) * std::cos(y / 4.0); }, 0.01, 11);
+        -12, 12, -12, 12, 0.1, [](double x, double y) { return 0.8 * std::sin(x / 3.0) * std::cos(y / 4.0); }, 0.01,
+        11);
     for (auto& p : pts) p += offset;
     surfel_nav::SurfelMapParams params;
     params.num_threads = std::atoi(argv[2]);

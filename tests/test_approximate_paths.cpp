@@ -160,7 +160,8 @@ TEST(RRTConnectApproximate, IsTheStartTreeNodeNearestTheGoal) {
       EXPECT_NEAR(r.goal_gap_m, best_start, kTol) << who;
     } else {
       // Only when no start-tree node is nearer the goal than the start itself.
-      EXPECT_NEAR(best_start, (r.start.pose.head<3>() - r.goal.pose.head<3>()).norm(), kTol) << who << ": " << r.message;
+      EXPECT_NEAR(best_start, (r.start.pose.head<3>() - r.goal.pose.head<3>()).norm(), kTol)
+          << who << ": " << r.message;
     }
   }
 }
@@ -180,7 +181,8 @@ TEST(PlanToolApproximate, PathCsvBeginsAtTheStart) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string cloud = (dir / "steep.pcd").string(), map_dir = (dir / "map").string();
-  ASSERT_EQ(run(SURFEL_NAV_SCENE_TOOL, {"--scene", kScene, "--out", cloud}, dir / "scene"), 0) << readFile(dir / "scene.err");
+  ASSERT_EQ(run(SURFEL_NAV_SCENE_TOOL, {"--scene", kScene, "--out", cloud}, dir / "scene"), 0)
+      << readFile(dir / "scene.err");
   ASSERT_EQ(run(SURFEL_NAV_MAP_TOOL, {"--cloud", cloud, "--out", map_dir, "--image-size", "200"}, dir / "map"), 0)
       << readFile(dir / "map.err");
   const SceneQuery& q = unsolvableQuery();
@@ -225,7 +227,8 @@ TEST(PlanToolApproximate, PathCsvBeginsAtTheStart) {
     const Eigen::Vector3d start(st["x"].get<double>(), st["y"].get<double>(), st["z"].get<double>());
     const Eigen::Vector3d goal(gl["x"].get<double>(), gl["y"].get<double>(), gl["z"].get<double>());
     // summary.json rounds to 4 decimals, path.csv to 6.
-    EXPECT_LT((a.head<3>() - start).norm(), 1e-3) << "seed " << seed << ": path.csv begins at " << first << ", start " << start.transpose();
+    EXPECT_LT((a.head<3>() - start).norm(), 1e-3)
+        << "seed " << seed << ": path.csv begins at " << first << ", start " << start.transpose();
     EXPECT_GT((a.head<3>() - goal).norm(), 1.0) << "seed " << seed << ": path.csv begins at the goal " << first;
     EXPECT_NEAR(s["goal_gap_m"].get<double>(), (b.head<3>() - goal).norm(), 1e-3) << "seed " << seed;
   }

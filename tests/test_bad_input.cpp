@@ -36,13 +36,18 @@ TEST(BadInput, EmptyCloud) {
 
 TEST(BadInput, AllPointsNonFinite) {
   test::expectThrowsWith<CloudError>("all points NaN or Inf",
-                                     [] { SurfelMap::build({{kNaN, 0, 0}, {0, kInf, 0}, {1, 1, -kInf}}); },
+                                     [] {
+                                       SurfelMap::build({{kNaN, 0, 0}, {0, kInf, 0}, {1, 1, -kInf}});
+                                     },
                                      {"NaN or Inf"});
 }
 
 TEST(BadInput, FewerPointsThanAPlaneNeeds) {
   test::expectThrowsWith<CloudError>("two finite points",
-                                     [] { SurfelMap::build({{0, 0, 0}, {1, 0, 0}, {kNaN, 0, 0}}); }, {"at least 3"});
+                                     [] {
+                                       SurfelMap::build({{0, 0, 0}, {1, 0, 0}, {kNaN, 0, 0}});
+                                     },
+                                     {"at least 3"});
 }
 
 TEST(BadInput, CollinearOrIdenticalPoints) {
@@ -65,8 +70,8 @@ TEST(BadInput, NonPositiveLengths) {
     for (const double v : {0.0, -0.2, kNaN}) {
       SurfelMapParams p;
       set(p, v);
-      test::expectThrowsWith<ParameterError>(name + " = " + std::to_string(v),
-                                             [&] { SurfelMap::build(pts, p); }, {name});
+      test::expectThrowsWith<ParameterError>(name + " = " + std::to_string(v), [&] { SurfelMap::build(pts, p); },
+                                             {name});
     }
   SurfelMapParams p;
   p.elevation_m = -1.0;
@@ -98,16 +103,16 @@ TEST(BadInput, WeightsAllZeroOrNegative) {
 
 TEST(BadInput, MissingUnreadableOrMalformedCloudFiles) {
   test::expectThrowsWith<IoError>("missing .pcd", [] { loadCloud("/nonexistent/cloud.pcd"); }, {"No such file"});
-  test::expectThrowsWith<IoError>("missing .ply, buildMapFromFile",
-                                  [] { buildMapFromFile("/nonexistent/cloud.ply"); }, {"No such file"});
+  test::expectThrowsWith<IoError>("missing .ply, buildMapFromFile", [] { buildMapFromFile("/nonexistent/cloud.ply"); },
+                                  {"No such file"});
   test::expectThrowsWith<IoError>("a directory", [] { loadCloud(fs::temp_directory_path().string()); }, {"directory"});
-  test::expectThrowsWith<IoError>("unknown extension .xyz",
-                                  [] { loadCloud(writeFile("cloud.xyz", "1 2 3\n")); }, {"extension"});
+  test::expectThrowsWith<IoError>("unknown extension .xyz", [] { loadCloud(writeFile("cloud.xyz", "1 2 3\n")); },
+                                  {"extension"});
   test::expectThrowsWith<IoError>("garbage .pcd",
                                   [] { loadCloud(writeFile("garbage.pcd", "this is not a point cloud\n\x01\x02")); },
                                   {"malformed"});
-  test::expectThrowsWith<IoError>("garbage .ply",
-                                  [] { loadCloud(writeFile("garbage.ply", "ply\nformat nonsense\n")); }, {"malformed"});
+  test::expectThrowsWith<IoError>("garbage .ply", [] { loadCloud(writeFile("garbage.ply", "ply\nformat nonsense\n")); },
+                                  {"malformed"});
   const std::string header =
       "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1000\nHEIGHT 1\n"
       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000\nDATA binary\n";
@@ -116,15 +121,15 @@ TEST(BadInput, MissingUnreadableOrMalformedCloudFiles) {
   const std::string no_xyz =
       "# .PCD v0.7\nVERSION 0.7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\n"
       "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3\n";
-  test::expectThrowsWith<IoError>("a .pcd without x y z",
-                                  [&] { loadCloud(writeFile("noxyz.pcd", no_xyz)); }, {"no 'x' field"});
+  test::expectThrowsWith<IoError>("a .pcd without x y z", [&] { loadCloud(writeFile("noxyz.pcd", no_xyz)); },
+                                  {"no 'x' field"});
 }
 
 TEST(BadInput, TruncatedOrHostileCloudFilesNameTheProblem) {
-  test::expectThrowsWith<IoError>("empty .pcd",
-                                  [] { loadCloud(writeFile("empty.pcd", "")); }, {"malformed PCD header"});
-  test::expectThrowsWith<IoError>("empty .ply",
-                                  [] { loadCloud(writeFile("empty.ply", "")); }, {"malformed PLY header"});
+  test::expectThrowsWith<IoError>("empty .pcd", [] { loadCloud(writeFile("empty.pcd", "")); },
+                                  {"malformed PCD header"});
+  test::expectThrowsWith<IoError>("empty .ply", [] { loadCloud(writeFile("empty.ply", "")); },
+                                  {"malformed PLY header"});
   test::expectThrowsWith<IoError>("binary garbage .ply",
                                   [] { loadCloud(writeFile("binary.ply", std::string("\0\xff\x01ply\n", 6))); },
                                   {"malformed"});
@@ -135,8 +140,8 @@ TEST(BadInput, TruncatedOrHostileCloudFilesNameTheProblem) {
                                   [&] { loadCloud(writeFile("cut.pcd", header + std::string(100, '\0'))); },
                                   {"truncated: header says 1000 points, data holds 8"});
   const std::string ascii = "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\n1 2 3\n1 2 x\n";
-  test::expectThrowsWith<IoError>("ascii .pcd with a word",
-                                  [&] { loadCloud(writeFile("word.pcd", ascii)); }, {"line 7: 'x' is not a number"});
+  test::expectThrowsWith<IoError>("ascii .pcd with a word", [&] { loadCloud(writeFile("word.pcd", ascii)); },
+                                  {"line 7: 'x' is not a number"});
   const std::string ply =
       "ply\nformat binary_little_endian 1.0\nelement vertex 5\nproperty float x\nproperty float y\n"
       "property float z\nend_header\n";
@@ -155,9 +160,8 @@ TEST(BadInput, TruncatedOrHostileCloudFilesNameTheProblem) {
 
 TEST(BadInput, BadSavedMaps) {
   test::expectThrowsWith<IoError>("missing map", [] { loadMap("/nonexistent/map.surfels"); }, {"No such file"});
-  test::expectThrowsWith<IoError>("not a map",
-                                  [] { loadMap(writeFile("junk.surfels", "hello world, not a map at all")); },
-                                  {"bad magic"});
+  test::expectThrowsWith<IoError>(
+      "not a map", [] { loadMap(writeFile("junk.surfels", "hello world, not a map at all")); }, {"bad magic"});
   const SurfelMap map = SurfelMap::build(test::flatPlane(1.0));
   const std::string path = writeFile("good.surfels", "");
   saveMap(map, path);
@@ -166,20 +170,19 @@ TEST(BadInput, BadSavedMaps) {
     std::ifstream in(path, std::ios::binary);
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
-  test::expectThrowsWith<IoError>("map cut in half",
-                                  [&] { loadMap(writeFile("cut.surfels", bytes.substr(0, bytes.size() / 2))); },
-                                  {"checksum"});
+  test::expectThrowsWith<IoError>(
+      "map cut in half", [&] { loadMap(writeFile("cut.surfels", bytes.substr(0, bytes.size() / 2))); }, {"checksum"});
   std::string flipped = bytes;
   flipped[bytes.size() / 2] ^= 0x5a;
-  test::expectThrowsWith<IoError>("map with a flipped byte",
-                                  [&] { loadMap(writeFile("flip.surfels", flipped)); }, {"checksum"});
+  test::expectThrowsWith<IoError>("map with a flipped byte", [&] { loadMap(writeFile("flip.surfels", flipped)); },
+                                  {"checksum"});
 }
 
 TEST(BadInput, MemoryLimitIsCheckedUpFront) {
   SurfelMapParams p;
   p.memory_limit_bytes = 1 << 20;  // 1 MiB
-  test::expectThrowsWith<CloudError>("over the memory limit",
-                                     [&] { SurfelMap::build(test::flatPlane(5.0), p); }, {"would need about"});
+  test::expectThrowsWith<CloudError>("over the memory limit", [&] { SurfelMap::build(test::flatPlane(5.0), p); },
+                                     {"would need about"});
 }
 
 }  // namespace

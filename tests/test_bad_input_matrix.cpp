@@ -117,7 +117,7 @@ TEST(BadInputMatrix, MemoryLimitIsRefusedUpFrontSayingHowMuch) {
 // ---- parameters ---------------------------------------------------------------------------------------------
 
 struct ParamCase {
-  std::string name;   ///< what the message must name
+  std::string name;  ///< what the message must name
   std::function<void(SurfelMapParams&)> set;
 };
 
@@ -128,13 +128,20 @@ std::vector<ParamCase> badMapParams() {
       cases.push_back({name, [ref, v](SurfelMapParams& p) { ref(p) = v; }});
     if (!zero_ok) cases.push_back({name, [ref](SurfelMapParams& p) { ref(p) = 0.0; }});
   };
-  lengths("sampling_voxel_m", [](SurfelMapParams& p) -> double& { return p.sampling_voxel_m; }, false);
-  lengths("neighbor_radius_m", [](SurfelMapParams& p) -> double& { return p.neighbor_radius_m; }, false);
-  lengths("waffle_step_m", [](SurfelMapParams& p) -> double& { return p.waffle_step_m; }, false);
-  lengths("volume_thickness_m", [](SurfelMapParams& p) -> double& { return p.volume_thickness_m; }, false);
-  lengths("ransac_threshold_m", [](SurfelMapParams& p) -> double& { return p.ransac_threshold_m; }, false);
-  lengths("elevation_m", [](SurfelMapParams& p) -> double& { return p.elevation_m; }, true);
-  lengths("voxel_leaf_m", [](SurfelMapParams& p) -> double& { return p.preprocess.voxel_leaf_m; }, true);
+  lengths(
+      "sampling_voxel_m", [](SurfelMapParams& p) -> double& { return p.sampling_voxel_m; }, false);
+  lengths(
+      "neighbor_radius_m", [](SurfelMapParams& p) -> double& { return p.neighbor_radius_m; }, false);
+  lengths(
+      "waffle_step_m", [](SurfelMapParams& p) -> double& { return p.waffle_step_m; }, false);
+  lengths(
+      "volume_thickness_m", [](SurfelMapParams& p) -> double& { return p.volume_thickness_m; }, false);
+  lengths(
+      "ransac_threshold_m", [](SurfelMapParams& p) -> double& { return p.ransac_threshold_m; }, false);
+  lengths(
+      "elevation_m", [](SurfelMapParams& p) -> double& { return p.elevation_m; }, true);
+  lengths(
+      "voxel_leaf_m", [](SurfelMapParams& p) -> double& { return p.preprocess.voxel_leaf_m; }, true);
   cases.push_back({"disc_radius_m", [](SurfelMapParams& p) { p.disc_radius_m = kNaN; }});
   cases.push_back({"surface_reach_m", [](SurfelMapParams& p) { p.surface_reach_m = kInf; }});
   cases.push_back({"surface_reach_m", [](SurfelMapParams& p) { p.surface_reach_m = 1e300; }});  // an inf float cell
@@ -231,34 +238,54 @@ TEST(BadInputMatrix, CloudFilesThatCannotBeReadNameFileAndReason) {
       {"no extension", writeFile("cloud", "1 2 3\n"), {"unknown extension"}},
       {"empty pcd", writeFile("empty.pcd", ""), {"empty.pcd", "malformed PCD header"}},
       {"empty ply", writeFile("empty.ply", ""), {"empty.ply", "malformed PLY header"}},
-      {"garbage pcd", writeFile("garbage.pcd", std::string("\x7f" "ELF\x02\x01\x01\0\0", 9)), {"malformed PCD header"}},
+      {"garbage pcd",
+       writeFile("garbage.pcd", std::string("\x7f"
+                                            "ELF\x02\x01\x01\0\0",
+                                            9)),
+       {"malformed PCD header"}},
       {"unknown keyword", writeFile("kw.pcd", "VERSION 0.7\nFOO 1\n"), {"line 2", "unknown keyword 'FOO'"}},
       {"no data line", writeFile("nodata.pcd", pcd_head + "WIDTH 1\nPOINTS 1\n"), {"no DATA line"}},
       {"bad encoding", writeFile("enc.pcd", pcd_head + "WIDTH 1\nDATA zip\n"), {"DATA must be"}},
-      {"truncated binary", writeFile("cut.pcd", pcd_head + "WIDTH 100\nPOINTS 100\nDATA binary\n" + std::string(30, '\0')),
+      {"truncated binary",
+       writeFile("cut.pcd", pcd_head + "WIDTH 100\nPOINTS 100\nDATA binary\n" + std::string(30, '\0')),
        {"truncated", "100 points", "holds 2"}},
-      {"ascii word", writeFile("word.pcd", pcd_head + "POINTS 2\nDATA ascii\n1 2 3\n1 2 zz\n"),
+      {"ascii word",
+       writeFile("word.pcd", pcd_head + "POINTS 2\nDATA ascii\n1 2 3\n1 2 zz\n"),
        {"line 9", "'zz' is not a number"}},
-      {"no x field", writeFile("noxyz.pcd", "FIELDS a y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+      {"no x field",
+       writeFile("noxyz.pcd", "FIELDS a y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
        {"no 'x' field"}},
-      {"integer x", writeFile("intx.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE I F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
+      {"integer x",
+       writeFile("intx.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE I F F\nPOINTS 1\nDATA ascii\n1 2 3\n"),
        {"'x' is not float"}},
       {"width x height", writeFile("wh.pcd", pcd_head + "WIDTH 2\nHEIGHT 2\nPOINTS 3\nDATA ascii\n"), {"POINTS is 3"}},
-      {"ply no format", writeFile("nofmt.ply", "ply\nelement vertex 1\nproperty float x\nend_header\n"), {"no format line"}},
+      {"ply no format",
+       writeFile("nofmt.ply", "ply\nelement vertex 1\nproperty float x\nend_header\n"),
+       {"no format line"}},
       {"ply bad format", writeFile("fmt.ply", "ply\nformat nonsense 1.0\n"), {"unknown format 'nonsense'"}},
-      {"ply no vertex", writeFile("nov.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n"), {"no 'vertex' element"}},
-      {"ply no z", writeFile("noz.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
-                                        "end_header\n1 2\n"),
+      {"ply no vertex",
+       writeFile("nov.ply", "ply\nformat ascii 1.0\nelement face 0\nend_header\n"),
+       {"no 'vertex' element"}},
+      {"ply no z",
+       writeFile("noz.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+                 "end_header\n1 2\n"),
        {"no 'z' property"}},
-      {"ply truncated", writeFile("cut.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 9\nproperty float x\n"
-                                             "property float y\nproperty float z\nend_header\n" + std::string(24, '\0')),
+      {"ply truncated",
+       writeFile("cut.ply",
+                 "ply\nformat binary_little_endian 1.0\nelement vertex 9\nproperty float x\n"
+                 "property float y\nproperty float z\nend_header\n" +
+                     std::string(24, '\0')),
        {"truncated", "9 vertices", "holds 2"}},
-      {"ply huge count", writeFile("huge.ply", "ply\nformat ascii 1.0\nelement vertex 18446744073709551615\n"
-                                               "property float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n"),
+      {"ply huge count",
+       writeFile("huge.ply",
+                 "ply\nformat ascii 1.0\nelement vertex 18446744073709551615\n"
+                 "property float x\nproperty float y\nproperty float z\nend_header\n1 2 3\n"),
        {"truncated"}},
   };
   for (const Case& c : cases) {
-    test::expectThrowsWith<IoError>("loadCloud " + c.what, [&] { loadCloud(c.path); }, c.needles);
+    test::expectThrowsWith<IoError>(
+        "loadCloud " + c.what, [&] { loadCloud(c.path); }, c.needles);
     test::expectThrowsWith<IoError>("fromFile " + c.what, [&] { buildMapFromFile(c.path); }, {});
   }
 }
@@ -324,23 +351,33 @@ TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
       {"empty", writeFile("empty.surfels", ""), {"bad magic"}},
       {"a cloud", writeFile("cloud.surfels", "ply\nformat ascii 1.0\n"), {"bad magic"}},
       {"truncated", writeFile("cut.surfels", bytes.substr(0, bytes.size() - 100)), {"checksum"}},
-      {"a flipped byte", writeFile("flip.surfels", [&] {
-         std::string b = bytes;
-         b[kFirstSurfelOffset + 3] ^= 0x10;
-         return b;
-       }()), {"checksum"}},
+      {"a flipped byte",
+       writeFile("flip.surfels",
+                 [&] {
+                   std::string b = bytes;
+                   b[kFirstSurfelOffset + 3] ^= 0x10;
+                   return b;
+                 }()),
+       {"checksum"}},
       {"another version", writeFile("v99.surfels", forged(bytes, kVersionOffset, &version, 4)), {"version 99"}},
-      {"invalid parameters", writeFile("ds.surfels", forged(bytes, kSamplingVoxelOffset, &bad_ds, 8)),
+      {"invalid parameters",
+       writeFile("ds.surfels", forged(bytes, kSamplingVoxelOffset, &bad_ds, 8)),
        {"invalid parameters", "sampling_voxel_m"}},
-      {"surfel count beyond the file", writeFile("count.surfels", forged(bytes, kSurfelCountOffset, &too_many, 8)),
+      {"surfel count beyond the file",
+       writeFile("count.surfels", forged(bytes, kSurfelCountOffset, &too_many, 8)),
        {"surfel count exceeds the file size"}},
-      {"NaN surfel centre", writeFile("nan.surfels", forged(bytes, kFirstSurfelOffset, &nan, 8)), {"non-finite surfel"}},
-      {"negative headroom", writeFile("headroom.surfels", forged(bytes, kFirstSurfelOffset + 61, &minus_one, 4)),
+      {"NaN surfel centre",
+       writeFile("nan.surfels", forged(bytes, kFirstSurfelOffset, &nan, 8)),
+       {"non-finite surfel"}},
+      {"negative headroom",
+       writeFile("headroom.surfels", forged(bytes, kFirstSurfelOffset + 61, &minus_one, 4)),
        {"headroom"}},
-      {"unknown critic flag", writeFile("flags.surfels", forged(bytes, kFirstSurfelOffset + 60, &unknown_flag, 1)),
+      {"unknown critic flag",
+       writeFile("flags.surfels", forged(bytes, kFirstSurfelOffset + 60, &unknown_flag, 1)),
        {"unknown surfel critic flags"}},
       // Finite but impossible surfels (what a built map never holds): a query on them would be meaningless.
-      {"surfel centre 1e300 m away", writeFile("far.surfels", forged(bytes, kFirstSurfelOffset, &far, 8)),
+      {"surfel centre 1e300 m away",
+       writeFile("far.surfels", forged(bytes, kFirstSurfelOffset, &far, 8)),
        {"outside the map's local frame"}},
       {"normal of length 2", writeFile("n2.surfels", forged(bytes, kNormalOffset, &two_up, 12)), {"normal"}},
       {"normal pointing down", writeFile("ndown.surfels", forged(bytes, kNormalOffset, &down, 12)), {"normal"}},
@@ -351,7 +388,8 @@ TEST(BadInputMatrix, SavedMapsThatCannotBeLoadedSayWhy) {
   for (const Case& c : cases) {
     std::vector<std::string> needles = c.needles;
     needles.push_back(c.path);
-    test::expectThrowsWith<IoError>(c.what, [&] { loadMap(c.path); }, needles);
+    test::expectThrowsWith<IoError>(
+        c.what, [&] { loadMap(c.path); }, needles);
   }
 }
 
@@ -445,10 +483,12 @@ TEST(BadInputMatrix, SaveAndExportRefuseBadTargets) {
                                   {"cost.txt", ".pcd or .ply"});
   test::expectThrowsWith<IoError>("export: no such directory", [&] { exportCostCloud(map, "/nonexistent/cost.ply"); },
                                   {"/nonexistent/cost.ply"});
-  test::expectThrowsWith<IoError>("export: target is a directory", [&] {
-    fs::create_directories(scratch("cost_dir.pcd"));
-    exportCostCloud(map, scratch("cost_dir.pcd"));
-  }, {"cost_dir.pcd"});
+  test::expectThrowsWith<IoError>("export: target is a directory",
+                                  [&] {
+                                    fs::create_directories(scratch("cost_dir.pcd"));
+                                    exportCostCloud(map, scratch("cost_dir.pcd"));
+                                  },
+                                  {"cost_dir.pcd"});
   EXPECT_FALSE(fs::exists("/proc/surfel_nav_test.surfels"));
   expectNoTemporaries(scratchDir());
 }
@@ -625,9 +665,8 @@ TEST(BadInputMatrix, PlannerConstructionRefusesBadRobotsAndOptions) {
   ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
   const auto map = std::make_shared<const SurfelMap>(smallMap());
   test::expectThrowsWith<ParameterError>("null map", [] { SurfelPlanner(nullptr, RobotModel{}); }, {"null"});
-  test::expectThrowsWith<ParameterError>("empty map",
-                                         [] { SurfelPlanner(std::make_shared<const SurfelMap>(), RobotModel{}); },
-                                         {"empty"});
+  test::expectThrowsWith<ParameterError>(
+      "empty map", [] { SurfelPlanner(std::make_shared<const SurfelMap>(), RobotModel{}); }, {"empty"});
   struct OptCase {
     std::string name;
     std::function<void(PlannerOptions&)> set;
@@ -744,13 +783,25 @@ TEST(BadInputMatrix, SnapAndPlanRefuseImpossibleQueriesSayingWhy) {
   SurfelPlanner planner(map, tall, opt);
   const Eigen::Vector4d open(2.5, 2.5, 0.2, 0.0), under(0.0, 0.0, 0.2, 0.0);
   EXPECT_NO_THROW(planner.snap(open));
-  test::expectThrowsWith<PlanningError>("NaN pose", [&] { planner.snap({kNaN, 0, 0, 0}, "start"); },
+  test::expectThrowsWith<PlanningError>("NaN pose",
+                                        [&] {
+                                          planner.snap({kNaN, 0, 0, 0}, "start");
+                                        },
                                         {"start", "non-finite"});
-  test::expectThrowsWith<PlanningError>("Inf yaw", [&] { planner.snap({0, 0, 0.2, kInf}, "goal"); },
+  test::expectThrowsWith<PlanningError>("Inf yaw",
+                                        [&] {
+                                          planner.snap({0, 0, 0.2, kInf}, "goal");
+                                        },
                                         {"goal", "non-finite"});
-  test::expectThrowsWith<PlanningError>("off the map", [&] { planner.snap({40, 40, 0, 0}, "start"); },
+  test::expectThrowsWith<PlanningError>("off the map",
+                                        [&] {
+                                          planner.snap({40, 40, 0, 0}, "start");
+                                        },
                                         {"start", "not within 1 m", "nearest traversable surface is", "m away"});
-  test::expectThrowsWith<PlanningError>("far above", [&] { planner.snap({2.5, 2.5, 25, 0}, "goal"); },
+  test::expectThrowsWith<PlanningError>("far above",
+                                        [&] {
+                                          planner.snap({2.5, 2.5, 25, 0}, "goal");
+                                        },
                                         {"goal", "not within"});
   // The ground under the 0.8 m ceiling has no headroom for the 1 m robot: refused with that reason, not moved
   // onto the ceiling's top 0.8 m above (within the 1 m snap tolerance).
@@ -759,12 +810,15 @@ TEST(BadInputMatrix, SnapAndPlanRefuseImpossibleQueriesSayingWhy) {
   test::expectThrowsWith<PlanningError>("plan: start", [&] { planner.plan(under, open); }, {"start"});
   test::expectThrowsWith<PlanningError>("plan: goal", [&] { planner.plan(open, {kNaN, 0, 0, 0}); }, {"goal"});
   // Non-traversable ground: a robot that accepts no tilt at all on a slightly tilted plane.
-  const auto slope = std::make_shared<const SurfelMap>(SurfelMap::build(
-      test::heightField(-2, 2, -2, 2, 0.05, [](double x, double) { return 0.2 * x; })));
+  const auto slope = std::make_shared<const SurfelMap>(
+      SurfelMap::build(test::heightField(-2, 2, -2, 2, 0.05, [](double x, double) { return 0.2 * x; })));
   RobotModel flat_only;
   flat_only.critics.tilt_deg = {0.0, 1.0};
   SurfelPlanner refuses(slope, flat_only, opt);
-  test::expectThrowsWith<PlanningError>("non-traversable", [&] { refuses.snap({0, 0, 0.2, 0}, "goal"); },
+  test::expectThrowsWith<PlanningError>("non-traversable",
+                                        [&] {
+                                          refuses.snap({0, 0, 0.2, 0}, "goal");
+                                        },
                                         {"goal", "non-traversable", "tilt", "no traversable surface"});
 }
 

@@ -99,18 +99,21 @@ TEST(PcdReader, AsciiWithCommentsCrLfExtraFieldsAndNaN) {
 
 TEST(PcdReader, OlderHeadersAndOrganizedClouds) {
   // v0.5 style: COLUMNS, no TYPE (floats by size), no COUNT, no VIEWPOINT.
-  auto pts = load("v5.pcd", "VERSION .5\nCOLUMNS x y z\nSIZE 4 4 8\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6");
+  auto pts =
+      load("v5.pcd", "VERSION .5\nCOLUMNS x y z\nSIZE 4 4 8\nWIDTH 2\nHEIGHT 1\nPOINTS 2\nDATA ascii\n1 2 3\n4 5 6");
   ASSERT_EQ(pts.size(), 2u);
   EXPECT_EQ(pts[1], Eigen::Vector3d(4, 5, 6));
   // Organized 2 x 2 without POINTS; POINTS without WIDTH.
-  pts = load("org.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nDATA ascii\n1 1 1\n2 2 2\n3 3 3\n4 4 4\n");
+  pts = load("org.pcd",
+             "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 2\nDATA ascii\n1 1 1\n2 2 2\n3 3 3\n4 4 4\n");
   ASSERT_EQ(pts.size(), 4u);
   EXPECT_EQ(pts[3], Eigen::Vector3d(4, 4, 4));
   pts = load("nowidth.pcd", "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\n7 8 9\n");
   ASSERT_EQ(pts.size(), 1u);
   EXPECT_TRUE(load("empty.pcd", pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", 0, "binary")).empty());
-  EXPECT_TRUE(load("emptyz.pcd", pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", 0, "binary_compressed") +
-                                     compressedBlock("", 0)).empty());
+  EXPECT_TRUE(
+      load("emptyz.pcd", pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", 0, "binary_compressed") + compressedBlock("", 0))
+          .empty());
 }
 
 /// Binary records of fields: x (F 8), pad (U 1 x 3), y (F 4), rgb (U 4), z (F 4), normal (F 4 x 3).
@@ -129,8 +132,8 @@ const std::string kMixedSizes = "8 1 4 4 4 4", kMixedTypes = "F U F U F F", kMix
 
 TEST(PcdReader, BinaryWithMixedFieldTypesAndPadding) {
   const std::string data = mixedRecord(612345.0078125, -1.5f, 2.25f) + mixedRecord(-3, 4, 5);
-  const auto pts = load("mixed.pcd", pcdHeader(kMixedFields, kMixedSizes, kMixedTypes, kMixedCounts, 2, "binary") + data +
-                                         "trailing bytes are ignored");
+  const auto pts = load("mixed.pcd", pcdHeader(kMixedFields, kMixedSizes, kMixedTypes, kMixedCounts, 2, "binary") +
+                                         data + "trailing bytes are ignored");
   ASSERT_EQ(pts.size(), 2u);
   EXPECT_EQ(pts[0], Eigen::Vector3d(612345.0078125, -1.5, 2.25));
   EXPECT_EQ(pts[1], Eigen::Vector3d(-3, 4, 5));
@@ -157,11 +160,11 @@ TEST(PcdReader, LzfBackReferences) {
     put<float>(s, v);
     return s;
   };
-  const std::string lzf = literal(1) + std::string("\xE0\x03\x03", 3) +  // long: length 7 + 3 + 2 = 12, back 4
+  const std::string lzf = literal(1) + std::string("\xE0\x03\x03", 3) +      // long: length 7 + 3 + 2 = 12, back 4
                           literal(2) + std::string("\xC0\x03\x40\x03", 4) +  // 8 bytes, then 4 bytes
                           literal(3) + std::string("\xE0\x03\x03", 3);
-  const auto pts = load("lzf.pcd", pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", 4, "binary_compressed") +
-                                       compressedBlock(lzf, 48));
+  const auto pts =
+      load("lzf.pcd", pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", 4, "binary_compressed") + compressedBlock(lzf, 48));
   ASSERT_EQ(pts.size(), 4u);
   for (const auto& p : pts) EXPECT_EQ(p, Eigen::Vector3d(1, 2, 3));
 }
@@ -235,13 +238,15 @@ TEST(PcdReader, TruncatedOrBadData) {
   EXPECT_EQ(load("ok.pcd", z + compressedBlock(soa, 24)).size(), 2u);
   expectIoError("z1.pcd", z + std::string("\x05\0\0", 3), "truncated: binary_compressed data lacks its two sizes");
   expectIoError("z2.pcd", z + compressedBlock(soa, 25), "uncompressed size 25 is not 2 points of 12 bytes");
-  expectIoError("z3.pcd", z + compressedBlock(soa, 24).substr(0, 20), "truncated: compressed data of 25 bytes, the file holds 12");
+  expectIoError("z3.pcd", z + compressedBlock(soa, 24).substr(0, 20),
+                "truncated: compressed data of 25 bytes, the file holds 12");
   expectIoError("z4.pcd", z + compressedBlock(soa.substr(0, 20), 24), "corrupt LZF stream");
   expectIoError("z5.pcd", z + compressedBlock(std::string("\x40\x00", 2) + soa, 24), "corrupt LZF stream");
   expectIoError("z6.pcd", z + compressedBlock(soa + std::string("\x00\x01", 2), 24), "corrupt LZF stream");
   expectIoError("z7.pcd", z + compressedBlock(std::string("\xE0", 1), 24), "corrupt LZF stream");
   const std::string big = pcdHeader("x y z", "4 4 4", "F F F", "1 1 1", 100000000, "binary_compressed");
-  expectIoError("z8.pcd", big + compressedBlock(std::string("\x00\x01", 2), 1200000000), "2 compressed bytes cannot expand");
+  expectIoError("z8.pcd", big + compressedBlock(std::string("\x00\x01", 2), 1200000000),
+                "2 compressed bytes cannot expand");
   const std::string over = "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nWIDTH 1000000000000000000\nDATA binary_compressed\n";
   expectIoError("z9.pcd", over + compressedBlock("", 0), "uncompressed size 0 is not");
 }
@@ -271,7 +276,8 @@ TEST(PlyReader, AsciiWithListsAndElementsAroundTheVertices) {
 /// Binary PLY: 2 faces (list), then 3 vertices (int16 x, list, float y, uint8 pad, double z).
 std::string binaryPly(bool big, std::uint64_t vertices = 3) {
   std::string s = std::string("ply\r\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                  " 1.0\r\nelement face 2\r\nproperty list uint8 int32 idx\r\nelement vertex " + std::to_string(vertices) +
+                  " 1.0\r\nelement face 2\r\nproperty list uint8 int32 idx\r\nelement vertex " +
+                  std::to_string(vertices) +
                   "\r\nproperty int16 x\r\nproperty list char short l\r\nproperty float32 y\r\nproperty uint8 p\r\n"
                   "property float64 z\r\nend_header\r\n";
   for (int f = 0; f < 2; ++f) {
@@ -296,8 +302,9 @@ TEST(PlyReader, BinaryOfBothByteOrdersWithListsAndIntegerCoordinates) {
     for (int v = 0; v < 3; ++v) EXPECT_EQ(pts[v], Eigen::Vector3d(-100 * v, 0.5 * v, 612345.25 + v)) << big;
   }
   // Fixed-size vertices (the fast path), big-endian, with an element of no property before them.
-  std::string s = "ply\nformat binary_big_endian 1.0\nelement nothing 99999999999\nelement vertex 2\n"
-                  "property double x\nproperty uint y\nproperty float z\nend_header\n";
+  std::string s =
+      "ply\nformat binary_big_endian 1.0\nelement nothing 99999999999\nelement vertex 2\n"
+      "property double x\nproperty uint y\nproperty float z\nend_header\n";
   for (int v = 0; v < 2; ++v) {
     put<double>(s, 1.25 + v, true);
     put<std::uint32_t>(s, 4000000000u, true);
@@ -336,37 +343,48 @@ TEST(PlyReader, MalformedHeaders) {
        "no 'z' property in element 'vertex' (a cloud needs x, y, z)"},
       {"ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float x\nend_header\n",
        "property 'x' appears twice"},
-      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nend_header\n", "'x' of element 'vertex' is a list"},
+      {"ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nend_header\n",
+       "'x' of element 'vertex' is a list"},
   };
   for (const auto& [text, needle] : cases) expectIoError("bad.ply", text, needle);
 }
 
 TEST(PlyReader, TruncatedOrBadData) {
   const std::string le = binaryPly(false);
-  expectIoError("cut.ply", le.substr(0, le.size() - 1), "truncated: element 'vertex' has 3 records, the data ends in record 2");
+  expectIoError("cut.ply", le.substr(0, le.size() - 1),
+                "truncated: element 'vertex' has 3 records, the data ends in record 2");
   expectIoError("cut2.ply", binaryPly(false, 10), "truncated: header says 10 vertices, data holds");
-  expectIoError("huge.ply", binaryPly(false, 1000000000000000000), "truncated: header says 1000000000000000000 vertices");
+  expectIoError("huge.ply", binaryPly(false, 1000000000000000000),
+                "truncated: header says 1000000000000000000 vertices");
   const std::size_t data = le.find("end_header\r\n") + 12;
-  expectIoError("cutf.ply", le.substr(0, data + 5), "truncated: element 'face' has 2 records, the data ends in record 0");
+  expectIoError("cutf.ply", le.substr(0, data + 5),
+                "truncated: element 'face' has 2 records, the data ends in record 0");
   std::string neg = le;
   neg[data + 26 + 2] = '\xff';  // the list length (char) of vertex 0
   expectIoError("neg.ply", neg, "malformed PLY data: record 0 of element 'vertex' has a negative list length");
-  std::string longlist = "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uint int i\n"
-                         "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  std::string longlist =
+      "ply\nformat binary_little_endian 1.0\nelement face 1\nproperty list uint int i\n"
+      "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
   put<std::uint32_t>(longlist, 0xffffffffu);
-  expectIoError("long.ply", longlist + std::string(100, '\0'), "element 'face' has 1 records, the data ends in record 0");
-  std::string manyfaces = "ply\nformat binary_little_endian 1.0\nelement face 1000000000000000000\n"
-                          "property list uchar int i\nelement vertex 0\nproperty float x\nproperty float y\n"
-                          "property float z\nend_header\n" + std::string(64, '\0');
+  expectIoError("long.ply", longlist + std::string(100, '\0'),
+                "element 'face' has 1 records, the data ends in record 0");
+  std::string manyfaces =
+      "ply\nformat binary_little_endian 1.0\nelement face 1000000000000000000\n"
+      "property list uchar int i\nelement vertex 0\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n" +
+      std::string(64, '\0');
   expectIoError("faces.ply", manyfaces, "truncated: element 'face'");
   // ascii
-  const std::string head = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
-                           "property float z\nend_header\n";  // data on line 8
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n";  // data on line 8
   expectIoError("few.ply", head + "1 2 3\n4 5\n", "truncated: header says 2 vertices, data holds 1");
   expectIoError("word.ply", head + "1 2 3\n\n4 5 six\n", "line 10: 'six' is not a number");
-  const std::string faces = "ply\nformat ascii 1.0\nelement face 1000000000000000000\nproperty list uchar int i\n"
-                            "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
-  expectIoError("af.ply", faces + "3 1 2 3\n2 1 2\n", "truncated: element 'face' has 1000000000000000000 records, the data ends in record 2");
+  const std::string faces =
+      "ply\nformat ascii 1.0\nelement face 1000000000000000000\nproperty list uchar int i\n"
+      "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+  expectIoError("af.ply", faces + "3 1 2 3\n2 1 2\n",
+                "truncated: element 'face' has 1000000000000000000 records, the data ends in record 2");
   expectIoError("al.ply", faces + "-3 1 2 3\n", "line 10: list length '-3' is not a non-negative integer");
   expectIoError("al2.ply", faces + "99999999999999 1 2\n", "the data ends in record 0");
 }

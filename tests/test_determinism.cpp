@@ -40,8 +40,8 @@ std::string runProbe(const std::string& name, int threads, const std::string& of
     return d;
   }();
   const std::string out = (dir / name).string();
-  const std::string cmd = std::string("'") + SURFEL_NAV_DETERMINISM_PROBE + "' '" + out + "' " + std::to_string(threads) +
-                          (offset.empty() ? "" : " " + offset);
+  const std::string cmd = std::string("'") + SURFEL_NAV_DETERMINISM_PROBE + "' '" + out + "' " +
+                          std::to_string(threads) + (offset.empty() ? "" : " " + offset);
   const int rc = std::system(cmd.c_str());
   EXPECT_EQ(rc, 0) << cmd;
   return out;
@@ -121,8 +121,9 @@ TEST(Determinism, UtmOffsetGivesTheSamePathsShifted) {
     ASSERT_EQ(near_path.size(), far_path.size()) << name;
     double worst = 0.0, worst_yaw = 0.0;
     for (std::size_t k = 0; k < near_path.size(); ++k) {
-      worst = std::max({worst, std::abs(far_path[k][0] - dx - near_path[k][0]), std::abs(far_path[k][1] - dy - near_path[k][1]),
-                        std::abs(far_path[k][2] - dz - near_path[k][2])});
+      worst =
+          std::max({worst, std::abs(far_path[k][0] - dx - near_path[k][0]),
+                    std::abs(far_path[k][1] - dy - near_path[k][1]), std::abs(far_path[k][2] - dz - near_path[k][2])});
       worst_yaw = std::max(worst_yaw, std::abs(std::remainder(far_path[k][3] - near_path[k][3], 2 * M_PI)));
     }
     EXPECT_LT(worst, 1e-4) << name << ": largest position difference " << worst << " m";

@@ -39,8 +39,10 @@ std::shared_ptr<const SurfelMap> hillMap() {
 /// Road (z = 0) under a deck at z = 5 spanning x in [-6, 6], y in [-2, 2].
 std::shared_ptr<const SurfelMap> deckMap() {
   static const auto map = [] {
-    auto pts = test::heightField(-12, 12, -12, 12, 0.1, [](double, double) { return 0.0; }, 0.005, 3);
-    const auto deck = test::heightField(-6, 6, -2, 2, 0.1, [](double, double) { return 5.0; }, 0.005, 4);
+    auto pts = test::heightField(
+        -12, 12, -12, 12, 0.1, [](double, double) { return 0.0; }, 0.005, 3);
+    const auto deck = test::heightField(
+        -6, 6, -2, 2, 0.1, [](double, double) { return 5.0; }, 0.005, 4);
     pts.insert(pts.end(), deck.begin(), deck.end());
     return std::make_shared<const SurfelMap>(SurfelMap::build(pts));
   }();
@@ -81,7 +83,8 @@ TEST_P(EveryModel, InterpolationFollowsTheTerrainAndKeepsTheEnds) {
   Fixture f(hillMap(), robot);
   const double de = robot.elevation_m;
   const auto z = [&](double x, double y) {  // elevated layer over the analytic hill: h + d_e / n_z
-    const double gx = 0.9 / 3.0 * std::cos(x / 3.0) * std::cos(y / 4.0), gy = -0.9 / 4.0 * std::sin(x / 3.0) * std::sin(y / 4.0);
+    const double gx = 0.9 / 3.0 * std::cos(x / 3.0) * std::cos(y / 4.0),
+                 gy = -0.9 / 4.0 * std::sin(x / 3.0) * std::sin(y / 4.0);
     return hill(x, y) + de * std::sqrt(1.0 + gx * gx + gy * gy);
   };
   auto a = f.state(-7.0, -5.0, z(-7.0, -5.0), 0.3), b = f.state(6.0, 4.0, z(6.0, 4.0), 1.2);
@@ -124,13 +127,15 @@ INSTANTIATE_TEST_SUITE_P(Models, EveryModel,
 
 /// The SE2 part of a Dubins elevation space, and SE2 states of it.
 struct DubinsSe2 {
-  explicit DubinsSe2(double rho) : f(hillMap(), [rho] {
-                                      RobotModel r;
-                                      r.motion_model = MotionModel::Dubins;
-                                      r.turning_radius_m = rho;
-                                      return r;
-                                    }()),
-                                    se2(f.planner.space()->getSubspace(0)) {}
+  explicit DubinsSe2(double rho)
+      : f(hillMap(),
+          [rho] {
+            RobotModel r;
+            r.motion_model = MotionModel::Dubins;
+            r.turning_radius_m = rho;
+            return r;
+          }()),
+        se2(f.planner.space()->getSubspace(0)) {}
   ob::ScopedState<ob::SE2StateSpace> state(double x, double y, double yaw) const {
     ob::ScopedState<ob::SE2StateSpace> s(se2);
     s->setXY(x, y);
@@ -307,9 +312,8 @@ TEST(SurfelSampling, CostWeightingPrefersLowCost) {
 
 TEST(SurfelSampling, CanBeRestrictedToTheStartRegion) {
   // A plateau 2 m up with vertical walls: no motion connects it to the ground.
-  auto pts = test::heightField(-8, 8, -8, 8, 0.1, [](double x, double y) {
-    return (std::abs(x - 4) < 2 && std::abs(y) < 2) ? 2.0 : 0.0;
-  });
+  auto pts = test::heightField(-8, 8, -8, 8, 0.1,
+                               [](double x, double y) { return (std::abs(x - 4) < 2 && std::abs(y) < 2) ? 2.0 : 0.0; });
   const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
   Fixture f(map);
   const auto& regions = f.planner.traversability().regions();
@@ -327,7 +331,8 @@ TEST(SurfelSampling, CanBeRestrictedToTheStartRegion) {
 }
 
 TEST(Validity, ExplainsWhyAStateIsInvalid) {
-  auto pts = test::heightField(-6, 6, -6, 6, 0.05, [](double x, double) { return x > 2 ? std::tan(test::rad(30)) * (x - 2) : 0.0; });
+  auto pts = test::heightField(-6, 6, -6, 6, 0.05,
+                               [](double x, double) { return x > 2 ? std::tan(test::rad(30)) * (x - 2) : 0.0; });
   // A low slab 0.7 m above the ground over x in [-4, -2]: a ceiling for a 1 m tall robot.
   const auto slab = test::heightField(-4, -2, -1, 1, 0.05, [](double, double) { return 0.7; });
   pts.insert(pts.end(), slab.begin(), slab.end());
@@ -370,8 +375,8 @@ TEST(MotionValidator, RefusesLayerJumpsAndHighSteps) {
   EXPECT_EQ(mv->steps(f.state(-8, 0, 0.2).get(), f.state(-4, 0, 0.2).get()), 80u);
 
   // A 10 cm step: within every critic, but above a robot whose max step is 5 cm.
-  const auto step = std::make_shared<const SurfelMap>(SurfelMap::build(
-      test::heightField(-5, 5, -3, 3, 0.05, [](double x, double) { return x > 0 ? 0.1 : 0.0; })));
+  const auto step = std::make_shared<const SurfelMap>(
+      SurfelMap::build(test::heightField(-5, 5, -3, 3, 0.05, [](double x, double) { return x > 0 ? 0.1 : 0.0; })));
   RobotModel careful;
   careful.max_step_m = 0.05;
   Fixture g(step, careful), h(step);
@@ -389,7 +394,8 @@ TEST(MotionValidator, RefusesLayerJumpsAndHighSteps) {
 }
 
 TEST(CostObjective, IntegratesSurfelCostAlongTheMotion) {
-  auto pts = test::heightField(-6, 6, -3, 3, 0.05, [](double x, double) { return x > 0 ? std::tan(test::rad(10)) * x : 0.0; });
+  auto pts =
+      test::heightField(-6, 6, -3, 3, 0.05, [](double x, double) { return x > 0 ? std::tan(test::rad(10)) * x : 0.0; });
   const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
   Fixture f(map);
   const auto obj = makeObjective(f.si, ObjectiveKind::Cost);
@@ -397,7 +403,8 @@ TEST(CostObjective, IntegratesSurfelCostAlongTheMotion) {
   // Flat ground: cost ~0. On the 10 deg slope: J = M * 0.25 * (10/20) + hd share, for ~4 m.
   EXPECT_LT(obj->motionCost(a.get(), b.get()).value(), 4.0 * 2.0);
   const double zc = std::tan(test::rad(10)) * 3.0 + 0.2 / std::cos(test::rad(10));
-  auto c = f.state(1.5, 0, std::tan(test::rad(10)) * 1.5 + 0.2 / std::cos(test::rad(10))), d = f.state(4.5, 0, zc + std::tan(test::rad(10)) * 1.5);
+  auto c = f.state(1.5, 0, std::tan(test::rad(10)) * 1.5 + 0.2 / std::cos(test::rad(10))),
+       d = f.state(4.5, 0, zc + std::tan(test::rad(10)) * 1.5);
   const double j = f.planner.traversability().costAt(c->position());
   EXPECT_GT(j, 255.0 * 0.25 * 0.5 - 5.0);
   const double arc = 3.0 / std::cos(test::rad(10));

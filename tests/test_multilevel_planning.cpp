@@ -113,8 +113,12 @@ Outcome planPoses(const std::string& scene_name, const std::string& qname, const
   }
   std::printf("[plan] %s/%s %s: %s, %.2f s, gap %.2f m, length %.1f m, %zu rows %s\n", scene_name.c_str(),
               qname.c_str(), cloud.name,
-              o.refused ? "refused" : o.r.exact ? "exact" : o.r.solved ? "approximate" : "unsolved", o.r.time_s,
-              o.r.goal_gap_m, o.r.length_m, o.r.states.size(), o.refused ? o.error.c_str() : o.r.message.c_str());
+              o.refused    ? "refused"
+              : o.r.exact  ? "exact"
+              : o.r.solved ? "approximate"
+                           : "unsolved",
+              o.r.time_s, o.r.goal_gap_m, o.r.length_m, o.r.states.size(),
+              o.refused ? o.error.c_str() : o.r.message.c_str());
   return o;
 }
 
@@ -143,9 +147,8 @@ void expectOnSurface(const Outcome& o) {
     const Eigen::Vector3d p = r.states[k].head<3>();
     const SurfacePoint occ = trav.occupant(p);
     ASSERT_TRUE(occ) << where(k, r.states[k]) << " is off the surface";
-    ASSERT_TRUE(trav.traversable(occ.surfel))
-        << where(k, r.states[k]) << " is on a non-traversable surfel ("
-        << CostCritics::describe(trav.failed(occ.surfel)) << ")";
+    ASSERT_TRUE(trav.traversable(occ.surfel)) << where(k, r.states[k]) << " is on a non-traversable surfel ("
+                                              << CostCritics::describe(trav.failed(occ.surfel)) << ")";
     if (k > 0) {
       ASSERT_LE((p - r.states[k - 1].head<3>()).norm(), kStepLimitM) << where(k, r.states[k]);
     }
@@ -155,12 +158,12 @@ void expectOnSurface(const Outcome& o) {
 }
 
 /// An exact path, checked by expectOnSurface.
-#define EXPECT_EXACT_ON_SURFACE(o)                                                   \
-  do {                                                                               \
-    ASSERT_FALSE((o).refused) << (o).error;                                          \
+#define EXPECT_EXACT_ON_SURFACE(o)                                                           \
+  do {                                                                                       \
+    ASSERT_FALSE((o).refused) << (o).error;                                                  \
     ASSERT_TRUE((o).r.exact) << (o).r.message << " (goal gap " << (o).r.goal_gap_m << " m)"; \
-    expectOnSurface(o);                                                              \
-    if (::testing::Test::HasFatalFailure()) return;                                  \
+    expectOnSurface(o);                                                                      \
+    if (::testing::Test::HasFatalFailure()) return;                                          \
   } while (0)
 
 struct Box2 {
@@ -192,7 +195,7 @@ void expectCarParkLevels(const PlanResult& r) {
   for (std::size_t k = 0; k < r.states.size(); ++k) {
     const auto& s = r.states[k];
     const double z = surfaceZ(s);
-    if (z < kZTolM) continue;  // ground floor
+    if (z < kZTolM) continue;                                                                    // ground floor
     if (std::abs(z - 3.0) < kZTolM && s.x() <= 20.0 + 1.3 && std::abs(s.y()) <= 12.0) continue;  // the deck
     ASSERT_TRUE(kCarParkLane.contains(s.x(), s.y(), 0.05)) << where(k, s) << ": between levels off the ramp";
     ASSERT_NEAR(z, carParkRampZ(s.x()), kZTolM) << where(k, s) << ": not on the ramp's 12 % gradient";
@@ -212,8 +215,9 @@ TEST_P(Multilevel, CarParkFloorToDeckTakesTheRamp) {
   EXPECT_GT(max_x, 44.0) << "the path never reached the ramp's foot at x = 45";
   for (const double x : {25.0, 30.0, 35.0, 40.0}) {
     bool seen = false;
-    for (const auto& s : st) seen |= std::abs(s.x() - x) < 0.3 && kCarParkLane.contains(s.x(), s.y()) &&
-                                     std::abs(surfaceZ(s) - carParkRampZ(s.x())) < kZTolM;
+    for (const auto& s : st)
+      seen |= std::abs(s.x() - x) < 0.3 && kCarParkLane.contains(s.x(), s.y()) &&
+              std::abs(surfaceZ(s) - carParkRampZ(s.x())) < kZTolM;
     EXPECT_TRUE(seen) << "no row on the ramp near x = " << x;
   }
 }
@@ -233,8 +237,7 @@ TEST_P(Multilevel, CarParkDeckToFloorDescendsTheRamp) {
 TEST_P(Multilevel, CarParkDeckToDeckStaysOnTheDeck) {
   // Across the deck, the straight line through the car parked on it (x in [-4.9, -3.1], y in [3.75, 8.25]).
   const Box2 car{-4.9, -3.1, 3.75, 8.25};
-  const Outcome o = planPoses("car_park", "deck_to_deck", cloud(), {-10.0, 6.0, 3.0, 0.0},
-                              {2.0, 6.0, 3.0, 0.0}, 20.0);
+  const Outcome o = planPoses("car_park", "deck_to_deck", cloud(), {-10.0, 6.0, 3.0, 0.0}, {2.0, 6.0, 3.0, 0.0}, 20.0);
   EXPECT_EXACT_ON_SURFACE(o);
   for (std::size_t k = 0; k < o.r.states.size(); ++k) {
     const auto& s = o.r.states[k];
@@ -436,7 +439,8 @@ void expectQueriesSnapOntoTheirSurface(const Degradation& cloud) {
       for (const auto& [what, pose] : ends) {
         try {
           const SnappedPose sp = planner.snap(pose, what);
-          EXPECT_NEAR(sp.pose.z(), pose.z() + SurfelMapParams{}.elevation_m, 0.1) << name << "/" << q.name << " " << what;
+          EXPECT_NEAR(sp.pose.z(), pose.z() + SurfelMapParams{}.elevation_m, 0.1)
+              << name << "/" << q.name << " " << what;
           EXPECT_LT((sp.pose.head<2>() - pose.head<2>()).norm(), 0.2) << name << "/" << q.name << " " << what;
         } catch (const PlanningError& e) {
           ADD_FAILURE() << name << "/" << q.name << " " << what << " refused: " << e.what();

@@ -23,8 +23,9 @@ namespace surfel_nav {
 namespace {
 
 std::vector<Eigen::Vector3d> hills(double half) {
-  return test::heightField(-half, half, -half, half, 0.1,
-                           [](double x, double y) { return 0.8 * std::sin(x / 3.0) * std::cos(y / 4.0); }, 0.01, 5);
+  return test::heightField(
+      -half, half, -half, half, 0.1, [](double x, double y) { return 0.8 * std::sin(x / 3.0) * std::cos(y / 4.0); },
+      0.01, 5);
 }
 
 std::vector<Eigen::Vector3d> shifted(std::vector<Eigen::Vector3d> pts, const Eigen::Vector3d& d) {
@@ -180,8 +181,8 @@ TEST(Robustness, DegenerateNeighbourhoodsNeverGiveNaN) {
 
 TEST(Robustness, CriticsOfDegeneratePlanesAreFinite) {
   const float x[] = {0.f, 0.f, 0.f}, y[] = {0.f, 0.f, 0.f}, z[] = {0.f, 0.f, 0.f};
-  for (const Eigen::Vector3f& n : {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0),
-                                    Eigen::Vector3f(0.6f, 0.8f, 0)}) {
+  for (const Eigen::Vector3f& n :
+       {Eigen::Vector3f(0, 0, 1), Eigen::Vector3f(1, 0, 0), Eigen::Vector3f(0, 1, 0), Eigen::Vector3f(0.6f, 0.8f, 0)}) {
     const CriticValues c = CostCritics::measure(n, 0.f, x, y, z, 3);
     EXPECT_TRUE(std::isfinite(c.tilt_deg) && std::isfinite(c.roughness_m) && std::isfinite(c.height_diff_m) &&
                 std::isfinite(c.clearance_m));
@@ -211,17 +212,25 @@ const std::vector<PlannerScene>& plannerScenes() {
   static const std::vector<PlannerScene> scenes = [] {
     std::vector<PlannerScene> s;
     // Rolling hills; the start and goal at opposite corners, near the bounds.
-    s.push_back({"hills", std::make_shared<const SurfelMap>(SurfelMap::build(hills(10.0))), {-9.8, -9.8, 0.3, 0.0},
-                 {9.8, 9.7, 0.3, 2.5}, RobotModel{}});
+    s.push_back({"hills",
+                 std::make_shared<const SurfelMap>(SurfelMap::build(hills(10.0))),
+                 {-9.8, -9.8, 0.3, 0.0},
+                 {9.8, 9.7, 0.3, 2.5},
+                 RobotModel{}});
     // A deck 1.2 m above a road (two layers over the same x, y), planning on the road under the deck.
-    auto road = test::heightField(-8, 8, -4, 4, 0.1, [](double, double) { return 0.0; }, 0.004, 9);
-    const auto deck = test::heightField(-2, 2, -4, 4, 0.1, [](double, double) { return 1.2; }, 0.004, 10);
+    auto road = test::heightField(
+        -8, 8, -4, 4, 0.1, [](double, double) { return 0.0; }, 0.004, 9);
+    const auto deck = test::heightField(
+        -2, 2, -4, 4, 0.1, [](double, double) { return 1.2; }, 0.004, 10);
     road.insert(road.end(), deck.begin(), deck.end());
     RobotModel low;
     low.check_body = true;
     low.height_m = 0.8;
-    s.push_back({"road_under_deck", std::make_shared<const SurfelMap>(SurfelMap::build(road)), {-7.5, -3.0, 0.2, 0.0},
-                 {7.5, 3.0, 0.2, 0.0}, low});
+    s.push_back({"road_under_deck",
+                 std::make_shared<const SurfelMap>(SurfelMap::build(road)),
+                 {-7.5, -3.0, 0.2, 0.0},
+                 {7.5, 3.0, 0.2, 0.0},
+                 low});
     // A car-like robot (Dubins) on the hills.
     RobotModel car;
     car.motion_model = MotionModel::Dubins;
@@ -271,15 +280,17 @@ TEST_P(EveryPlannerStays, InsideTheBoundsAndOnTheSurface) {
   EXPECT_TRUE(std::isfinite(r.length_m) && std::isfinite(r.cost) && std::isfinite(r.objective_cost));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Planners, EveryPlannerStays,
-    ::testing::Combine(::testing::ValuesIn(plannerNames()), ::testing::Values(0, 1, 2)),
-    [](const auto& info) { return std::get<0>(info.param) + "_" + plannerScenes()[std::get<1>(info.param)].name; });
+INSTANTIATE_TEST_SUITE_P(Planners, EveryPlannerStays,
+                         ::testing::Combine(::testing::ValuesIn(plannerNames()), ::testing::Values(0, 1, 2)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_" + plannerScenes()[std::get<1>(info.param)].name;
+                         });
 
 // ---- huge and far-off coordinates: an error or a map, never undefined behaviour -----------------------------
 
 /// Builds, accepting a CloudError (with a message) or a finite map; anything else fails.
-void expectErrorOrFiniteMap(const std::string& what, const std::vector<Eigen::Vector3d>& pts, const SurfelMapParams& p = {}) {
+void expectErrorOrFiniteMap(const std::string& what, const std::vector<Eigen::Vector3d>& pts,
+                            const SurfelMapParams& p = {}) {
   SCOPED_TRACE(what);
   try {
     const SurfelMap map = SurfelMap::build(pts, p);
@@ -337,8 +348,9 @@ TEST(Robustness, QueriesAtNonFinitePositionsFindNothing) {
   const SurfelMap map = SurfelMap::build(test::flatPlane(2.0, 0.05));
   const Traversability view = test::buildTimeView(map);
   const double M = map.params().critics.max_cost;
-  for (const Eigen::Vector3d& p : {Eigen::Vector3d(kNaN, 0, 0.2), Eigen::Vector3d(0, kNaN, 0.2), Eigen::Vector3d(0, 0, kNaN),
-                                  Eigen::Vector3d(kInf, 0, 0.2), Eigen::Vector3d(0, -kInf, 0.2)}) {
+  for (const Eigen::Vector3d& p :
+       {Eigen::Vector3d(kNaN, 0, 0.2), Eigen::Vector3d(0, kNaN, 0.2), Eigen::Vector3d(0, 0, kNaN),
+        Eigen::Vector3d(kInf, 0, 0.2), Eigen::Vector3d(0, -kInf, 0.2)}) {
     SCOPED_TRACE(testing::Message() << p.transpose());
     EXPECT_FALSE(map.surfaceNear(p, 1.0));
     EXPECT_FALSE(view.snap(p, 1.0));

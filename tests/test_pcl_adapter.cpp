@@ -20,7 +20,8 @@ namespace surfel_nav {
 namespace {
 
 std::vector<Eigen::Vector3d> terrain() {
-  return test::heightField(-3, 3, -3, 3, 0.05, [](double x, double y) { return 0.2 * std::sin(x) + 0.1 * y; }, 0.01);
+  return test::heightField(
+      -3, 3, -3, 3, 0.05, [](double x, double y) { return 0.2 * std::sin(x) + 0.1 * y; }, 0.01);
 }
 
 template <class PointT>
@@ -38,7 +39,8 @@ typename pcl::PointCloud<PointT>::Ptr toPcl(const std::vector<Eigen::Vector3d>& 
 
 template <class PointT>
 class FromPcl : public ::testing::Test {};
-using PointTypes = ::testing::Types<pcl::PointXYZ, pcl::PointXYZI, pcl::PointXYZRGB, pcl::PointXYZRGBA, pcl::PointNormal>;
+using PointTypes =
+    ::testing::Types<pcl::PointXYZ, pcl::PointXYZI, pcl::PointXYZRGB, pcl::PointXYZRGBA, pcl::PointNormal>;
 TYPED_TEST_SUITE(FromPcl, PointTypes);
 
 TYPED_TEST(FromPcl, BuildsTheSameMapAsThePointVector) {

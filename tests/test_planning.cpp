@@ -99,22 +99,18 @@ TEST_P(SceneQueries, SolvedOrRefusedAsPhysicsSays) {
 
 INSTANTIATE_TEST_SUITE_P(
     Scenes, SceneQueries,
-    ::testing::Values(SceneCase{"flat", "across", true, 0}, SceneCase{"ramp_gentle", "ground_to_plateau", true, 0},
-                      SceneCase{"ramp_steep", "ground_to_plateau", false, 0},
-                      SceneCase{"hills", "southwest_to_northeast", true, 0},
-                      SceneCase{"pit", "ramp_to_floor", true, 0}, SceneCase{"pit", "far_side_to_floor", true, 0},
-                      SceneCase{"bridge", "under_bridge_to_deck", true, 0},
-                      SceneCase{"bridge", "under_bridge_across", true, 0},
-                      SceneCase{"bridge", "ramp_foot_to_ramp_foot", true, 0},
-                      SceneCase{"pier", "shore_to_pier_end", true, 0},
-                      SceneCase{"pier", "beach_under_pier", true, 0.5},
-                      SceneCase{"pier", "beach_under_pier", false, 1.0},
-                      SceneCase{"tunnel", "through_tunnel", true, 0.5},
-                      SceneCase{"tunnel", "through_tunnel", false, 1.0},
-                      SceneCase{"rough_patch", "across_patch", true, 0},
-                      SceneCase{"rocks", "through_rock_field", true, 0}),
+    ::testing::Values(
+        SceneCase{"flat", "across", true, 0}, SceneCase{"ramp_gentle", "ground_to_plateau", true, 0},
+        SceneCase{"ramp_steep", "ground_to_plateau", false, 0}, SceneCase{"hills", "southwest_to_northeast", true, 0},
+        SceneCase{"pit", "ramp_to_floor", true, 0}, SceneCase{"pit", "far_side_to_floor", true, 0},
+        SceneCase{"bridge", "under_bridge_to_deck", true, 0}, SceneCase{"bridge", "under_bridge_across", true, 0},
+        SceneCase{"bridge", "ramp_foot_to_ramp_foot", true, 0}, SceneCase{"pier", "shore_to_pier_end", true, 0},
+        SceneCase{"pier", "beach_under_pier", true, 0.5}, SceneCase{"pier", "beach_under_pier", false, 1.0},
+        SceneCase{"tunnel", "through_tunnel", true, 0.5}, SceneCase{"tunnel", "through_tunnel", false, 1.0},
+        SceneCase{"rough_patch", "across_patch", true, 0}, SceneCase{"rocks", "through_rock_field", true, 0}),
     [](const auto& info) {
-      return info.param.scene + "_" + info.param.query + (info.param.height_m > 0 ? "_h" + std::to_string(static_cast<int>(info.param.height_m * 10)) : "");
+      return info.param.scene + "_" + info.param.query +
+             (info.param.height_m > 0 ? "_h" + std::to_string(static_cast<int>(info.param.height_m * 10)) : "");
     });
 
 TEST(Planning, BridgePathsUseBothLayersInBothDirections) {
@@ -138,7 +134,8 @@ TEST(Planning, BridgePathsUseBothLayersInBothDirections) {
   const PlanResult r = planner.plan(across.start, across.goal);
   ASSERT_TRUE(r.exact) << r.message;
   bool under = false;
-  for (const auto& s : r.states) under |= std::abs(s.y()) < 2.0 && s.z() < 1.0 && map->layersAt(s.x(), s.y()).size() >= 2;
+  for (const auto& s : r.states)
+    under |= std::abs(s.y()) < 2.0 && s.z() < 1.0 && map->layersAt(s.x(), s.y()).size() >= 2;
   EXPECT_TRUE(under);
 }
 
@@ -196,7 +193,10 @@ TEST(Planning, AwkwardQueriesGiveClearResults) {
   SurfelPlanner planner(map, RobotModel{}, PlannerOptions{});
   const SceneQuery& q = query("ramp_steep", "ground_to_plateau");
   // Off the map, and floating high above it.
-  test::expectThrowsWith<PlanningError>("a start off the map", [&] { planner.plan({500, 500, 0, 0}, q.goal); },
+  test::expectThrowsWith<PlanningError>("a start off the map",
+                                        [&] {
+                                          planner.plan({500, 500, 0, 0}, q.goal);
+                                        },
                                         {"start", "nearest traversable surface is"});
   EXPECT_THROW(planner.plan(q.start, {q.goal[0], q.goal[1], q.goal[2] + 30.0, 0}), PlanningError);
   // On the steep ramp itself: the error names the failed critic.

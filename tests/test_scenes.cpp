@@ -121,8 +121,8 @@ TEST(Scenes, QueriesStandOnTheSurfaceWithHeadroom) {
       EXPECT_FALSE(q.why.empty());
       EXPECT_EQ(q.why.find('\n'), std::string::npos);
       for (const Eigen::Vector4d& pose : {q.start, q.goal}) {
-        SCOPED_TRACE(name + " " + q.name + " at " + std::to_string(pose.x()) + "," + std::to_string(pose.y()) +
-                     "," + std::to_string(pose.z()));
+        SCOPED_TRACE(name + " " + q.name + " at " + std::to_string(pose.x()) + "," + std::to_string(pose.y()) + "," +
+                     std::to_string(pose.z()));
         const std::vector<double> z = column(s.points, pose.x(), pose.y(), 0.15);
         EXPECT_GT(countIn(z, pose.z() - 0.15, pose.z() + 0.03), 0u);
         if (q.solvable) {
@@ -202,7 +202,9 @@ TEST(Scenes, GalleryRampStairsSlabAndTables) {
     EXPECT_EQ(countIn(column(pts, x, y, 0.3), 0.05, 4.65), 0u);
   }
   // The two flights: 12 % each (flight 1 falls eastwards to the floor at x = 11, flight 2 rises to 5.0 at x = 11).
-  const auto in_band = [](double y0, double y1) { return [=](const Eigen::Vector3d& p) { return p.y() > y0 && p.y() < y1; }; };
+  const auto in_band = [](double y0, double y1) {
+    return [=](const Eigen::Vector3d& p) { return p.y() > y0 && p.y() < y1; };
+  };
   const auto along_x = [](const Eigen::Vector3d& p) { return p.x(); };
   EXPECT_NEAR(topSlope(pts, in_band(-9.6, -8.4), along_x, -9.5, 10.5), -0.12, 0.005);
   EXPECT_NEAR(topSlope(pts, in_band(-7.1, -5.9), along_x, -9.5, 10.5), 0.12, 0.005);
@@ -239,7 +241,8 @@ TEST(Scenes, SpiralTurnsAreOnePitchApartAndTheRampIsTheOnlyWayUp) {
       const std::vector<double> z = column(pts, x, y, 0.3);
       EXPECT_GT(countIn(z, -0.04, 0.04), 0u);
       for (int k = 0; k < 3; ++k)
-        expectSlab(pts, x, y, z0 + 4.0 * k, z0 + 4.0 * k - 0.3, "turn " + std::to_string(k) + " at " + std::to_string(deg) + " deg");
+        expectSlab(pts, x, y, z0 + 4.0 * k, z0 + 4.0 * k - 0.3,
+                   "turn " + std::to_string(k) + " at " + std::to_string(deg) + " deg");
       EXPECT_EQ(countIn(z, 0.05, z0 - 0.35), 0u);
       for (int k = 0; k < 2; ++k) EXPECT_EQ(countIn(z, z0 + 4.0 * k + 0.05, z0 + 4.0 * (k + 1) - 0.35), 0u);
       // The top points of consecutive turns, measured, are 4.0 m apart.
@@ -283,9 +286,9 @@ TEST(Scenes, SpiralTurnsAreOnePitchApartAndTheRampIsTheOnlyWayUp) {
 
 TEST(Preprocess, VoxelDownsampleKeepsOneCentroidPerVoxel) {
   // Anchored at the minimum corner (0, 0, 0): voxels of 1 m.
-  const Points in = {{0.0, 0.0, 0.0}, {0.5, 0.5, 0.5}, {0.9, 0.1, 0.2},  // voxel (0, 0, 0)
-                     {1.5, 0.2, 0.2}, {1.7, 0.4, 0.6},                     // voxel (1, 0, 0)
-                     {0.1, 3.2, 0.1},                                      // voxel (0, 3, 0)
+  const Points in = {{0.0, 0.0, 0.0},         {0.5, 0.5, 0.5}, {0.9, 0.1, 0.2},  // voxel (0, 0, 0)
+                     {1.5, 0.2, 0.2},         {1.7, 0.4, 0.6},                   // voxel (1, 0, 0)
+                     {0.1, 3.2, 0.1},                                            // voxel (0, 3, 0)
                      {std::nan(""), 0.0, 0.0}};
   const Points out = voxelDownsample(in, 1.0);
   ASSERT_EQ(out.size(), 3u);
@@ -385,9 +388,14 @@ TEST(SceneTool, BadVoxelOrQuantumGivesOneLineAndExitOne) {
   const fs::path dir = workDir();
   const std::string out = (dir / "x.pcd").string();
   const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
-      {{"--voxel", "0"}, "--voxel"},      {{"--voxel", "-0.2"}, "--voxel"},   {{"--voxel", "abc"}, "--voxel"},
-      {{"--voxel", "nan"}, "--voxel"},    {{"--voxel", ""}, "--voxel"},       {{"--quantize-z", "0"}, "--quantize-z"},
-      {{"--quantize-z", "-1"}, "--quantize-z"}, {{"--quantize-z", "1e999"}, "--quantize-z"},
+      {{"--voxel", "0"}, "--voxel"},
+      {{"--voxel", "-0.2"}, "--voxel"},
+      {{"--voxel", "abc"}, "--voxel"},
+      {{"--voxel", "nan"}, "--voxel"},
+      {{"--voxel", ""}, "--voxel"},
+      {{"--quantize-z", "0"}, "--quantize-z"},
+      {{"--quantize-z", "-1"}, "--quantize-z"},
+      {{"--quantize-z", "1e999"}, "--quantize-z"},
       {{"--quantize-z", "0.1x"}, "--quantize-z"},
   };
   for (const auto& [extra, expect] : cases) {

@@ -29,7 +29,8 @@ constexpr double kDeckTop = 2.5, kDeckHalf = 3.0, kFloorHalf = 6.0;
 void append(Cloud& a, const Cloud& b) { a.insert(a.end(), b.begin(), b.end()); }
 
 Cloud level(double half, double spacing, double z, std::uint64_t seed) {
-  return test::heightField(-half, half, -half, half, spacing, [z](double, double) { return z; }, kNoise, seed);
+  return test::heightField(
+      -half, half, -half, half, spacing, [z](double, double) { return z; }, kNoise, seed);
 }
 
 /// The four vertical edge faces of the square deck, from z0 to z1, scanned at 0.05 m.
@@ -135,7 +136,9 @@ TEST_P(SlabScannedOnBothFaces, TopIsAFloorUndersideIsNotFloorBelowUnchanged) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Thicknesses, SlabScannedOnBothFaces, ::testing::Values(0.15, 0.2, 0.3, 0.5),
-                         [](const auto& info) { return "t" + std::to_string(static_cast<int>(info.param * 100)) + "cm"; });
+                         [](const auto& info) {
+                           return "t" + std::to_string(static_cast<int>(info.param * 100)) + "cm";
+                         });
 
 TEST(Ceilings, ASlabThickerThanRsHasNoHeadroomUnderneath) {
   // 0.8 m thick: from the underside the top face is beyond r_s (0.6 m), so no critic sees it; only the
@@ -150,7 +153,8 @@ TEST(Ceilings, ASlabThickerThanRsHasNoHeadroomUnderneath) {
 TEST(Ceilings, ALowRoofIsJudgedByTheRobotsHeight) {
   // A tunnel: floor z = 0, a flat roof 0.8 m above it (scanned from below), a robot of 1.0 m and one of 0.5 m.
   Cloud pts = level(4.0, 0.05, 0.0, 21);
-  append(pts, test::heightField(-4, 4, -1.5, 1.5, 0.1, [](double, double) { return 0.8; }, kNoise, 22));
+  append(pts, test::heightField(
+                  -4, 4, -1.5, 1.5, 0.1, [](double, double) { return 0.8; }, kNoise, 22));
   auto map = std::make_shared<const SurfelMap>(SurfelMap::build(pts));
   const Surfel& under = test::surfelAt(*map, 0.0, 0.0, 0.0);
   EXPECT_NEAR(under.headroom_m, 0.8, 0.05);
@@ -159,7 +163,8 @@ TEST(Ceilings, ALowRoofIsJudgedByTheRobotsHeight) {
   EXPECT_TRUE(open.traversable()) << CostCritics::describe(open.failed);
   EXPECT_FLOAT_EQ(open.headroom_m, static_cast<float>(map->params().headroomSearch()));
 
-  const std::uint32_t i = static_cast<std::uint32_t>(map->surfaceNear(under.center + Eigen::Vector3d(0, 0, 0.2), 0.3).surfel);
+  const std::uint32_t i =
+      static_cast<std::uint32_t>(map->surfaceNear(under.center + Eigen::Vector3d(0, 0, 0.2), 0.3).surfel);
   RobotModel tall, low;
   low.height_m = 0.5;
   EXPECT_EQ(Traversability(map, tall).failed(i), kNoHeadroom);
@@ -216,8 +221,10 @@ TEST(SurfaceLayers, AKerbOnADeckIsStillSeenWithItsUndersideBelow) {
 TEST(SurfaceLayers, ADropOffBesideADeckIsStillSeen) {
   // A loading dock: a platform 0.4 m high (top and front face scanned) on a floor; the floor beyond its edge
   // at x = 0 has no surface above it, so it stays in the neighbourhood of the top surfels near the edge.
-  Cloud pts = test::heightField(-4, 0, -3, 3, 0.05, [](double, double) { return 0.4; }, kNoise, 31);
-  append(pts, test::heightField(0.05, 4, -3, 3, 0.05, [](double, double) { return 0.0; }, kNoise, 32));
+  Cloud pts = test::heightField(
+      -4, 0, -3, 3, 0.05, [](double, double) { return 0.4; }, kNoise, 31);
+  append(pts, test::heightField(
+                  0.05, 4, -3, 3, 0.05, [](double, double) { return 0.0; }, kNoise, 32));
   for (double y = -3; y <= 3; y += 0.05)
     for (double z = 0.0; z <= 0.4; z += 0.05) pts.emplace_back(0.0, y, z);
   const SurfelMap map = SurfelMap::build(pts);
@@ -230,7 +237,8 @@ TEST(SurfaceLayers, ADropOffBesideADeckIsStillSeen) {
 
 Cloud ramp(double deg) {
   const double g = std::tan(test::rad(deg));
-  return test::heightField(-6, 6, -6, 6, 0.04, [g](double x, double) { return g * x; }, 0.005, 41);
+  return test::heightField(
+      -6, 6, -6, 6, 0.04, [g](double x, double) { return g * x; }, 0.005, 41);
 }
 
 Cloud quantiseZ(Cloud pts, double q) {
@@ -354,8 +362,8 @@ TEST(HeightDiff, AStepIsAStepAtAnyRadius) {
     // 0.3 m from the step: the surfels beside it (0.1 m) get RANSAC planes tilted across the step, which
     // catch more inliers than the upper level alone.
     const Surfel& s = surfelOn(map, 0.3, -0.1, h);
-    EXPECT_NEAR(s.height_diff_m, h, 0.02) << "r_s " << rs << " surfel at " << s.center.transpose() << " normal "
-                                          << s.normal.transpose();
+    EXPECT_NEAR(s.height_diff_m, h, 0.02)
+        << "r_s " << rs << " surfel at " << s.center.transpose() << " normal " << s.normal.transpose();
   }
 }
 

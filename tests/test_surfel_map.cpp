@@ -24,15 +24,18 @@ namespace fs = std::filesystem;
 
 /// A road (z = 0, 30 m x 30 m) with a flat deck 5 m above it over x in [-6, 6], y in [-2, 2].
 std::vector<Eigen::Vector3d> roadUnderDeck() {
-  auto pts = test::heightField(-15, 15, -15, 15, 0.1, [](double, double) { return 0.0; }, 0.005, 3);
-  const auto deck = test::heightField(-6, 6, -2, 2, 0.1, [](double, double) { return 5.0; }, 0.005, 4);
+  auto pts = test::heightField(
+      -15, 15, -15, 15, 0.1, [](double, double) { return 0.0; }, 0.005, 3);
+  const auto deck = test::heightField(
+      -6, 6, -2, 2, 0.1, [](double, double) { return 5.0; }, 0.005, 4);
   pts.insert(pts.end(), deck.begin(), deck.end());
   return pts;
 }
 
 std::vector<Eigen::Vector3d> hills(double half = 12.0) {
-  return test::heightField(-half, half, -half, half, 0.1,
-                           [](double x, double y) { return 1.5 * std::sin(x / 4.0) * std::cos(y / 5.0); }, 0.02);
+  return test::heightField(
+      -half, half, -half, half, 0.1, [](double x, double y) { return 1.5 * std::sin(x / 4.0) * std::cos(y / 5.0); },
+      0.02);
 }
 
 std::string tmpPath(const std::string& name) {
@@ -144,10 +147,10 @@ TEST(SurfelMap, BoxQueryFindsCloudPoints) {
   const SurfelMap map = SurfelMap::build(roadUnderDeck());
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = Eigen::Vector3d(0, 0, 2.5);
-  EXPECT_FALSE(map.anyPointInBox(pose, {1.0, 0.5, 2.0}));   // between road and deck
-  EXPECT_TRUE(map.anyPointInBox(pose, {1.0, 0.5, 2.6}));    // reaches the deck (and road)
+  EXPECT_FALSE(map.anyPointInBox(pose, {1.0, 0.5, 2.0}));  // between road and deck
+  EXPECT_TRUE(map.anyPointInBox(pose, {1.0, 0.5, 2.6}));   // reaches the deck (and road)
   pose.linear() = Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  EXPECT_TRUE(map.anyPointInBox(pose, {6.0, 0.3, 0.3}));    // tilted 0.5 rad: its ends reach the deck/road
+  EXPECT_TRUE(map.anyPointInBox(pose, {6.0, 0.3, 0.3}));  // tilted 0.5 rad: its ends reach the deck/road
 }
 
 TEST(SurfelMap, TooFewNeighboursAreMarkedNeverNaN) {

@@ -26,9 +26,10 @@ constexpr int kThreads = 4;
 
 std::vector<Eigen::Vector3d> terrain() {
   // Hills with a deck above part of them: two layers, so the layer queries have work to do.
-  auto pts = test::heightField(-6, 6, -6, 6, 0.1, [](double x, double y) { return 0.5 * std::sin(x / 2) * std::cos(y / 3); },
-                               0.01, 21);
-  const auto deck = test::heightField(-2, 2, -1, 1, 0.1, [](double, double) { return 2.5; }, 0.005, 22);
+  auto pts = test::heightField(
+      -6, 6, -6, 6, 0.1, [](double x, double y) { return 0.5 * std::sin(x / 2) * std::cos(y / 3); }, 0.01, 21);
+  const auto deck = test::heightField(
+      -2, 2, -1, 1, 0.1, [](double, double) { return 2.5; }, 0.005, 22);
   pts.insert(pts.end(), deck.begin(), deck.end());
   return pts;
 }

@@ -36,7 +36,8 @@ using surfel_nav::test::ToolRun;
 /// Runs a tool (no shell interpretation of the arguments), capturing stdout, stderr and the exit status.
 ToolRun run(const std::string& tool, const std::vector<std::string>& args) {
   static int counter = 0;
-  const fs::path base = fs::path(SURFEL_NAV_TOOLS_WORK_DIR) / ("run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  const fs::path base =
+      fs::path(SURFEL_NAV_TOOLS_WORK_DIR) / ("run_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
   const ToolRun r = surfel_nav::test::runTool(tool, args, base);
   fs::remove(base.string() + ".out");
   fs::remove(base.string() + ".err");
@@ -117,7 +118,8 @@ TEST(Tools, HelpAndVersionExitZero) {
 TEST(Tools, SceneListsTheScenesAndTheirQueries) {
   const ToolRun list = run(kScene, {"--list"});
   ASSERT_EQ(list.code, 0) << describe(list);
-  for (const char* name : {"flat\n", "bridge\n", "ramp_steep\n", "pier\n"}) EXPECT_NE(list.out.find(name), std::string::npos) << name;
+  for (const char* name : {"flat\n", "bridge\n", "ramp_steep\n", "pier\n"})
+    EXPECT_NE(list.out.find(name), std::string::npos) << name;
   const ToolRun q = run(kScene, {"--scene", "bridge", "--queries"});
   ASSERT_EQ(q.code, 0) << describe(q);
   EXPECT_NE(q.out.find("under_bridge_to_deck 0,0,0,0 8,0,5,0 solvable"), std::string::npos) << q.out;
@@ -150,17 +152,18 @@ TEST(Tools, SceneMapPlanWritesEveryOutput) {
     EXPECT_TRUE(mj.contains(k)) << k;
   EXPECT_GT(mj["points_in"].get<long>(), 50000);
   EXPECT_GT(mj["traversable"].get<long>(), mj["surfels"].get<long>() / 2);
-  EXPECT_GE(mj["layers"].get<int>(), 2);  // the deck over the beach
+  EXPECT_GE(mj["layers"].get<int>(), 2);            // the deck over the beach
   EXPECT_EQ(mj["z_quantum_m"].get<double>(), 0.0);  // a scanned scene's heights are continuous
   EXPECT_DOUBLE_EQ(mj["parameters"]["map"]["sampling_voxel_m"].get<double>(), 0.2);
   EXPECT_DOUBLE_EQ(mj["parameters"]["robot"]["critics"]["tilt_deg"]["max"].get<double>(), 20.0);
 
   const fs::path plan_dir = dir / "plan";
   const ToolRun p = run(kPlan, {"--map", (map_dir / "map.surfels").string(), "--start", "-15,0,0", "--goal", "28,0,1.5",
-                            "--out", plan_dir.string(), "--image-size", "300"});
+                                "--out", plan_dir.string(), "--image-size", "300"});
   ASSERT_EQ(p.code, 0) << describe(p);
   EXPECT_NE(p.out.find("exact solution"), std::string::npos) << p.out;
-  for (const char* f : {"path.csv", "path.ply", "plan.png", "summary.json"}) EXPECT_TRUE(fs::is_regular_file(plan_dir / f)) << f;
+  for (const char* f : {"path.csv", "path.ply", "plan.png", "summary.json"})
+    EXPECT_TRUE(fs::is_regular_file(plan_dir / f)) << f;
   EXPECT_TRUE(isPng(plan_dir / "plan.png"));
   std::string header;
   const auto rows = readPathCsv(plan_dir / "path.csv", &header);
@@ -200,8 +203,8 @@ TEST(Tools, PlanBuildsTheMapFromACloudWithEveryModel) {
   // Negative coordinates after --start, as a user types them.
   for (const std::string model : {"se2", "dubins", "reeds_shepp"}) {
     const fs::path out = dir / model;
-    const ToolRun p = run(kPlan, {"--cloud", cloud, "--start", "-8,-8,0", "--goal", "-4,-8,0,0", "--model", model, "--out",
-                              out.string(), "--image-size", "200"});
+    const ToolRun p = run(kPlan, {"--cloud", cloud, "--start", "-8,-8,0", "--goal", "-4,-8,0,0", "--model", model,
+                                  "--out", out.string(), "--image-size", "200"});
     ASSERT_EQ(p.code, 0) << model << describe(p);
     EXPECT_EQ(readJson(out / "summary.json")["model"], model);
   }
@@ -214,7 +217,7 @@ TEST(Tools, SameSeedGivesTheSamePath) {
   for (int k = 0; k < 2; ++k) {
     const fs::path out = dir / ("run" + std::to_string(k));
     const ToolRun p = run(kPlan, {"--map", map, "--start", "-15,0,0", "--goal", "28,0,1.5", "--seed", "42", "--out",
-                              out.string(), "--image-size", "200"});
+                                  out.string(), "--image-size", "200"});
     ASSERT_EQ(p.code, 0) << describe(p);
     paths[k] = readFile(out / "path.csv");
     EXPECT_EQ(readJson(out / "summary.json")["seed"].get<int>(), 42);
@@ -229,7 +232,7 @@ TEST(Tools, UnsolvableQueryIsReportedAsNotExact) {
   const fs::path out = dir / "plan";
   // ground_to_plateau: the only way up is a 30 deg ramp, over the robot's 20 deg.
   const ToolRun p = run(kPlan, {"--map", map, "--start", "-20,0,0", "--goal", "25,0,8.66025", "--time", "1", "--out",
-                            out.string(), "--image-size", "200"});
+                                out.string(), "--image-size", "200"});
   ASSERT_TRUE(p.code == 1 || p.code == 2) << describe(p);
   const Json s = readJson(out / "summary.json");
   EXPECT_FALSE(s["exact"].get<bool>());
@@ -250,15 +253,16 @@ TEST(Tools, PrintConfigRoundTripsThroughConfig) {
   ASSERT_EQ(a.code, 0) << describe(a);
   ASSERT_EQ(b.code, 0) << describe(b);
   EXPECT_EQ(a.out, b.out);
-  for (const char* key : {"sampling_voxel_m:", "neighbor_radius_m:", "tilt_deg:", "clearance_m:", "w_tilt:", "motion_model:",
-                          "turning_radius_m:", "elevation_m:", "max_step_m:", "motion_resolution_m:", "planner: RRTConnect",
-                          "time_s: 5", "[deg]", "[m]"})
+  for (const char* key : {"sampling_voxel_m:", "neighbor_radius_m:", "tilt_deg:", "clearance_m:", "w_tilt:",
+                          "motion_model:", "turning_radius_m:", "elevation_m:", "max_step_m:", "motion_resolution_m:",
+                          "planner: RRTConnect", "time_s: 5", "[deg]", "[m]"})
     EXPECT_NE(a.out.find(key), std::string::npos) << key;
   const fs::path yaml = dir / "defaults.yaml";
   std::ofstream(yaml) << a.out;
   const std::string cloud = sceneCloud(dir, "flat", {"--spacing", "0.2"});
   const ToolRun m1 = run(kMap, {"--cloud", cloud, "--out", (dir / "plain").string(), "--image-size", "200"});
-  const ToolRun m2 = run(kMap, {"--cloud", cloud, "--config", yaml.string(), "--out", (dir / "configured").string(), "--image-size", "200"});
+  const ToolRun m2 = run(kMap, {"--cloud", cloud, "--config", yaml.string(), "--out", (dir / "configured").string(),
+                                "--image-size", "200"});
   ASSERT_EQ(m1.code, 0) << describe(m1);
   ASSERT_EQ(m2.code, 0) << describe(m2);
   const Json p1 = readJson(dir / "plain" / "map.json")["parameters"];
@@ -267,11 +271,12 @@ TEST(Tools, PrintConfigRoundTripsThroughConfig) {
   EXPECT_EQ(readJson(dir / "configured" / "map.json")["surfels"], readJson(dir / "plain" / "map.json")["surfels"]);
   // A changed value reaches the map.
   std::ofstream(dir / "coarse.yaml") << "map:\n  sampling_voxel_m: 0.4\n  neighbor_radius_m: 1.2\n";
-  const ToolRun m3 = run(kMap, {"--cloud", cloud, "--config", (dir / "coarse.yaml").string(), "--out", (dir / "coarse").string(),
-                            "--image-size", "200"});
+  const ToolRun m3 = run(kMap, {"--cloud", cloud, "--config", (dir / "coarse.yaml").string(), "--out",
+                                (dir / "coarse").string(), "--image-size", "200"});
   ASSERT_EQ(m3.code, 0) << describe(m3);
   EXPECT_DOUBLE_EQ(readJson(dir / "coarse" / "map.json")["parameters"]["map"]["sampling_voxel_m"].get<double>(), 0.4);
-  EXPECT_LT(readJson(dir / "coarse" / "map.json")["surfels"].get<long>(), readJson(dir / "plain" / "map.json")["surfels"].get<long>());
+  EXPECT_LT(readJson(dir / "coarse" / "map.json")["surfels"].get<long>(),
+            readJson(dir / "plain" / "map.json")["surfels"].get<long>());
 }
 
 TEST(Tools, SparseCloudGetsAHintInsteadOfASilentEmptyMap) {
@@ -304,9 +309,12 @@ TEST(Tools, EveryBadInputGivesOneLineAndExitOne) {
   const std::string pier_bytes = readFile(pier);
   const std::string truncated = file("truncated.pcd", pier_bytes.substr(0, pier_bytes.size() / 3));
   const std::string garbage = file("garbage.pcd", "this is not a point cloud\n");
-  const std::string bad_ply = file("bad.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nend_header\n1 2\n3 4\n");
-  const std::string nan_pcd = file("nan.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
-                                              "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\nnan 0 0\n1 nan 2\ninf 0 0\n");
+  const std::string bad_ply = file(
+      "bad.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nend_header\n1 2\n3 4\n");
+  const std::string nan_pcd =
+      file("nan.pcd",
+           "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+           "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\nnan 0 0\n1 nan 2\ninf 0 0\n");
   const std::string map_bytes = readFile(pier_map);
   const std::string truncated_map = file("truncated.surfels", map_bytes.substr(0, map_bytes.size() / 2));
   const std::string bad_yaml = file("bad.yaml", "map:\n  sampling_voxel_m: [0.2\n");
@@ -332,32 +340,46 @@ TEST(Tools, EveryBadInputGivesOneLineAndExitOne) {
       {"unknown option", kMap, {"--cloud", pier, "--out", out, "--bogus"}, "--bogus"},
       {"invalid YAML", kMap, {"--cloud", pier, "--config", bad_yaml, "--out", out}, "invalid YAML"},
       {"unknown key", kMap, {"--cloud", pier, "--config", unknown_key, "--out", out}, "map.samplng_voxel_m"},
-      {"ill-typed value", kPlan, with(plan, {"--config", ill_typed, "--start", "-15,0,0", "--goal", "28,0,1.5"}), "robot.width_m"},
+      {"ill-typed value", kPlan, with(plan, {"--config", ill_typed, "--start", "-15,0,0", "--goal", "28,0,1.5"}),
+       "robot.width_m"},
       {"out-of-range value", kPlan, with(plan, {"--config", out_of_range, "--start", "-15,0,0", "--goal", "28,0,1.5"}),
        "robot.critics.tilt_deg.max"},
       {"missing config", kMap, {"--cloud", pier, "--config", (dir / "none.yaml").string(), "--out", out}, "none.yaml"},
       {"unknown scene", kScene, {"--scene", "volcano", "--out", (dir / "v.pcd").string()}, "unknown scene 'volcano'"},
       {"bad scene seed", kScene, {"--scene", "flat", "--seed", "x", "--out", (dir / "v.pcd").string()}, "--seed"},
-      {"unknown planner", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--planner", "Teleport"}), "unknown planner"},
-      {"unknown model", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--model", "hovercraft"}), "motion model"},
-      {"unknown objective", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--objective", "speed"}), "objective"},
+      {"unknown planner", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--planner", "Teleport"}),
+       "unknown planner"},
+      {"unknown model", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--model", "hovercraft"}),
+       "motion model"},
+      {"unknown objective", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--objective", "speed"}),
+       "objective"},
       {"two coordinates", kPlan, with(plan, {"--start", "1,2", "--goal", "28,0,1.5"}), "--start"},
       {"letters for numbers", kPlan, with(plan, {"--start", "a,b,c", "--goal", "28,0,1.5"}), "--start"},
       {"bad goal yaw", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5,north"}), "--goal"},
       {"negative time", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--time", "-1"}), "--time"},
-      {"time not a number", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--time", "soon"}), "--time"},
+      {"time not a number", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--time", "soon"}),
+       "--time"},
       {"zero seed", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,1.5", "--seed", "0"}), "--seed"},
       {"missing start", kPlan, with(plan, {"--goal", "28,0,1.5"}), "--start"},
       {"cloud and map", kPlan, with(plan, {"--cloud", pier, "--start", "-15,0,0", "--goal", "28,0,1.5"}), "--map"},
-      {"start off the map", kPlan, with(plan, {"--start", "500,500,0", "--goal", "28,0,1.5"}), "nearest traversable surface is"},
+      {"start off the map", kPlan, with(plan, {"--start", "500,500,0", "--goal", "28,0,1.5"}),
+       "nearest traversable surface is"},
       {"goal high above the map", kPlan, with(plan, {"--start", "-15,0,0", "--goal", "28,0,40"}), "goal"},
-      {"goal on the 30 deg ramp", kPlan,
-       {"--map", steep_map, "--out", out, "--start", "-20,0,0", "--goal", "8,0,4.62"}, "non-traversable (tilt"},
-      {"missing map", kPlan, {"--map", (dir / "none.surfels").string(), "--out", out, "--start", "0,0,0", "--goal", "1,0,0"}, "none.surfels"},
-      {"truncated map", kPlan, {"--map", truncated_map, "--out", out, "--start", "0,0,0", "--goal", "1,0,0"}, "truncated.surfels"},
+      {"goal on the 30 deg ramp",
+       kPlan,
+       {"--map", steep_map, "--out", out, "--start", "-20,0,0", "--goal", "8,0,4.62"},
+       "non-traversable (tilt"},
+      {"missing map",
+       kPlan,
+       {"--map", (dir / "none.surfels").string(), "--out", out, "--start", "0,0,0", "--goal", "1,0,0"},
+       "none.surfels"},
+      {"truncated map",
+       kPlan,
+       {"--map", truncated_map, "--out", out, "--start", "0,0,0", "--goal", "1,0,0"},
+       "truncated.surfels"},
       {"a cloud as map", kPlan, {"--map", pier, "--out", out, "--start", "0,0,0", "--goal", "1,0,0"}, "pier.pcd"},
-      {"map and robot disagree on d_e", kPlan, with(plan, {"--config", elevation, "--start", "-15,0,0", "--goal", "28,0,1.5"}),
-       "elevation_m"},
+      {"map and robot disagree on d_e", kPlan,
+       with(plan, {"--config", elevation, "--start", "-15,0,0", "--goal", "28,0,1.5"}), "elevation_m"},
       {"output is a file", kMap, {"--cloud", pier, "--out", pier}, "not a directory"},
   };
   for (const BadCase& c : cases) {

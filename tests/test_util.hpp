@@ -57,7 +57,8 @@ inline std::vector<Eigen::Vector3d> heightField(double x0, double x1, double y0,
 }
 
 inline std::vector<Eigen::Vector3d> flatPlane(double half = 5.0, double spacing = 0.05, double sigma = 0.0) {
-  return heightField(-half, half, -half, half, spacing, [](double, double) { return 0.0; }, sigma);
+  return heightField(
+      -half, half, -half, half, spacing, [](double, double) { return 0.0; }, sigma);
 }
 
 /// The surfel nearest to (x, y) on the layer whose surface is at height z_surface there.

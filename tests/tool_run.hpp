@@ -34,7 +34,8 @@ inline std::string readFile(const std::filesystem::path& p) {
 }
 
 /// Runs `tool` with `args`; its stdout and stderr go to `log`.out and `log`.err, which are kept.
-inline ToolRun runTool(const std::string& tool, const std::vector<std::string>& args, const std::filesystem::path& log) {
+inline ToolRun runTool(const std::string& tool, const std::vector<std::string>& args,
+                       const std::filesystem::path& log) {
   std::string cmd = shellQuote(tool);
   for (const auto& a : args) cmd += " " + shellQuote(a);
   const std::string out = log.string() + ".out", err = log.string() + ".err";

@@ -19,7 +19,8 @@ void configureApp(CLI::App& app, const std::string& description, const std::stri
                        "Print the version and exit");
   app.footer("Exit status:\n" + exit_codes +
              "Errors are one line on stderr starting with \"error: \"; warnings start with \"warning: \".\n"
-             "surfel_nav " SURFEL_NAV_VERSION_STRING " - surfel traversability maps and OMPL planning on point clouds.");
+             "surfel_nav " SURFEL_NAV_VERSION_STRING
+             " - surfel traversability maps and OMPL planning on point clouds.");
   app.get_formatter()->column_width(34);
 }
 
@@ -71,7 +72,8 @@ void parseArgs(CLI::App& app, int argc, char** argv, const std::vector<std::stri
     for (const auto& opt : numeric_options) {
       if (a == opt && i + 1 < argc) {
         const std::string next = argv[i + 1];
-        if (next.size() >= 2 && next[0] == '-' && (std::isdigit(static_cast<unsigned char>(next[1])) || next[1] == '.')) {
+        if (next.size() >= 2 && next[0] == '-' &&
+            (std::isdigit(static_cast<unsigned char>(next[1])) || next[1] == '.')) {
           args.push_back(a + "=" + next);
           ++i;
           joined = true;

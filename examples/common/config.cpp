@@ -91,8 +91,8 @@ bool readBool(const std::string& s) {
 /// it means, its unit and the values it accepts are the library's table's (`info`); its default is a
 /// default-constructed ToolConfig's.
 struct Field {
-  std::string key;   ///< dotted path, e.g. "map.sampling_voxel_m"
-  bool map_build;    ///< affects the map build (written to map.json)
+  std::string key;  ///< dotted path, e.g. "map.sampling_voxel_m"
+  bool map_build;   ///< affects the map build (written to map.json)
   std::function<std::string(ToolConfig&)> text;
   std::function<Json(ToolConfig&)> json;
   std::function<void(ToolConfig&, const std::string&)> set;
@@ -110,14 +110,19 @@ using Ref = T& (*)(ToolConfig&);
 
 Field num(std::string key, Ref<double> ref, bool map_build) {
   const ParameterInfo* info = &infoOf(key);
-  return {std::move(key), map_build, [ref](ToolConfig& c) { return formatDouble(ref(c)); },
+  return {std::move(key),
+          map_build,
+          [ref](ToolConfig& c) { return formatDouble(ref(c)); },
           [ref](ToolConfig& c) { return Json(ref(c)); },
-          [ref, info](ToolConfig& c, const std::string& s) { ref(c) = readNumber(s, *info); }, info};
+          [ref, info](ToolConfig& c, const std::string& s) { ref(c) = readNumber(s, *info); },
+          info};
 }
 
 Field integer(std::string key, Ref<int> ref, bool map_build) {
   const ParameterInfo* info = &infoOf(key);
-  return {std::move(key), map_build, [ref](ToolConfig& c) { return std::to_string(ref(c)); },
+  return {std::move(key),
+          map_build,
+          [ref](ToolConfig& c) { return std::to_string(ref(c)); },
           [ref](ToolConfig& c) { return Json(ref(c)); },
           [ref, info](ToolConfig& c, const std::string& s) {
             const long long v = readInteger(s, *info);
@@ -129,23 +134,32 @@ Field integer(std::string key, Ref<int> ref, bool map_build) {
 
 Field bytes(std::string key, Ref<std::size_t> ref, bool map_build) {
   const ParameterInfo* info = &infoOf(key);
-  return {std::move(key), map_build, [ref](ToolConfig& c) { return std::to_string(ref(c)); },
-          [ref](ToolConfig& c) { return Json(ref(c)); },
-          [ref, info](ToolConfig& c, const std::string& s) { ref(c) = static_cast<std::size_t>(readInteger(s, *info)); },
-          info};
+  return {
+      std::move(key),
+      map_build,
+      [ref](ToolConfig& c) { return std::to_string(ref(c)); },
+      [ref](ToolConfig& c) { return Json(ref(c)); },
+      [ref, info](ToolConfig& c, const std::string& s) { ref(c) = static_cast<std::size_t>(readInteger(s, *info)); },
+      info};
 }
 
 Field flag(std::string key, Ref<bool> ref, bool map_build) {
   const ParameterInfo* info = &infoOf(key);
-  return {std::move(key), map_build, [ref](ToolConfig& c) { return ref(c) ? "true" : "false"; },
+  return {std::move(key),
+          map_build,
+          [ref](ToolConfig& c) { return ref(c) ? "true" : "false"; },
           [ref](ToolConfig& c) { return Json(ref(c)); },
-          [ref](ToolConfig& c, const std::string& s) { ref(c) = readBool(s); }, info};
+          [ref](ToolConfig& c, const std::string& s) { ref(c) = readBool(s); },
+          info};
 }
 
 Field choice(std::string key, std::function<std::string(ToolConfig&)> get,
              std::function<void(ToolConfig&, const std::string&)> set, bool map_build) {
   const ParameterInfo* info = &infoOf(key);
-  return {std::move(key), map_build, get, [get](ToolConfig& c) { return Json(get(c)); },
+  return {std::move(key),
+          map_build,
+          get,
+          [get](ToolConfig& c) { return Json(get(c)); },
           [set](ToolConfig& c, const std::string& s) {
             try {
               set(c, s);
@@ -184,7 +198,8 @@ std::string toLower(std::string s) {
 
 /// "ransac" -> PlaneFit::Ransac and the like: the names of a Choice, in the order of its enum.
 template <class Enum>
-Enum parseChoice(const std::string& s, const std::string& key, std::initializer_list<std::pair<const char*, Enum>> names) {
+Enum parseChoice(const std::string& s, const std::string& key,
+                 std::initializer_list<std::pair<const char*, Enum>> names) {
   const std::string l = toLower(s);
   for (const auto& [name, value] : names)
     if (l == name) return value;
@@ -195,54 +210,74 @@ const std::vector<Field>& fields() {
   static const std::vector<Field> table = [] {
     std::vector<Field> f;
     // ---- map
-    f.push_back(num("map.sampling_voxel_m", [](ToolConfig& c) -> double& { return c.map.sampling_voxel_m; }, true));
-    f.push_back(num("map.neighbor_radius_m", [](ToolConfig& c) -> double& { return c.map.neighbor_radius_m; }, true));
-    f.push_back(num("map.disc_radius_m", [](ToolConfig& c) -> double& { return c.map.disc_radius_m; }, true));
-    f.push_back(integer("map.min_neighbors", [](ToolConfig& c) -> int& { return c.map.min_neighbors; }, true));
+    f.push_back(num(
+        "map.sampling_voxel_m", [](ToolConfig& c) -> double& { return c.map.sampling_voxel_m; }, true));
+    f.push_back(num(
+        "map.neighbor_radius_m", [](ToolConfig& c) -> double& { return c.map.neighbor_radius_m; }, true));
+    f.push_back(num(
+        "map.disc_radius_m", [](ToolConfig& c) -> double& { return c.map.disc_radius_m; }, true));
+    f.push_back(integer(
+        "map.min_neighbors", [](ToolConfig& c) -> int& { return c.map.min_neighbors; }, true));
     f.push_back(choice(
         "map.plane_fit", [](ToolConfig& c) { return std::string(c.map.plane_fit == PlaneFit::Pca ? "pca" : "ransac"); },
         [](ToolConfig& c, const std::string& s) {
-          c.map.plane_fit = parseChoice<PlaneFit>(s, "map.plane_fit", {{"ransac", PlaneFit::Ransac}, {"pca", PlaneFit::Pca}});
+          c.map.plane_fit =
+              parseChoice<PlaneFit>(s, "map.plane_fit", {{"ransac", PlaneFit::Ransac}, {"pca", PlaneFit::Pca}});
         },
         true));
-    f.push_back(num("map.layer_gap_m", [](ToolConfig& c) -> double& { return c.map.layer_gap_m; }, true));
+    f.push_back(num(
+        "map.layer_gap_m", [](ToolConfig& c) -> double& { return c.map.layer_gap_m; }, true));
     f.push_back(choice(
         "map.height_diff",
         [](ToolConfig& c) { return std::string(c.map.height_diff == HeightDiff::ZRange ? "z_range" : "plane_step"); },
         [](ToolConfig& c, const std::string& s) {
-          c.map.height_diff = parseChoice<HeightDiff>(s, "map.height_diff",
-                                          {{"plane_step", HeightDiff::PlaneStep}, {"z_range", HeightDiff::ZRange}});
+          c.map.height_diff = parseChoice<HeightDiff>(
+              s, "map.height_diff", {{"plane_step", HeightDiff::PlaneStep}, {"z_range", HeightDiff::ZRange}});
         },
         true));
-    f.push_back(num("map.ransac_threshold_m", [](ToolConfig& c) -> double& { return c.map.ransac_threshold_m; }, true));
-    f.push_back(
-        integer("map.ransac_max_iterations", [](ToolConfig& c) -> int& { return c.map.ransac_max_iterations; }, true));
-    f.push_back(num("map.ransac_confidence", [](ToolConfig& c) -> double& { return c.map.ransac_confidence; }, true));
-    f.push_back(num("map.waffle_step_m", [](ToolConfig& c) -> double& { return c.map.waffle_step_m; }, true));
-    f.push_back(num("map.volume_thickness_m", [](ToolConfig& c) -> double& { return c.map.volume_thickness_m; }, true));
-    f.push_back(num("map.surface_reach_m", [](ToolConfig& c) -> double& { return c.map.surface_reach_m; }, true));
-    f.push_back(integer("map.num_threads", [](ToolConfig& c) -> int& { return c.map.num_threads; }, true));
-    f.push_back(
-        bytes("map.memory_limit_bytes", [](ToolConfig& c) -> std::size_t& { return c.map.memory_limit_bytes; }, true));
-    f.push_back(flag("map.preprocess.remove_non_finite",
-                     [](ToolConfig& c) -> bool& { return c.map.preprocess.remove_non_finite; }, true));
-    f.push_back(
-        num("map.preprocess.voxel_leaf_m", [](ToolConfig& c) -> double& { return c.map.preprocess.voxel_leaf_m; }, true));
-    f.push_back(integer("map.preprocess.sor_k", [](ToolConfig& c) -> int& { return c.map.preprocess.sor_k; }, true));
-    f.push_back(
-        num("map.preprocess.sor_stddev", [](ToolConfig& c) -> double& { return c.map.preprocess.sor_stddev; }, true));
+    f.push_back(num(
+        "map.ransac_threshold_m", [](ToolConfig& c) -> double& { return c.map.ransac_threshold_m; }, true));
+    f.push_back(integer(
+        "map.ransac_max_iterations", [](ToolConfig& c) -> int& { return c.map.ransac_max_iterations; }, true));
+    f.push_back(num(
+        "map.ransac_confidence", [](ToolConfig& c) -> double& { return c.map.ransac_confidence; }, true));
+    f.push_back(num(
+        "map.waffle_step_m", [](ToolConfig& c) -> double& { return c.map.waffle_step_m; }, true));
+    f.push_back(num(
+        "map.volume_thickness_m", [](ToolConfig& c) -> double& { return c.map.volume_thickness_m; }, true));
+    f.push_back(num(
+        "map.surface_reach_m", [](ToolConfig& c) -> double& { return c.map.surface_reach_m; }, true));
+    f.push_back(integer(
+        "map.num_threads", [](ToolConfig& c) -> int& { return c.map.num_threads; }, true));
+    f.push_back(bytes(
+        "map.memory_limit_bytes", [](ToolConfig& c) -> std::size_t& { return c.map.memory_limit_bytes; }, true));
+    f.push_back(flag(
+        "map.preprocess.remove_non_finite", [](ToolConfig& c) -> bool& { return c.map.preprocess.remove_non_finite; },
+        true));
+    f.push_back(num(
+        "map.preprocess.voxel_leaf_m", [](ToolConfig& c) -> double& { return c.map.preprocess.voxel_leaf_m; }, true));
+    f.push_back(integer(
+        "map.preprocess.sor_k", [](ToolConfig& c) -> int& { return c.map.preprocess.sor_k; }, true));
+    f.push_back(num(
+        "map.preprocess.sor_stddev", [](ToolConfig& c) -> double& { return c.map.preprocess.sor_stddev; }, true));
     // ---- robot
     f.push_back(choice(
         "robot.motion_model", [](ToolConfig& c) { return toString(c.robot.motion_model); },
         [](ToolConfig& c, const std::string& s) { c.robot.motion_model = parseMotionModel(s); }, false));
-    f.push_back(num("robot.turning_radius_m", [](ToolConfig& c) -> double& { return c.robot.turning_radius_m; }, false));
-    f.push_back(num("robot.length_m", [](ToolConfig& c) -> double& { return c.robot.length_m; }, false));
-    f.push_back(num("robot.width_m", [](ToolConfig& c) -> double& { return c.robot.width_m; }, false));
-    f.push_back(num("robot.height_m", [](ToolConfig& c) -> double& { return c.robot.height_m; }, false));
-    f.push_back(num("robot.elevation_m", [](ToolConfig& c) -> double& { return c.robot.elevation_m; }, true));
-    f.push_back(num("robot.max_step_m", [](ToolConfig& c) -> double& { return c.robot.max_step_m; }, false));
-    Field resolution =
-        num("robot.motion_resolution_m", [](ToolConfig& c) -> double& { return c.robot.motion_resolution_m; }, false);
+    f.push_back(num(
+        "robot.turning_radius_m", [](ToolConfig& c) -> double& { return c.robot.turning_radius_m; }, false));
+    f.push_back(num(
+        "robot.length_m", [](ToolConfig& c) -> double& { return c.robot.length_m; }, false));
+    f.push_back(num(
+        "robot.width_m", [](ToolConfig& c) -> double& { return c.robot.width_m; }, false));
+    f.push_back(num(
+        "robot.height_m", [](ToolConfig& c) -> double& { return c.robot.height_m; }, false));
+    f.push_back(num(
+        "robot.elevation_m", [](ToolConfig& c) -> double& { return c.robot.elevation_m; }, true));
+    f.push_back(num(
+        "robot.max_step_m", [](ToolConfig& c) -> double& { return c.robot.max_step_m; }, false));
+    Field resolution = num(
+        "robot.motion_resolution_m", [](ToolConfig& c) -> double& { return c.robot.motion_resolution_m; }, false);
     resolution.set = [info = resolution.info](ToolConfig& c, const std::string& s) {
       const double v = readNumber(s, *info);
       // The tools' own rule, on top of the library's: path.csv rows are at most 0.25 m apart.
@@ -251,7 +286,8 @@ const std::vector<Field>& fields() {
       c.robot.motion_resolution_m = v;
     };
     f.push_back(std::move(resolution));
-    f.push_back(flag("robot.check_body", [](ToolConfig& c) -> bool& { return c.robot.check_body; }, false));
+    f.push_back(flag(
+        "robot.check_body", [](ToolConfig& c) -> bool& { return c.robot.check_body; }, false));
     using RangeRef = CriticRange& (*)(ToolConfig&);
     const std::pair<const char*, RangeRef> ranges[] = {
         {"tilt_deg", [](ToolConfig& c) -> CriticRange& { return c.robot.critics.tilt_deg; }},
@@ -273,14 +309,16 @@ const std::vector<Field>& fields() {
                           info});
       }
     }
-    f.push_back(num("robot.critics.w_tilt", [](ToolConfig& c) -> double& { return c.robot.critics.w_tilt; }, true));
-    f.push_back(
-        num("robot.critics.w_roughness", [](ToolConfig& c) -> double& { return c.robot.critics.w_roughness; }, true));
-    f.push_back(
-        num("robot.critics.w_height_diff", [](ToolConfig& c) -> double& { return c.robot.critics.w_height_diff; }, true));
-    f.push_back(
-        num("robot.critics.w_clearance", [](ToolConfig& c) -> double& { return c.robot.critics.w_clearance; }, true));
-    f.push_back(num("robot.critics.max_cost", [](ToolConfig& c) -> double& { return c.robot.critics.max_cost; }, true));
+    f.push_back(num(
+        "robot.critics.w_tilt", [](ToolConfig& c) -> double& { return c.robot.critics.w_tilt; }, true));
+    f.push_back(num(
+        "robot.critics.w_roughness", [](ToolConfig& c) -> double& { return c.robot.critics.w_roughness; }, true));
+    f.push_back(num(
+        "robot.critics.w_height_diff", [](ToolConfig& c) -> double& { return c.robot.critics.w_height_diff; }, true));
+    f.push_back(num(
+        "robot.critics.w_clearance", [](ToolConfig& c) -> double& { return c.robot.critics.w_clearance; }, true));
+    f.push_back(num(
+        "robot.critics.max_cost", [](ToolConfig& c) -> double& { return c.robot.critics.max_cost; }, true));
     // ---- planner
     f.push_back(choice(
         "planner.planner", [](ToolConfig& c) { return c.planner.planner; },
@@ -288,17 +326,25 @@ const std::vector<Field>& fields() {
     f.push_back(choice(
         "planner.objective", [](ToolConfig& c) { return toString(c.planner.objective); },
         [](ToolConfig& c, const std::string& s) { c.planner.objective = parseObjective(s); }, false));
-    f.push_back(num("planner.cost_weight", [](ToolConfig& c) -> double& { return c.planner.cost_weight; }, false)
+    f.push_back(num(
+                    "planner.cost_weight", [](ToolConfig& c) -> double& { return c.planner.cost_weight; }, false)
                     .shownAs("4/255"));
-    f.push_back(num("planner.time_s", [](ToolConfig& c) -> double& { return c.planner.time_s; }, false));
-    f.push_back(flag("planner.surfel_sampling", [](ToolConfig& c) -> bool& { return c.planner.surfel_sampling; }, false));
-    f.push_back(flag("planner.cost_weighted_sampling",
-                     [](ToolConfig& c) -> bool& { return c.planner.cost_weighted_sampling; }, false));
-    f.push_back(flag("planner.restrict_to_start_region",
-                     [](ToolConfig& c) -> bool& { return c.planner.restrict_to_start_region; }, false));
-    f.push_back(num("planner.snap_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.snap_tolerance_m; }, false));
-    f.push_back(num("planner.goal_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.goal_tolerance_m; }, false));
-    f.push_back(flag("planner.simplify", [](ToolConfig& c) -> bool& { return c.planner.simplify; }, false));
+    f.push_back(num(
+        "planner.time_s", [](ToolConfig& c) -> double& { return c.planner.time_s; }, false));
+    f.push_back(flag(
+        "planner.surfel_sampling", [](ToolConfig& c) -> bool& { return c.planner.surfel_sampling; }, false));
+    f.push_back(flag(
+        "planner.cost_weighted_sampling", [](ToolConfig& c) -> bool& { return c.planner.cost_weighted_sampling; },
+        false));
+    f.push_back(flag(
+        "planner.restrict_to_start_region", [](ToolConfig& c) -> bool& { return c.planner.restrict_to_start_region; },
+        false));
+    f.push_back(num(
+        "planner.snap_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.snap_tolerance_m; }, false));
+    f.push_back(num(
+        "planner.goal_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.goal_tolerance_m; }, false));
+    f.push_back(flag(
+        "planner.simplify", [](ToolConfig& c) -> bool& { return c.planner.simplify; }, false));
     return f;
   }();
   return table;
@@ -320,7 +366,9 @@ std::string yamlDoc(const ParameterInfo& info, const std::string& default_text) 
     meaning[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(meaning[0])));
   meaning.erase(std::remove(meaning.begin(), meaning.end(), '`'), meaning.end());
   return (head.empty() ? "" : head + ": ") + meaning + ". " +
-         (info.kind == ParameterKind::Choice || info.kind == ParameterKind::Flag ? "" : "Accepted: " + info.accepted() + ". ") +
+         (info.kind == ParameterKind::Choice || info.kind == ParameterKind::Flag
+              ? ""
+              : "Accepted: " + info.accepted() + ". ") +
          "Default " + default_text + ".";
 }
 
@@ -402,7 +450,9 @@ void readNode(const YAML::Node& node, const std::string& prefix, ToolConfig& cfg
       if (field) throw UsageError(where + key + ": no value given");
       // an empty section ("robot:" alone) keeps its defaults
     } else {
-      if (!field) throw UsageError(where + "'" + key + "' is a section: expected a mapping of keys, got '" + value.Scalar() + "'");
+      if (!field)
+        throw UsageError(where + "'" + key + "' is a section: expected a mapping of keys, got '" + value.Scalar() +
+                         "'");
       try {
         field->set(cfg, value.Scalar());
       } catch (const BadValue& e) {
@@ -469,8 +519,7 @@ std::string shownDefault(const Field& f) {
     try {
       same = parseDouble(f.shown_default.substr(0, slash), "") / parseDouble(f.shown_default.substr(slash + 1), "") ==
              parseDouble(value, "");
-    } catch (const UsageError&) {
-    }
+    } catch (const UsageError&) {}
   }
   if (!same)
     throw std::logic_error("configuration table: " + f.key + " is shown as '" + f.shown_default +
@@ -501,8 +550,8 @@ std::string keysTable(const std::string& section) {
       }
     }
     const ParameterInfo& info = *group.front()->info;
-    out += markdownRow({keys, info.unit, defaults, info.accepted(),
-                        (info.symbol.empty() ? "" : info.symbol + ": ") + info.meaning});
+    out += markdownRow(
+        {keys, info.unit, defaults, info.accepted(), (info.symbol.empty() ? "" : info.symbol + ": ") + info.meaning});
     group.clear();
   };
   bool ranges_listed = false;
@@ -527,9 +576,9 @@ std::string keysTable(const std::string& section) {
 
 /// key | paper | default range | meaning, for the critics' ranges (robot.critics.*.min / max).
 std::string criticsTable() {
-  std::string out = markdownRow({"key", "paper", "default range",
-                                 "what it measures, and what its `max` means for the robot"}) +
-                    "|---|---|---|---|\n";
+  std::string out =
+      markdownRow({"key", "paper", "default range", "what it measures, and what its `max` means for the robot"}) +
+      "|---|---|---|---|\n";
   const std::vector<Field>& all = fields();
   for (std::size_t k = 0; k < all.size(); ++k) {
     const Field& lo = all[k];
@@ -559,7 +608,8 @@ std::string canonicalPlanner(const std::string& name) {
 ToolConfig loadConfig(const std::string& path) {
   YAML::Node root;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw UsageError("cannot read config file '" + path + "': it is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw UsageError("cannot read config file '" + path + "': it is a directory");
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
@@ -583,7 +633,8 @@ ToolConfig loadConfig(const std::string& path) {
                                                                {"clearance_m", &cfg.robot.critics.clearance_m}};
   for (const auto& [name, r] : ranges)
     if (r->min > r->max)
-      throw UsageError(path + ": robot.critics." + name + ": min " + formatDouble(r->min) + " > max " + formatDouble(r->max));
+      throw UsageError(path + ": robot.critics." + name + ": min " + formatDouble(r->min) + " > max " +
+                       formatDouble(r->max));
   try {
     cfg.mapParams().validate();
     cfg.robot.validate();

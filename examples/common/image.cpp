@@ -64,8 +64,10 @@ void Image::rect(int x0, int y0, int x1, int y1, Rgb c) {
 void Image::line(double x0, double y0, double x1, double y1, Rgb c, double width) {
   // Anti-aliased thick segment: coverage from the distance of each pixel centre to the segment.
   const double r = 0.5 * width;
-  const int bx0 = static_cast<int>(std::floor(std::min(x0, x1) - r - 1)), bx1 = static_cast<int>(std::ceil(std::max(x0, x1) + r + 1));
-  const int by0 = static_cast<int>(std::floor(std::min(y0, y1) - r - 1)), by1 = static_cast<int>(std::ceil(std::max(y0, y1) + r + 1));
+  const int bx0 = static_cast<int>(std::floor(std::min(x0, x1) - r - 1)),
+            bx1 = static_cast<int>(std::ceil(std::max(x0, x1) + r + 1));
+  const int by0 = static_cast<int>(std::floor(std::min(y0, y1) - r - 1)),
+            by1 = static_cast<int>(std::ceil(std::max(y0, y1) + r + 1));
   const double dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
   for (int y = std::max(0, by0); y <= std::min(h_ - 1, by1); ++y) {
     for (int x = std::max(0, bx0); x <= std::min(w_ - 1, bx1); ++x) {
@@ -80,15 +82,18 @@ void Image::line(double x0, double y0, double x1, double y1, Rgb c, double width
 
 void Image::disc(double cx, double cy, double radius, Rgb c) {
   for (int y = static_cast<int>(std::floor(cy - radius - 1)); y <= static_cast<int>(std::ceil(cy + radius + 1)); ++y)
-    for (int x = static_cast<int>(std::floor(cx - radius - 1)); x <= static_cast<int>(std::ceil(cx + radius + 1)); ++x) {
+    for (int x = static_cast<int>(std::floor(cx - radius - 1)); x <= static_cast<int>(std::ceil(cx + radius + 1));
+         ++x) {
       const double d = std::hypot(x + 0.5 - cx, y + 0.5 - cy);
       blend(x, y, c, std::clamp(radius + 0.5 - d, 0.0, 1.0));
     }
 }
 
 void Image::ring(double cx, double cy, double radius, double width, Rgb c) {
-  for (int y = static_cast<int>(std::floor(cy - radius - width)); y <= static_cast<int>(std::ceil(cy + radius + width)); ++y)
-    for (int x = static_cast<int>(std::floor(cx - radius - width)); x <= static_cast<int>(std::ceil(cx + radius + width)); ++x) {
+  for (int y = static_cast<int>(std::floor(cy - radius - width)); y <= static_cast<int>(std::ceil(cy + radius + width));
+       ++y)
+    for (int x = static_cast<int>(std::floor(cx - radius - width));
+         x <= static_cast<int>(std::ceil(cx + radius + width)); ++x) {
       const double d = std::abs(std::hypot(x + 0.5 - cx, y + 0.5 - cy) - radius);
       blend(x, y, c, std::clamp(0.5 * width + 0.5 - d, 0.0, 1.0));
     }
@@ -100,12 +105,15 @@ void Image::text(int x, int y, const std::string& s, Rgb c, int scale) {
     const std::uint8_t* g = glyph(ch);
     for (int r = 0; r < 7; ++r)
       for (int col = 0; col < 5; ++col)
-        if (g[r] & (1u << (4 - col))) fillRect(cx + col * scale, y + r * scale, cx + (col + 1) * scale - 1, y + (r + 1) * scale - 1, c);
+        if (g[r] & (1u << (4 - col)))
+          fillRect(cx + col * scale, y + r * scale, cx + (col + 1) * scale - 1, y + (r + 1) * scale - 1, c);
     cx += 6 * scale;
   }
 }
 
-int Image::textWidth(const std::string& s, int scale) { return s.empty() ? 0 : static_cast<int>(s.size()) * 6 * scale - scale; }
+int Image::textWidth(const std::string& s, int scale) {
+  return s.empty() ? 0 : static_cast<int>(s.size()) * 6 * scale - scale;
+}
 
 void Image::savePng(const std::string& path) const {
   const std::string tmp = path + ".tmp";

@@ -21,8 +21,8 @@ public:
   int width() const { return w_; }
   int height() const { return h_; }
   Rgb get(int x, int y) const;
-  void set(int x, int y, Rgb c);                 ///< ignores pixels outside
-  void blend(int x, int y, Rgb c, double alpha); ///< alpha in [0, 1]
+  void set(int x, int y, Rgb c);                         ///< ignores pixels outside
+  void blend(int x, int y, Rgb c, double alpha);         ///< alpha in [0, 1]
   void fillRect(int x0, int y0, int x1, int y1, Rgb c);  ///< inclusive corners
   void rect(int x0, int y0, int x1, int y1, Rgb c);      ///< outline
   void line(double x0, double y0, double x1, double y1, Rgb c, double width = 1.0);

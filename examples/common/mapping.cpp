@@ -117,9 +117,12 @@ std::vector<std::string> checkMap(const SurfelMap& map, const Traversability* tr
     std::string why;
     for (int b = 0; b < kReasons; ++b)
       if (fails[b] * 10 >= n)
-        why += (why.empty() ? "" : ", ") + pct(static_cast<double>(fails[b]) / n) + " fail " + names[b] + " (" + keys[b] + ")";
-    if (!why.empty()) m << ": " << why << "; relax those ranges in a --config file only if the robot can take such ground";
-    else if (too_few * 2 > n) m << ": most surfels have too few points (see above)";
+        why += (why.empty() ? "" : ", ") + pct(static_cast<double>(fails[b]) / n) + " fail " + names[b] + " (" +
+               keys[b] + ")";
+    if (!why.empty())
+      m << ": " << why << "; relax those ranges in a --config file only if the robot can take such ground";
+    else if (too_few * 2 > n)
+      m << ": most surfels have too few points (see above)";
     w.push_back(m.str());
   }
   return w;

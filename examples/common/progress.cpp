@@ -60,8 +60,8 @@ void PhaseDisplay::draw(bool final_line) {
     std::fprintf(stderr, "\r\033[K%-13s [%.*s%*s] %3d%% %6.1f s", phase_.c_str(), filled, "####################",
                  20 - filled, "", static_cast<int>(std::lround(100.0 * done)), t);
   } else {  // a bouncing block: no fraction known (reading, writing)
-    static const char* frames[] = {"[=     ]", "[ =    ]", "[  =   ]", "[   =  ]", "[    = ]", "[     =]",
-                                   "[    = ]", "[   =  ]", "[  =   ]", "[ =    ]"};
+    static const char* frames[] = {"[=     ]", "[ =    ]", "[  =   ]", "[   =  ]", "[    = ]",
+                                   "[     =]", "[    = ]", "[   =  ]", "[  =   ]", "[ =    ]"};
     const int f = static_cast<int>(t * 8.0) % 10;
     std::fprintf(stderr, "\r\033[K%-13s %s %6.1f s", phase_.c_str(), frames[f], t);
   }

@@ -56,7 +56,9 @@ Rgb scale(Rgb c, double f) {
 }
 
 Rgb mix(Rgb a, Rgb b, double t) {
-  const auto m = [t](std::uint8_t x, std::uint8_t y) { return static_cast<std::uint8_t>(std::lround(x + (y - x) * t)); };
+  const auto m = [t](std::uint8_t x, std::uint8_t y) {
+    return static_cast<std::uint8_t>(std::lround(x + (y - x) * t));
+  };
   return {m(a.r, b.r), m(a.g, b.g), m(a.b, b.b)};
 }
 
@@ -106,7 +108,8 @@ Raster rasterise(const SurfelMap& map, int max_panel_px) {
   double ymin = box.min().y() - reach, ymax = box.max().y() + reach;
   if (map.empty()) xmin = ymin = 0, xmax = ymax = 1;
   const double span = std::max(xmax - xmin, ymax - ymin);
-  r.m_per_px = std::max(span / std::max(50, max_panel_px), 0.5 * map.params().sampling_voxel_m);  // no finer than half the surfel spacing
+  r.m_per_px = std::max(span / std::max(50, max_panel_px),
+                        0.5 * map.params().sampling_voxel_m);  // no finer than half the surfel spacing
   r.w = std::max(1, static_cast<int>(std::ceil((xmax - xmin) / r.m_per_px)));
   r.h = std::max(1, static_cast<int>(std::ceil((ymax - ymin) / r.m_per_px)));
   r.x0 = 0.5 * (xmin + xmax) - 0.5 * r.w * r.m_per_px;
@@ -178,7 +181,8 @@ std::size_t nearestLayer(const std::vector<SurfacePoint>& layers, double z) {
   return best;
 }
 
-void drawProfile(Image& img, int x0, int y0, int w, int h, const SurfelMap& map, const PathOverlay& o, double max_cost) {
+void drawProfile(Image& img, int x0, int y0, int w, int h, const SurfelMap& map, const PathOverlay& o,
+                 double max_cost) {
   std::string title = "elevation along the path (z of the robot's reference point; grey: other surfaces)";
   if (Image::textWidth(title) > w) title = "elevation along the path (grey: other surfaces)";
   if (Image::textWidth(title) > w) title = "elevation along the path";
@@ -189,7 +193,8 @@ void drawProfile(Image& img, int x0, int y0, int w, int h, const SurfelMap& map,
     return;
   }
   std::vector<double> s(o.states.size(), 0.0);
-  for (std::size_t k = 1; k < o.states.size(); ++k) s[k] = s[k - 1] + (o.states[k].head<3>() - o.states[k - 1].head<3>()).norm();
+  for (std::size_t k = 1; k < o.states.size(); ++k)
+    s[k] = s[k - 1] + (o.states[k].head<3>() - o.states[k - 1].head<3>()).norm();
   // Other surfaces under and over the path (e.g. the deck above the road), sampled along it.
   std::vector<std::pair<double, double>> others;
   double zmin = o.states[0][2], zmax = zmin;
@@ -237,7 +242,8 @@ void drawProfile(Image& img, int x0, int y0, int w, int h, const SurfelMap& map,
   for (std::size_t k = 1; k < o.states.size(); ++k) {
     const double c = k < o.costs.size() ? o.costs[k] : 0.0;
     const bool t = k < o.traversable.size() ? o.traversable[k] : true;
-    img.line(px(s[k - 1]), py(o.states[k - 1][2]), px(s[k]), py(o.states[k][2]), scale(costRgb(c, max_cost, t), 0.85), 3.0);
+    img.line(px(s[k - 1]), py(o.states[k - 1][2]), px(s[k]), py(o.states[k][2]), scale(costRgb(c, max_cost, t), 0.85),
+             3.0);
   }
   img.disc(px(0), py(o.states.front()[2]), 4, kStart);
   img.disc(px(total), py(o.states.back()[2]), 4, kGoal);
@@ -367,10 +373,12 @@ Image renderMap(const SurfelMap& map, const MapLook& look, const PathOverlay* ov
       for (int pass = 0; pass < 3; ++pass) {
         for (std::size_t k = 1; k < o.states.size(); ++k) {
           const bool here = !two || up[k] == p.upper || up[k - 1] == p.upper;
-          const double x0 = X(o.states[k - 1][0]), y0 = Y(o.states[k - 1][1]), x1 = X(o.states[k][0]), y1 = Y(o.states[k][1]);
+          const double x0 = X(o.states[k - 1][0]), y0 = Y(o.states[k - 1][1]), x1 = X(o.states[k][0]),
+                       y1 = Y(o.states[k][1]);
           if (pass == 0 && here) img.line(x0, y0, x1, y1, kWhite, 5.5);
           if (pass == 1 && here) img.line(x0, y0, x1, y1, kPath, 3.0);
-          if (pass == 2 && !here) img.line(x0, y0, x1, y1, mix(kPath, kWhite, 0.45), 1.2);  // on the other panel's layer
+          if (pass == 2 && !here)
+            img.line(x0, y0, x1, y1, mix(kPath, kWhite, 0.45), 1.2);  // on the other panel's layer
         }
       }
       const auto marker = [&](const Eigen::Vector3d& q, Rgb c, const std::string& letter) {

@@ -33,8 +33,8 @@ int main(int argc, char** argv) {
       surfel_nav::saveCloud(argv[2], scene.points);
       for (const auto& q : scene.queries)
         if (q.name == "under_bridge_to_deck")
-          std::cout << q.start.x() << "," << q.start.y() << "," << q.start.z() << " " << q.goal.x() << ","
-                    << q.goal.y() << "," << q.goal.z() << "\n";
+          std::cout << q.start.x() << "," << q.start.y() << "," << q.start.z() << " " << q.goal.x() << "," << q.goal.y()
+                    << "," << q.goal.z() << "\n";
       return 0;
     }
     if (argc != 4) {

@@ -57,9 +57,7 @@ public:
   }
   void setEnd(std::size_t e) { end_ = e; }
   std::size_t remaining() const { return end_ - pos_; }
-  [[noreturn]] void fail(const std::string& why) const {
-    throw IoError("cannot load map '" + path_ + "': " + why);
-  }
+  [[noreturn]] void fail(const std::string& why) const { throw IoError("cannot load map '" + path_ + "': " + why); }
 
 private:
   const std::string& buf_;
@@ -137,7 +135,8 @@ SurfelMapParams getParams(Reader& r) {
   p.volume_thickness_m = r.get<double>();
   p.surface_reach_m = r.get<double>();
   const auto hd = r.get<std::uint8_t>();
-  if (hd > static_cast<std::uint8_t>(HeightDiff::ZRange)) r.fail("unknown height-difference mode " + std::to_string(hd));
+  if (hd > static_cast<std::uint8_t>(HeightDiff::ZRange))
+    r.fail("unknown height-difference mode " + std::to_string(hd));
   p.height_diff = static_cast<HeightDiff>(hd);
   p.layer_gap_m = r.get<double>();
   p.min_headroom_m = r.get<double>();
@@ -179,7 +178,8 @@ void saveMap(const SurfelMap& map, const std::string& path) {
   for (std::uint32_t s = 0; s < m.points.size(); ++s)
     for (int k = 0; k < 3; ++k) w.put(m.points.point(s)[k]);
   w.put(fnv1a(w.buf.data(), w.buf.size()));
-  writeFileAtomically(path, [&](std::ostream& out) { out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size())); });
+  writeFileAtomically(path,
+                      [&](std::ostream& out) { out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size())); });
 }
 
 SurfelMap loadMap(const std::string& path) {
@@ -239,7 +239,8 @@ SurfelMap loadMap(const std::string& path) {
     if (!s.center.allFinite() || !s.normal.allFinite() || !std::isfinite(s.cost)) r.fail("non-finite surfel");
     // What the builder guarantees, so that a loaded map is as good as a built one: a unit normal pointing up
     // (n_z >= 0), finite non-negative critics, a cost in [0, M], a centre inside the local frame.
-    if (std::abs(s.normal.norm() - 1.0f) > 1e-3f || s.normal.z() < 0.0f) r.fail("surfel normal is not a unit up vector");
+    if (std::abs(s.normal.norm() - 1.0f) > 1e-3f || s.normal.z() < 0.0f)
+      r.fail("surfel normal is not a unit up vector");
     if (!(s.tilt_deg >= 0.0f && s.roughness_m >= 0.0f && s.height_diff_m >= 0.0f && s.clearance_m >= 0.0f) ||
         !std::isfinite(s.tilt_deg + s.roughness_m + s.height_diff_m + s.clearance_m))
       r.fail("surfel critic values are not finite and non-negative");

@@ -100,7 +100,8 @@ private:
     failRead(path_, "malformed PCD header: " + (line_ ? "line " + std::to_string(line_) + ": " : "") + why);
   }
   [[noreturn]] void truncated(std::uint64_t held) const {
-    failRead(path_, "truncated: header says " + std::to_string(points_) + " points, data holds " + std::to_string(held));
+    failRead(path_,
+             "truncated: header says " + std::to_string(points_) + " points, data holds " + std::to_string(held));
   }
 
   // ---- header ----
@@ -132,7 +133,8 @@ private:
         {"SIZE", Keyword::Size},       {"TYPE", Keyword::Type},     {"COUNT", Keyword::Count},
         {"WIDTH", Keyword::Width},     {"HEIGHT", Keyword::Height}, {"VIEWPOINT", Keyword::Viewpoint},
         {"POINTS", Keyword::Points},   {"DATA", Keyword::Data}};
-    const auto* it = std::find_if(std::begin(kKeywords), std::end(kKeywords), [&](const auto& k) { return k.first == key; });
+    const auto* it =
+        std::find_if(std::begin(kKeywords), std::end(kKeywords), [&](const auto& k) { return k.first == key; });
     if (it == std::end(kKeywords)) malformed("unknown keyword " + quoted(key));
     if (std::find(seen_.begin(), seen_.end(), it->second) != seen_.end()) malformed(quoted(key) + " appears twice");
     seen_.push_back(it->second);
@@ -154,19 +156,20 @@ private:
   void readVersion(const std::vector<std::string_view>& args) const {
     double v = 0;
     if (args.size() != 1 || !parseDouble(args[0], v)) malformed("VERSION needs one number");
-    if (!(v > 0.45 && v < 0.75)) failRead(path_, "unsupported PCD version " + quoted(args[0]) + " (expected 0.5 to 0.7)");
+    if (!(v > 0.45 && v < 0.75))
+      failRead(path_, "unsupported PCD version " + quoted(args[0]) + " (expected 0.5 to 0.7)");
   }
 
   void readViewpoint(const std::vector<std::string_view>& args) const {
     double v;
-    if (args.size() != 7 || !std::all_of(args.begin(), args.end(), [&](std::string_view a) { return parseDouble(a, v); }))
+    if (args.size() != 7 ||
+        !std::all_of(args.begin(), args.end(), [&](std::string_view a) { return parseDouble(a, v); }))
       malformed("VIEWPOINT needs 7 numbers (tx ty tz qw qx qy qz)");
   }
 
   std::uint64_t oneNumber(std::string_view key, const std::vector<std::string_view>& args) const {
     std::uint64_t v = 0;
-    if (args.size() != 1 || !parseUnsigned(args[0], v))
-      malformed(std::string(key) + " needs one non-negative integer");
+    if (args.size() != 1 || !parseUnsigned(args[0], v)) malformed(std::string(key) + " needs one non-negative integer");
     return v;
   }
 
@@ -202,7 +205,8 @@ private:
 
   void sameLength(const char* key, const std::vector<std::string_view>& values, std::size_t n) const {
     if (values.size() != n)
-      malformed(std::string(key) + " has " + std::to_string(values.size()) + " entries but FIELDS has " + std::to_string(n));
+      malformed(std::string(key) + " has " + std::to_string(values.size()) + " entries but FIELDS has " +
+                std::to_string(n));
   }
 
   /// Field i, validated: TYPE F with SIZE 4 or 8, I or U with SIZE 1, 2, 4 or 8, COUNT >= 1.
@@ -219,8 +223,8 @@ private:
     } else if (f.size != 4 && f.size != 8) {
       malformed("no TYPE line, and " + what + " of SIZE " + std::to_string(f.size) + " cannot be a float");
     }
-    const bool size_ok = f.type == 'F' ? (f.size == 4 || f.size == 8)
-                                       : (f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8);
+    const bool size_ok =
+        f.type == 'F' ? (f.size == 4 || f.size == 8) : (f.size == 1 || f.size == 2 || f.size == 4 || f.size == 8);
     if (!size_ok)
       malformed(what + " has TYPE " + f.type + " and SIZE " + std::to_string(f.size) +
                 (f.type == 'F' ? " (F needs 4 or 8)" : " (I and U need 1, 2, 4 or 8)"));
@@ -271,8 +275,8 @@ private:
     std::memcpy(&unpacked, data.data() + 4, 4);
     std::uint64_t expected = 0;
     if (!multiplyFits(points_, point_step_, expected) || unpacked != expected)
-      failRead(path_, "malformed binary_compressed data: uncompressed size " + std::to_string(unpacked) +
-                          " is not " + std::to_string(points_) + " points of " + std::to_string(point_step_) + " bytes");
+      failRead(path_, "malformed binary_compressed data: uncompressed size " + std::to_string(unpacked) + " is not " +
+                          std::to_string(points_) + " points of " + std::to_string(point_step_) + " bytes");
     if (packed > data.size() - 8)
       failRead(path_, "truncated: compressed data of " + std::to_string(packed) + " bytes, the file holds " +
                           std::to_string(data.size() - 8));

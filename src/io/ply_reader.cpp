@@ -17,11 +17,11 @@ enum class PlyType : std::uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, F
 
 bool parseType(std::string_view name, PlyType& type) {
   static const std::pair<std::string_view, PlyType> kTypes[] = {
-      {"char", PlyType::Int8},     {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
-      {"uint8", PlyType::UInt8},   {"short", PlyType::Int16},     {"int16", PlyType::Int16},
-      {"ushort", PlyType::UInt16}, {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
-      {"int32", PlyType::Int32},   {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
-      {"float", PlyType::Float32}, {"float32", PlyType::Float32}, {"double", PlyType::Float64},
+      {"char", PlyType::Int8},      {"int8", PlyType::Int8},       {"uchar", PlyType::UInt8},
+      {"uint8", PlyType::UInt8},    {"short", PlyType::Int16},     {"int16", PlyType::Int16},
+      {"ushort", PlyType::UInt16},  {"uint16", PlyType::UInt16},   {"int", PlyType::Int32},
+      {"int32", PlyType::Int32},    {"uint", PlyType::UInt32},     {"uint32", PlyType::UInt32},
+      {"float", PlyType::Float32},  {"float32", PlyType::Float32}, {"double", PlyType::Float64},
       {"float64", PlyType::Float64}};
   for (const auto& [n, t] : kTypes)
     if (n == name) {
@@ -33,9 +33,13 @@ bool parseType(std::string_view name, PlyType& type) {
 
 std::size_t sizeOf(PlyType t) {
   switch (t) {
-    case PlyType::Int8: case PlyType::UInt8: return 1;
-    case PlyType::Int16: case PlyType::UInt16: return 2;
-    case PlyType::Int32: case PlyType::UInt32: case PlyType::Float32: return 4;
+    case PlyType::Int8:
+    case PlyType::UInt8: return 1;
+    case PlyType::Int16:
+    case PlyType::UInt16: return 2;
+    case PlyType::Int32:
+    case PlyType::UInt32:
+    case PlyType::Float32: return 4;
     case PlyType::Float64: return 8;
   }
   return 8;
@@ -126,7 +130,8 @@ public:
 
   std::vector<Eigen::Vector3d> parse() {
     readHeader();
-    const auto vertex = std::find_if(elements_.begin(), elements_.end(), [](const Element& e) { return e.name == "vertex"; });
+    const auto vertex =
+        std::find_if(elements_.begin(), elements_.end(), [](const Element& e) { return e.name == "vertex"; });
     if (vertex == elements_.end()) failRead(path_, "no 'vertex' element (a cloud needs x, y, z)");
     const std::vector<int> roles = coordinateRoles(*vertex);
     if (*format_ == Format::Ascii) {
@@ -148,7 +153,8 @@ private:
                         " records, the data ends in record " + std::to_string(record));
   }
   [[noreturn]] void truncatedVertices(std::uint64_t count, std::uint64_t held) const {
-    failRead(path_, "truncated: header says " + std::to_string(count) + " vertices, data holds " + std::to_string(held));
+    failRead(path_,
+             "truncated: header says " + std::to_string(count) + " vertices, data holds " + std::to_string(held));
   }
 
   // ---- header ----
@@ -188,10 +194,14 @@ private:
     if (format_) malformed("a second format line");
     if (!elements_.empty()) malformed("format after an element");
     if (w.size() != 3) malformed("format needs an encoding and a version");
-    if (w[1] == "ascii") format_ = Format::Ascii;
-    else if (w[1] == "binary_little_endian") format_ = Format::LittleEndian;
-    else if (w[1] == "binary_big_endian") format_ = Format::BigEndian;
-    else malformed("unknown format " + quoted(w[1]) + " (expected ascii, binary_little_endian or binary_big_endian)");
+    if (w[1] == "ascii")
+      format_ = Format::Ascii;
+    else if (w[1] == "binary_little_endian")
+      format_ = Format::LittleEndian;
+    else if (w[1] == "binary_big_endian")
+      format_ = Format::BigEndian;
+    else
+      malformed("unknown format " + quoted(w[1]) + " (expected ascii, binary_little_endian or binary_big_endian)");
     if (w[2] != "1.0" && w[2] != "1") malformed("unsupported version " + quoted(w[2]) + " (expected 1.0)");
   }
 
@@ -233,7 +243,8 @@ private:
         found = static_cast<int>(i);
         roles[i] = k;
       }
-      if (found < 0) failRead(path_, std::string("no '") + names[k] + "' property in element 'vertex' (a cloud needs x, y, z)");
+      if (found < 0)
+        failRead(path_, std::string("no '") + names[k] + "' property in element 'vertex' (a cloud needs x, y, z)");
     }
     return roles;
   }
@@ -275,7 +286,8 @@ private:
     }
   }
 
-  std::vector<Eigen::Vector3d> readBinaryVertices(std::size_t pos, const Element& e, const std::vector<int>& roles) const {
+  std::vector<Eigen::Vector3d> readBinaryVertices(std::size_t pos, const Element& e,
+                                                  const std::vector<int>& roles) const {
     const std::uint64_t min_bytes = e.minRecordBytes();  // >= 3: x, y, z are scalars
     const std::uint64_t held = (bytes_.size() - pos) / min_bytes;
     if (e.count > held) truncatedVertices(e.count, held);
@@ -314,14 +326,15 @@ private:
   double number(Tokens& tokens, const Element& e, std::uint64_t r) const {
     const std::string_view t = nextToken(tokens, e, r);
     double v;
-    if (!parseDouble(t, v)) failRead(path_, "line " + std::to_string(tokens.line()) + ": " + quoted(t) + " is not a number");
+    if (!parseDouble(t, v))
+      failRead(path_, "line " + std::to_string(tokens.line()) + ": " + quoted(t) + " is not a number");
     return v;
   }
 
   /// Reads the `e.count` records of `e`; stores the properties of role 0-2 of record r in out[r] if `out`.
   void readAsciiElement(Tokens& tokens, const Element& e, const std::vector<int>& roles,
                         std::vector<Eigen::Vector3d>* out) const {
-    if (e.props.empty()) return;  // records of no property take no token
+    if (e.props.empty()) return;                   // records of no property take no token
     for (std::uint64_t r = 0; r < e.count; ++r) {  // each record takes >= 1 token: ends with the data
       Eigen::Vector3d p = Eigen::Vector3d::Zero();
       for (std::size_t i = 0; i < e.props.size(); ++i) {
@@ -341,7 +354,8 @@ private:
     }
   }
 
-  std::vector<Eigen::Vector3d> readAsciiVertices(Tokens& tokens, const Element& e, const std::vector<int>& roles) const {
+  std::vector<Eigen::Vector3d> readAsciiVertices(Tokens& tokens, const Element& e,
+                                                 const std::vector<int>& roles) const {
     std::vector<Eigen::Vector3d> pts;  // a vertex takes >= 2 bytes a property
     pts.reserve(std::min<std::uint64_t>(e.count, tokens.bytesLeft() / (2 * e.props.size()) + 1));
     readAsciiElement(tokens, e, roles, &pts);

@@ -85,10 +85,10 @@ PreparedCloud preprocessCloud(const std::vector<Eigen::Vector3d>& points, const 
       ++used;
     }
   if (!filtering) finite = used;
-  if (finite == 0)
-    throw CloudError("all " + std::to_string(points.size()) + " points of the cloud are NaN or Inf");
+  if (finite == 0) throw CloudError("all " + std::to_string(points.size()) + " points of the cloud are NaN or Inf");
   if (used < 3)
-    throw CloudError("the cloud has " + std::to_string(used) + " finite point(s) after preprocessing; a plane needs at least 3");
+    throw CloudError("the cloud has " + std::to_string(used) +
+                     " finite point(s) after preprocessing; a plane needs at least 3");
   constexpr double kMaxExtent = detail::kMaxLocalExtent;
   if (!((hi - lo).maxCoeff() <= kMaxExtent)) {
     std::ostringstream m;
@@ -213,7 +213,8 @@ void fitSurfels(const ColumnGrid& grid, const std::vector<Eigen::Vector3f>& cent
   const detail::GappedColumns gapped(grid, std::max(kGappedColumnFraction * gap, deck_gap), headroom_radius);
   const float lattice_radius = !ransac && z_quantum > 0.f ? std::max(rs, kLatticeFitSteps * z_quantum) : 0.f;
   const auto fit = [&](const detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
-    return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch) : detail::fitPlanePca(nb);
+    return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch)
+                  : detail::fitPlanePca(nb);
   };
   // In slices, with progress reported between them (outside any parallel region, so that an exception
   // thrown by the callback cannot cross OpenMP). Each surfel depends on its index only: same map.
@@ -289,9 +290,10 @@ void fitSurfels(const ColumnGrid& grid, const std::vector<Eigen::Vector3f>& cent
 
 Judgement judgeSurfel(const Surfel& s, const CostCritics& critics, double robot_height_m) {
   Judgement j;
-  j.failed = (s.failed & kTooFewPoints) ? static_cast<std::uint8_t>(kTooFewPoints)
-                                        : static_cast<std::uint8_t>(critics.failedCritics(s.critics()) |
-                                                                    headroomFlag(s.headroom_m, robot_height_m));
+  j.failed =
+      (s.failed & kTooFewPoints)
+          ? static_cast<std::uint8_t>(kTooFewPoints)
+          : static_cast<std::uint8_t>(critics.failedCritics(s.critics()) | headroomFlag(s.headroom_m, robot_height_m));
   j.cost = j.failed ? static_cast<float>(critics.params().max_cost) : static_cast<float>(critics.cost(s.critics()));
   return j;
 }

@@ -46,7 +46,8 @@ void ColumnGrid::sortColumnsByZ() {
       if (k < 2 || std::is_sorted(z_.begin() + b, z_.begin() + e)) continue;
       order.resize(k);
       std::iota(order.begin(), order.end(), 0u);
-      std::stable_sort(order.begin(), order.end(), [&](std::uint32_t u, std::uint32_t v) { return z_[b + u] < z_[b + v]; });
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::uint32_t u, std::uint32_t v) { return z_[b + u] < z_[b + v]; });
       tmp.resize(k);
       for (std::vector<float>* a : {&x_, &y_, &z_}) {
         for (std::uint32_t j = 0; j < k; ++j) tmp[j] = (*a)[b + order[j]];

@@ -20,7 +20,8 @@ public:
   /// @brief Bins `pts` (local frame, x, y >= 0) into columns of side `cell`. Deterministic: slots are
   /// ordered by (column, z, input index). @throws CloudError when more than `max_columns` columns are needed.
   void build(const std::vector<Eigen::Vector3f>& pts, float cell, std::size_t max_columns, bool keep_ids = true) {
-    build(pts.size(), [&](std::size_t i) { return pts[i]; }, cell, max_columns, keep_ids);
+    build(
+        pts.size(), [&](std::size_t i) { return pts[i]; }, cell, max_columns, keep_ids);
   }
 
   /// @brief Same, reading point i through get(i) -> Eigen::Vector3f, so that no copy of the cloud is needed.
@@ -139,9 +140,9 @@ private:
 
   float cell_ = 1.f, inv_cell_ = 1.f;
   int nx_ = 0, ny_ = 0;
-  std::vector<std::uint32_t> begin_;   // nx*ny + 1
-  std::vector<float> x_, y_, z_;       // slot order, structure of arrays (z sorted within each column)
-  std::vector<std::uint32_t> ids_;     // input index of each slot
+  std::vector<std::uint32_t> begin_;  // nx*ny + 1
+  std::vector<float> x_, y_, z_;      // slot order, structure of arrays (z sorted within each column)
+  std::vector<std::uint32_t> ids_;    // input index of each slot
 };
 
 }  // namespace surfel_nav::detail

@@ -51,8 +51,9 @@ CostCritics::CostCritics(const CriticParams& p) : params_(p) {
   parameterInfo("robot.critics.w_height_diff").check(p.w_height_diff);
   parameterInfo("robot.critics.w_clearance").check(p.w_clearance);
   if (p.w_tilt + p.w_roughness + p.w_height_diff + p.w_clearance <= 0.0)
-    throw ParameterError("critic weights are all zero: at least one of w_tilt, w_roughness, w_height_diff, "
-                         "w_clearance must be > 0");
+    throw ParameterError(
+        "critic weights are all zero: at least one of w_tilt, w_roughness, w_height_diff, "
+        "w_clearance must be > 0");
   parameterInfo("robot.critics.max_cost").check(p.max_cost);
 }
 
@@ -87,13 +88,13 @@ CriticValues CostCritics::measure(const Eigen::Vector3f& normal, float d, const 
     zmin = z[i] < zmin ? z[i] : zmin;
     zmax = z[i] > zmax ? z[i] : zmax;
   }
-  if (lowest_distance) *lowest_distance = min_below * normal.norm();  // in the units of the caller's plane
+  if (lowest_distance) *lowest_distance = min_below * normal.norm();      // in the units of the caller's plane
   c.roughness_m = static_cast<double>(sum_abs) / static_cast<double>(n);  // eq. 3: mean |point-to-plane distance|
   // eq. 4 measures max z - min z, which on a plain slope is 2 r_s tan(tilt): the tilt counted twice. The step
   // across the fitted plane means the same at any r_s and on any slope.
   c.height_diff_m = std::max(0.0, (height_diff == HeightDiff::ZRange ? static_cast<double>(zmax) - zmin
-                                                                      : static_cast<double>(max_above) - min_below) -
-                                          2.0 * half_q);
+                                                                     : static_cast<double>(max_above) - min_below) -
+                                      2.0 * half_q);
   c.clearance_m = std::max(0.0, static_cast<double>(max_above) - half_q);  // eq. 5: farthest point above the plane
   return c;
 }
@@ -112,7 +113,8 @@ double CostCritics::cost(const CriticValues& c) const {
   if (failedCritics(c) != 0) return p.max_cost;
   // eq. 6 on range-normalised critics, scaled to [0, M].
   const double wsum = p.w_tilt + p.w_roughness + p.w_height_diff + p.w_clearance;
-  const double j = p.w_tilt * normalised(c.tilt_deg, p.tilt_deg) + p.w_roughness * normalised(c.roughness_m, p.roughness_m) +
+  const double j = p.w_tilt * normalised(c.tilt_deg, p.tilt_deg) +
+                   p.w_roughness * normalised(c.roughness_m, p.roughness_m) +
                    p.w_height_diff * normalised(c.height_diff_m, p.height_diff_m) +
                    p.w_clearance * normalised(c.clearance_m, p.clearance_m);
   return p.max_cost * j / wsum;

@@ -169,8 +169,8 @@ const std::vector<ParameterInfo>& mapParameterTable() {
     t.push_back(integer("map.ransac_max_iterations", "", 1,
                         "RANSAC iterations at most (it stops earlier once `ransac_confidence` is reached)"));
     t.push_back(real("map.ransac_confidence", "", "", 0.0, true, "RANSAC stops once this confident", 1.0, true));
-    t.push_back(positive("map.waffle_step_m", "s_size", "m",
-                         "step of the stacked discs of the \"waffle\" occupancy volume"));
+    t.push_back(
+        positive("map.waffle_step_m", "s_size", "m", "step of the stacked discs of the \"waffle\" occupancy volume"));
     t.push_back(positive("map.volume_thickness_m", "", "m",
                          "thickness of a surfel's occupancy volume along its normal: how far off the surface layer a "
                          "state still counts as on it"));
@@ -185,8 +185,8 @@ const std::vector<ParameterInfo>& mapParameterTable() {
     t.push_back(flag("map.preprocess.remove_non_finite", "drop NaN / Inf points; always on (false is refused)"));
     t.push_back(nonNegative("map.preprocess.voxel_leaf_m", "", "m",
                             "voxel down-sampling before the build (0 = off); speeds up very dense clouds"));
-    t.push_back(integer("map.preprocess.sor_k", "points", 0,
-                        "statistical outlier removal: neighbours per point (0 = off)"));
+    t.push_back(
+        integer("map.preprocess.sor_k", "points", 0, "statistical outlier removal: neighbours per point (0 = off)"));
     t.push_back(positive("map.preprocess.sor_stddev", "", "σ",
                          "statistical outlier removal: drop points this many standard deviations above the mean "
                          "neighbour distance"));
@@ -235,7 +235,8 @@ const std::vector<ParameterInfo>& robotParameterTable() {
     const char* weight = "weight in the cost (eq. 6); only the weights' ratios matter, and one must be > 0";
     t.push_back(nonNegative("robot.critics.w_tilt", "w_t", "", std::string("the tilt's ") + weight));
     t.push_back(nonNegative("robot.critics.w_roughness", "w_pd", "", std::string("the roughness's ") + weight));
-    t.push_back(nonNegative("robot.critics.w_height_diff", "w_hd", "", std::string("the height difference's ") + weight));
+    t.push_back(
+        nonNegative("robot.critics.w_height_diff", "w_hd", "", std::string("the height difference's ") + weight));
     t.push_back(nonNegative("robot.critics.w_clearance", "w_gc", "", std::string("the ground clearance's ") + weight));
     t.push_back(positive("robot.critics.max_cost", "M", "",
                          "costs range over [0, M]; non-traversable surfels cost M (255: the paper's RGB encoding)"));

@@ -122,7 +122,8 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
   if (best_inliers < 3) return fitPlanePca(nb);
   scratch.resize(n);
   const float nx = best_n.x(), ny = best_n.y(), nz = best_n.z();
-  for (std::size_t i = 0; i < n; ++i) scratch[i] = std::abs(nx * x[i] + ny * y[i] + nz * z[i] + best_d) <= thr ? 1.f : 0.f;
+  for (std::size_t i = 0; i < n; ++i)
+    scratch[i] = std::abs(nx * x[i] + ny * y[i] + nz * z[i] + best_d) <= thr ? 1.f : 0.f;
   Plane refined = fitPlanePca(nb, scratch.data());
   if (!refined.ok) {  // inliers degenerate (e.g. collinear): keep the RANSAC hypothesis
     refined.ok = true;

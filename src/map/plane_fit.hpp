@@ -32,8 +32,10 @@ struct Neighborhood {
   void clear() { n = columns = 0; }
   /// Marks where the points of the next grid column begin.
   void beginColumn() {
-    if (columns == column_start.size()) column_start.push_back(static_cast<std::uint32_t>(n));
-    else column_start[columns] = static_cast<std::uint32_t>(n);
+    if (columns == column_start.size())
+      column_start.push_back(static_cast<std::uint32_t>(n));
+    else
+      column_start[columns] = static_cast<std::uint32_t>(n);
     ++columns;
   }
   void reserve(std::size_t cap) {

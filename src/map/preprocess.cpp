@@ -49,7 +49,9 @@ struct CloudAdaptor {
   std::size_t kdtree_get_point_count() const { return pts.size(); }
   double kdtree_get_pt(std::size_t i, std::size_t d) const { return pts[i][static_cast<int>(d)]; }
   template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
+  bool kdtree_get_bbox(B&) const {
+    return false;
+  }
 };
 
 /// PCL-style statistical outlier removal: mean distance to k neighbours against mean + stddev * sigma.
@@ -63,7 +65,8 @@ std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& 
   const auto less = [&](std::uint32_t a, std::uint32_t b) {
     return std::lexicographical_compare(in[a].data(), in[a].data() + 3, in[b].data(), in[b].data() + 3);
   };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return less(a, b) || (!less(b, a) && a < b); });
+  std::sort(order.begin(), order.end(),
+            [&](std::uint32_t a, std::uint32_t b) { return less(a, b) || (!less(b, a) && a < b); });
   std::vector<Eigen::Vector3d> unique;
   std::vector<std::uint32_t> count, unique_of(in.size());
   for (std::size_t s = 0; s < order.size(); ++s) {
@@ -75,7 +78,8 @@ std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& 
     unique_of[order[s]] = static_cast<std::uint32_t>(unique.size() - 1);
   }
   CloudAdaptor adaptor{unique};
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3, std::size_t>;
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3,
+                                                   std::size_t>;
   Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   tree.buildIndex();
   const std::size_t q = std::min<std::size_t>(unique.size(), static_cast<std::size_t>(k) + 1);

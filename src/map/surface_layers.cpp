@@ -61,7 +61,7 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
       lo = dist[i] < lo ? dist[i] : lo;
       hi = dist[i] > hi ? dist[i] : hi;
     }
-    if (hi - lo <= gap || !(lo < own - gap)) continue;  // one cluster, or nothing a gap below the centre
+    if (hi - lo <= gap || !(lo < own - gap)) continue;            // one cluster, or nothing a gap below the centre
     if (!hasEmptyBin(dist + b, dist + e, lo, hi, gap)) continue;  // no gap wider than `gap`: one cluster
     // The column's distances, top down; clusters split at gaps wider than `gap`; the surface's is the
     // nearest to `own`, and everything below its lowest point goes.
@@ -147,7 +147,8 @@ GappedColumns::GappedColumns(const ColumnGrid& grid, float min_gap, float radius
       if (!row[ix]) continue;
       for (int h = 0; h < 2; ++h) {  // column ix is met from cell j when ix - j is in range(h)
         const auto [lo, hi] = range(h);
-        for (int j = std::max(0, ix - hi); j <= std::min(nx - 1, ix - lo); ++j) out[j] |= static_cast<std::uint8_t>(1u << h);
+        for (int j = std::max(0, ix - hi); j <= std::min(nx - 1, ix - lo); ++j)
+          out[j] |= static_cast<std::uint8_t>(1u << h);
       }
     }
   }
@@ -304,7 +305,8 @@ Plane fitOnLattice(const ColumnGrid& grid, const Eigen::Vector3f& c, const Plane
   for (const float band : {band0, q, 0.75f * q}) {
     const float mx = plane.normal.x(), my = plane.normal.y(), mz = plane.normal.z(), md = plane.d;
     float* u = s.next_weight.data();
-    for (std::size_t i = 0; i < n; ++i) u[i] = std::abs(mx * x[i] + my * y[i] + mz * z[i] + md) <= band ? taper[i] : 0.f;
+    for (std::size_t i = 0; i < n; ++i)
+      u[i] = std::abs(mx * x[i] + my * y[i] + mz * z[i] + md) <= band ? taper[i] : 0.f;
     // The same points as the last fit give the same plane.
     if (fitted && std::equal(s.next_weight.begin(), s.next_weight.end(), s.weight.begin())) break;
     s.weight.swap(s.next_weight);

@@ -21,9 +21,9 @@ struct LayerScratch {
     float h, x, y;  ///< height along the normal above the centre, horizontal offset from it
   };
   std::vector<Point> above;
-  Neighborhood wide;           ///< fitOnLattice's neighbourhood
-  std::vector<float> taper;    ///< its points' weights by horizontal distance
-  std::vector<float> weight;   ///< taper x (within the pass's band): the last fit's
+  Neighborhood wide;          ///< fitOnLattice's neighbourhood
+  std::vector<float> taper;   ///< its points' weights by horizontal distance
+  std::vector<float> weight;  ///< taper x (within the pass's band): the last fit's
   std::vector<float> next_weight;
 };
 

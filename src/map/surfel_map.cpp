@@ -62,9 +62,8 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
 
   impl->stats.z_quantum_m = detail::detectZQuantum(impl->points.zs(), impl->points.size());
   detail::fitSurfels(impl->points, centres, impl->origin, params, impl->stats.z_quantum_m, impl->surfels,
-                     progress ? std::function<void(double)>([&](double f) {
-                       report("fitting", kFitStart + (kFitEnd - kFitStart) * f);
-                     })
+                     progress ? std::function<void(double)>(
+                                    [&](double f) { report("fitting", kFitStart + (kFitEnd - kFitStart) * f); })
                               : std::function<void(double)>());
   detail::judgeSurfels(impl->surfels, params);
 

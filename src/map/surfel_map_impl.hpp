@@ -23,11 +23,11 @@ struct MapImpl {
 
   // Derived.
   std::vector<Eigen::Vector3f> elevated;  ///< local frame, eq. 7
-  ColumnGrid surfel_grid;         ///< elevated centres, columns of surfaceReach()
+  ColumnGrid surfel_grid;                 ///< elevated centres, columns of surfaceReach()
   float reach = 0.f;
-  float half_thickness = 0.f;             ///< cylinder half height along the normal
-  float waffle_half = 0.f;                ///< waffle half height: (floor(t / 2s) + 1/2) s
-  float layer_gap = 0.f;                  ///< surfaces closer than this vertically are one layer
+  float half_thickness = 0.f;  ///< cylinder half height along the normal
+  float waffle_half = 0.f;     ///< waffle half height: (floor(t / 2s) + 1/2) s
+  float layer_gap = 0.f;       ///< surfaces closer than this vertically are one layer
 
   Eigen::Vector3f toLocal(const Eigen::Vector3d& p) const { return (p - origin).cast<float>(); }
   Eigen::Vector3d toWorld(const Eigen::Vector3f& p) const { return p.cast<double>() + origin; }

@@ -97,22 +97,21 @@ SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,
   float best = std::numeric_limits<float>::infinity();
   Eigen::Vector3f best_q = Eigen::Vector3f::Zero();
   float best_lat2 = 0.f;
-  m.surfel_grid.forEachNear(p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach),
-                             [&](std::uint32_t slot) {
-                               const std::uint32_t i = m.surfel_grid.id(slot);
-                               if (accept && !accept(i)) return;
-                               const Eigen::Vector3f& e = m.elevated[i];
-                               const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
-                               const Eigen::Vector3f q =
-                                   lat2 <= r2 ? Eigen::Vector3f(p.x(), p.y(), m.layerZ(i, p.x(), p.y())) : e;
-                               const float d = (q - p).norm();
-                               if (d < best || (d == best && i < out.surfel)) {
-                                 best = d;
-                                 best_q = q;
-                                 best_lat2 = lat2;
-                                 out.surfel = i;
-                               }
-                             });
+  m.surfel_grid.forEachNear(
+      p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach), [&](std::uint32_t slot) {
+        const std::uint32_t i = m.surfel_grid.id(slot);
+        if (accept && !accept(i)) return;
+        const Eigen::Vector3f& e = m.elevated[i];
+        const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
+        const Eigen::Vector3f q = lat2 <= r2 ? Eigen::Vector3f(p.x(), p.y(), m.layerZ(i, p.x(), p.y())) : e;
+        const float d = (q - p).norm();
+        if (d < best || (d == best && i < out.surfel)) {
+          best = d;
+          best_q = q;
+          best_lat2 = lat2;
+          out.surfel = i;
+        }
+      });
   if (!(best <= tol)) return SurfacePoint{};
   out.position = m.toWorld(best_q);
   if (best_lat2 <= r2) out.position.head<2>() = pw.head<2>();
@@ -121,7 +120,8 @@ SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,
   return out;
 }
 
-std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, std::size_t k, double max_radius_m) const {
+std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, std::size_t k,
+                                                     double max_radius_m) const {
   const Impl& m = *impl_;
   std::vector<std::pair<float, std::uint32_t>> c;
   if (m.surfels.empty() || k == 0 || !pw.allFinite() || !(max_radius_m >= 0.0)) return {};

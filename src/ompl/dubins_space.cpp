@@ -95,8 +95,8 @@ void DubinsSpace::interpolate(const ob::State* from, const ob::State* to, double
   interpolate(from, to, t, first_time, path, state);
 }
 
-void DubinsSpace::interpolate(const ob::State* from, const ob::State* to, double t, bool& first_time,
-                              DubinsPath& path, ob::State* state) const {
+void DubinsSpace::interpolate(const ob::State* from, const ob::State* to, double t, bool& first_time, DubinsPath& path,
+                              ob::State* state) const {
   if (first_time) {
     if (t >= 1.0) {
       if (state != to) copyState(state, to);

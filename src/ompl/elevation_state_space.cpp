@@ -52,9 +52,7 @@ std::shared_ptr<ob::SE2StateSpace> makePlanarSpace(MotionModel model, double tur
   throw ParameterError("unknown motion model " + std::to_string(static_cast<int>(model)));
 }
 
-double ElevationStateSpace::StateType::getZ() const {
-  return as<ob::RealVectorStateSpace::StateType>(1)->values[0];
-}
+double ElevationStateSpace::StateType::getZ() const { return as<ob::RealVectorStateSpace::StateType>(1)->values[0]; }
 
 void ElevationStateSpace::StateType::setXYZYaw(double x, double y, double z, double yaw) {
   auto* se2 = as<ob::SE2StateSpace::StateType>(0);
@@ -121,8 +119,8 @@ void ElevationStateSpace::interpolate(const ob::State* from, const ob::State* to
   components_[0]->interpolate(from->as<StateType>()->components[0], to->as<StateType>()->components[0], t,
                               out->components[0]);
   const double z_line = z0 + t * (z1 - z0);
-  const SurfacePoint sp = trav_->map().surfaceNear({out->getX(), out->getY(), z_line},
-                                                   std::numeric_limits<double>::infinity());
+  const SurfacePoint sp =
+      trav_->map().surfaceNear({out->getX(), out->getY(), z_line}, std::numeric_limits<double>::infinity());
   out->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = sp ? sp.position.z() : z_line;
 }
 
@@ -144,8 +142,6 @@ ob::StateSamplerPtr ElevationStateSpace::allocUniformStateSampler() const {
   return CompoundStateSpace::allocDefaultStateSampler();
 }
 
-void ElevationStateSpace::registerProjections() {
-  registerDefaultProjection(std::make_shared<XYProjection>(this));
-}
+void ElevationStateSpace::registerProjections() { registerDefaultProjection(std::make_shared<XYProjection>(this)); }
 
 }  // namespace surfel_nav

@@ -153,7 +153,8 @@ og::PathGeometric startTreePath(const og::SimpleSetup& ss, const Eigen::Vector3d
     data.getIncomingEdges(chain.back(), parents);
     // The one parent in the start tree (a goal-tree vertex only ever has a start-tree vertex as its source
     // through the connection edge of a solved query).
-    auto it = std::find_if(parents.begin(), parents.end(), [&](unsigned int v) { return data.getVertex(v).getTag() == 1; });
+    auto it =
+        std::find_if(parents.begin(), parents.end(), [&](unsigned int v) { return data.getVertex(v).getTag() == 1; });
     if (it == parents.end() || chain.size() > data.numVertices()) return og::PathGeometric(si);  // not a tree
     chain.push_back(*it);
   }
@@ -250,7 +251,8 @@ SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) c
     if (any && (any.position - p).norm() <= tol)
       msg << "; the surface there is non-traversable (" << CostCritics::describe(trav_->failed(any.surfel)) << ")";
     if (trav)
-      msg << "; the nearest traversable surface is " << (trav.position - p).norm() << " m away at " << fmt(trav.position);
+      msg << "; the nearest traversable surface is " << (trav.position - p).norm() << " m away at "
+          << fmt(trav.position);
     else
       msg << "; the map has no traversable surface for this robot";
     throw PlanningError(msg.str());
@@ -262,7 +264,9 @@ SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) c
   if (!v) {  // the layer point may fall into a neighbour's cell: use the surfel's own elevated centre
     const Eigen::Vector3d e = map.elevatedPosition(sp.surfel);
     const Validity ve = checker_->explain(e, pose[3], true);
-    if (!ve) throw PlanningError(std::string(what) + " " + fmt(p) + " snaps to " + fmt(sp.position) + ", which is invalid: " + v.describe());
+    if (!ve)
+      throw PlanningError(std::string(what) + " " + fmt(p) + " snaps to " + fmt(sp.position) +
+                          ", which is invalid: " + v.describe());
     out.pose.head<3>() = e;
   }
   out.moved_m = (out.pose.head<3>() - p).norm();

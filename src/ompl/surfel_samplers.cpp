@@ -27,7 +27,8 @@ SurfelDistribution::SurfelDistribution(const Traversability& trav, bool cost_wei
 
 std::uint32_t SurfelDistribution::draw(double u) const {
   if (cdf_.empty()) {
-    const std::size_t k = std::min(members_.size() - 1, static_cast<std::size_t>(u * static_cast<double>(members_.size())));
+    const std::size_t k =
+        std::min(members_.size() - 1, static_cast<std::size_t>(u * static_cast<double>(members_.size())));
     return members_[k];
   }
   const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);

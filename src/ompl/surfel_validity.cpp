@@ -18,8 +18,7 @@ std::string Validity::describe() const {
     case InvalidReason::None: return "valid";
     case InvalidReason::OutOfBounds: return "outside the map bounds";
     case InvalidReason::OffSurface: return "off the surface (not inside any surfel's occupancy volume)";
-    case InvalidReason::NonTraversable:
-      return "non-traversable surfel (" + CostCritics::describe(failed_critics) + ")";
+    case InvalidReason::NonTraversable: return "non-traversable surfel (" + CostCritics::describe(failed_critics) + ")";
     case InvalidReason::BodyCollision: return "the robot body collides with the cloud (low ceiling or obstacle)";
   }
   return "?";
@@ -97,7 +96,8 @@ SurfelMotionValidator::SurfelMotionValidator(const ob::SpaceInformationPtr& si)
 }
 
 unsigned int SurfelMotionValidator::steps(const ob::State* s1, const ob::State* s2) const {
-  const double dz = std::abs(s1->as<ElevationStateSpace::StateType>()->getZ() - s2->as<ElevationStateSpace::StateType>()->getZ());
+  const double dz =
+      std::abs(s1->as<ElevationStateSpace::StateType>()->getZ() - s2->as<ElevationStateSpace::StateType>()->getZ());
   const double len = std::max(space_->se2Distance(s1, s2), dz);
   return std::max(1u, static_cast<unsigned int>(std::ceil(len / resolution_)));
 }

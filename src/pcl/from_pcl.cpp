@@ -19,8 +19,8 @@ SurfelMap buildSurfelMap(const pcl::PointCloud<PointT>& cloud, const SurfelMapPa
   return SurfelMap::build(toPoints(cloud), params);
 }
 
-#define SURFEL_NAV_INSTANTIATE(T)                                                              \
-  template SURFEL_NAV_PCL_EXPORT std::vector<Eigen::Vector3d> toPoints<T>(const pcl::PointCloud<T>&);               \
+#define SURFEL_NAV_INSTANTIATE(T)                                                                     \
+  template SURFEL_NAV_PCL_EXPORT std::vector<Eigen::Vector3d> toPoints<T>(const pcl::PointCloud<T>&); \
   template SURFEL_NAV_PCL_EXPORT SurfelMap buildSurfelMap<T>(const pcl::PointCloud<T>&, const SurfelMapParams&);
 SURFEL_NAV_INSTANTIATE(pcl::PointXYZ)
 SURFEL_NAV_INSTANTIATE(pcl::PointXYZI)

@@ -111,7 +111,8 @@ public:
 
   /// Horizontal plane z over `r`.
   void plane(const Rect& r, double step, double z) {
-    heightField(r, step, [z](double, double) { return z; }, [](double, double) { return true; });
+    heightField(
+        r, step, [z](double, double) { return z; }, [](double, double) { return true; });
   }
 
   /// Vertical wall standing on segment a-b, from zlo(x, y) to zhi(x, y). Both z ends are left out: the surfaces the
@@ -123,7 +124,8 @@ public:
 
   /// Wall between constant heights.
   void wall(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double step, double zlo, double zhi) {
-    wall(a, b, step, [zlo](double, double) { return zlo; }, [zhi](double, double) { return zhi; });
+    wall(
+        a, b, step, [zlo](double, double) { return zlo; }, [zhi](double, double) { return zhi; });
   }
 
   /// Wall as wall(), leaving out the samples where !keep(x, y, z) (e.g. where a slab joins it); a left-out sample
@@ -243,10 +245,12 @@ Scene rampScene(const std::string& name, double angle_deg, std::uint64_t seed, d
   const auto in_block = [=](double x, double y) { return x >= 0.0 && std::abs(y) <= kHalfWidth + 1e-9; };
 
   CloudBuilder b(seed, s);
-  b.heightField({-30.0, kPlateauEnd, -15.0, 15.0}, s,
-                [&](double x, double y) { return in_block(x, y) ? block_z(x, y) : 0.0; }, always());
+  b.heightField(
+      {-30.0, kPlateauEnd, -15.0, 15.0}, s, [&](double x, double y) { return in_block(x, y) ? block_z(x, y) : 0.0; },
+      always());
   for (const double side : {-kHalfWidth, kHalfWidth})
-    b.wall({0.0, side}, {kPlateauEnd, side}, b.wallStep(), [](double, double) { return 0.0; }, block_z);
+    b.wall(
+        {0.0, side}, {kPlateauEnd, side}, b.wallStep(), [](double, double) { return 0.0; }, block_z);
 
   const bool solvable = angle_deg <= 20.0;
   const std::string z = fmt(plateau_z, 3);
@@ -259,10 +263,10 @@ Scene rampScene(const std::string& name, double angle_deg, std::uint64_t seed, d
                                          : "The only way up is a " + deg + " ramp, above the 20 deg tilt limit.";
   const std::string why_side = solvable ? "The cliff by the plateau is not climbable: the path detours via the ramp."
                                         : "Neither the cliff nor the " + deg + " ramp is climbable.";
-  return finish(name, description, b,
-                {query("ground_to_plateau", -20.0, 0.0, 0.0, 0.0, 25.0, 0.0, plateau_z, 0.0, solvable, why_front),
-                 query("beside_cliff_to_plateau", 22.0, 12.0, 0.0, kPi, 25.0, 0.0, plateau_z, 0.0, solvable,
-                       why_side)});
+  return finish(
+      name, description, b,
+      {query("ground_to_plateau", -20.0, 0.0, 0.0, 0.0, 25.0, 0.0, plateau_z, 0.0, solvable, why_front),
+       query("beside_cliff_to_plateau", 22.0, 12.0, 0.0, kPi, 25.0, 0.0, plateau_z, 0.0, solvable, why_side)});
 }
 
 Scene rampGentleScene(std::uint64_t seed, double s) { return rampScene("ramp_gentle", 10.0, seed, s); }
@@ -290,8 +294,8 @@ Scene hillsScene(std::uint64_t seed, double s) {
   b.heightField({-kHalf, kHalf, -kHalf, kHalf}, step, hillsHeight, always());
   const std::string description =
       "160 m x 160 m rolling hills (x, y in [-80, 80]; sinusoids + Gaussian bumps, z in [-1.8, 2.4], max slope "
-      "under 10 deg), sampled at " + fmt(step, 3) + " m" +
-      (coarse ? " (2 x spacing_m: at spacing_m it would exceed 2.5 M points)." : ".");
+      "under 10 deg), sampled at " +
+      fmt(step, 3) + " m" + (coarse ? " (2 x spacing_m: at spacing_m it would exceed 2.5 M points)." : ".");
   return finish("hills", description, b,
                 {query("southwest_to_northeast", -40.0, -25.0, hillsHeight(-40.0, -25.0), 0.0, 30.0, 20.0,
                        hillsHeight(30.0, 20.0), 0.0, true, "83 m over gentle rolling hills: every slope < 10 deg."),
@@ -315,22 +319,23 @@ Scene pitScene(std::uint64_t seed, double s) {
   };
 
   CloudBuilder b(seed, s);
-  b.heightField({-40.0, 25.0, -20.0, 20.0}, s,
-                [&](double x, double y) {
-                  const double z = clean_z(x, y);
-                  const bool on_floor_or_ramp = floor.contains(x, y) || ramp.contains(x, y);
-                  const bool rubble = !on_floor_or_ramp && (z < 0.0 || floor.distance(x, y) < crest);
-                  return rubble ? z + b.rng.uniform(-0.15, 0.15) : z;
-                },
-                always());
-  return finish(
-      "pit", "Ground z = 0 (x in [-40, 25], y in [-20, 20]); pit floor z = -3 over x in [-10, 10], y in [-8, 8]; "
-             "60 deg walls with +-0.15 m rubble; the only way in is a 10 deg ramp, |y| <= 2.5, x in [-27.01, -10].",
-      b,
-      {query("far_side_to_floor", 20.0, 0.0, 0.0, kPi, 0.0, 0.0, -kDepth, 0.0, true,
-             "The steep rubble walls block; the path goes round the pit and down the 10 deg ramp."),
-       query("ramp_to_floor", -35.0, 0.0, 0.0, 0.0, 0.0, 0.0, -kDepth, 0.0, true,
-             "Straight down the 10 deg ramp into the pit.")});
+  b.heightField(
+      {-40.0, 25.0, -20.0, 20.0}, s,
+      [&](double x, double y) {
+        const double z = clean_z(x, y);
+        const bool on_floor_or_ramp = floor.contains(x, y) || ramp.contains(x, y);
+        const bool rubble = !on_floor_or_ramp && (z < 0.0 || floor.distance(x, y) < crest);
+        return rubble ? z + b.rng.uniform(-0.15, 0.15) : z;
+      },
+      always());
+  return finish("pit",
+                "Ground z = 0 (x in [-40, 25], y in [-20, 20]); pit floor z = -3 over x in [-10, 10], y in [-8, 8]; "
+                "60 deg walls with +-0.15 m rubble; the only way in is a 10 deg ramp, |y| <= 2.5, x in [-27.01, -10].",
+                b,
+                {query("far_side_to_floor", 20.0, 0.0, 0.0, kPi, 0.0, 0.0, -kDepth, 0.0, true,
+                       "The steep rubble walls block; the path goes round the pit and down the 10 deg ramp."),
+                 query("ramp_to_floor", -35.0, 0.0, 0.0, 0.0, 0.0, 0.0, -kDepth, 0.0, true,
+                       "Straight down the 10 deg ramp into the pit.")});
 }
 
 /// Road z = 0 over x in [-50, 50], y in [-25, 25]; a bridge along x (|y| <= 3): deck top z = 5 over x in [-10, 10]
@@ -352,14 +357,13 @@ Scene bridgeScene(std::uint64_t seed, double s) {
 
   CloudBuilder b(seed, s);
   // Road.
-  b.heightField({-50.0, 50.0, -25.0, 25.0}, s, zero,
-                [&](double x, double y) { return !under_embankment(x, y); });
+  b.heightField({-50.0, 50.0, -25.0, 25.0}, s, zero, [&](double x, double y) { return !under_embankment(x, y); });
   // Deck top and ramps.
   b.heightField({-foot, foot, -kHalfWidth, kHalfWidth}, s, deck_z, always());
   // Deck underside, coarser (what a body check sees above the road).
-  b.heightField({-kSpanHalf, kSpanHalf, -kHalfWidth, kHalfWidth}, b.undersideStep(),
-                [](double, double) { return kUndersideZ; },
-                [](double x, double) { return std::abs(x) < kSpanHalf - 1e-9; });
+  b.heightField(
+      {-kSpanHalf, kSpanHalf, -kHalfWidth, kHalfWidth}, b.undersideStep(), [](double, double) { return kUndersideZ; },
+      [](double x, double) { return std::abs(x) < kSpanHalf - 1e-9; });
   for (const double side : {-kHalfWidth, kHalfWidth}) {
     for (const double end : {-1.0, 1.0})  // embankment sides
       b.wall({end * kSpanHalf, side}, {end * foot, side}, b.wallStep(), zero, deck_z);
@@ -369,8 +373,9 @@ Scene bridgeScene(std::uint64_t seed, double s) {
     b.wall({end, -kHalfWidth}, {end, kHalfWidth}, b.wallStep(), 0.0, kUndersideZ);
 
   return finish(
-      "bridge", "Road z = 0 (x in [-50, 50], y in [-25, 25]); bridge |y| <= 3 along x: deck z = 5 over x in [-10, 10] "
-                "(underside z = 4.3, road beneath), 8 deg solid embankment ramps over 10 <= |x| <= 45.58.",
+      "bridge",
+      "Road z = 0 (x in [-50, 50], y in [-25, 25]); bridge |y| <= 3 along x: deck z = 5 over x in [-10, 10] "
+      "(underside z = 4.3, road beneath), 8 deg solid embankment ramps over 10 <= |x| <= 45.58.",
       b,
       {query("under_bridge_to_deck", 0.0, 0.0, 0.0, 0.0, 8.0, 0.0, kDeckZ, 0.0, true,
              "Start on the road under the deck, goal on the deck above: out from under, up a ramp, along the deck."),
@@ -401,19 +406,21 @@ Scene pierScene(std::uint64_t seed, double s) {
   // Ramp and deck top.
   b.heightField({ramp_start, kDeckEnd, -kHalfWidth, kHalfWidth}, s, deck_z, always());
   // Deck underside, coarser.
-  b.heightField({0.0, kDeckEnd, -kHalfWidth, kHalfWidth}, b.undersideStep(),
-                [](double, double) { return kUndersideZ; }, [](double x, double) { return x > 1e-9; });
+  b.heightField(
+      {0.0, kDeckEnd, -kHalfWidth, kHalfWidth}, b.undersideStep(), [](double, double) { return kUndersideZ; },
+      [](double x, double) { return x > 1e-9; });
   for (const double side : {-kHalfWidth, kHalfWidth}) {
-    b.wall({ramp_start, side}, {0.0, side}, b.wallStep(), zero, deck_z);  // ramp sides
+    b.wall({ramp_start, side}, {0.0, side}, b.wallStep(), zero, deck_z);       // ramp sides
     b.wall({0.0, side}, {kDeckEnd, side}, b.wallStep(), kUndersideZ, kDeckZ);  // deck edge faces
   }
   b.wall({0.0, -kHalfWidth}, {0.0, kHalfWidth}, b.wallStep(), 0.0, kUndersideZ);  // ramp end face under the deck
   b.wall({kDeckEnd, -kHalfWidth}, {kDeckEnd, kHalfWidth}, b.wallStep(), kUndersideZ, kDeckZ);  // pier head
 
   return finish(
-      "pier", "Shore z = 0 (x in [-20, 0), y in [-15, 15]); pier deck z = 1.5 (|y| <= 2, x in [0, 30], underside "
-              "z = 0.8) over water (no points), 10 deg ramp over x in [-8.51, 0]; beach z = 0 (|y| <= 5, x in "
-              "[0, 10]) also under the deck.",
+      "pier",
+      "Shore z = 0 (x in [-20, 0), y in [-15, 15]); pier deck z = 1.5 (|y| <= 2, x in [0, 30], underside "
+      "z = 0.8) over water (no points), 10 deg ramp over x in [-8.51, 0]; beach z = 0 (|y| <= 5, x in "
+      "[0, 10]) also under the deck.",
       b,
       {query("shore_to_pier_end", -15.0, 0.0, 0.0, 0.0, 28.0, 0.0, kDeckZ, 0.0, true,
              "Up the 10 deg ramp and along the 4 m wide deck to its end."),
@@ -436,9 +443,9 @@ Scene tunnelScene(std::uint64_t seed, double s) {
 
   CloudBuilder b(seed, s);
   // Outer surface: ground, the ridge (also above the tunnel) and the cuttings' floors.
-  b.heightField({-30.0, 30.0, -20.0, 20.0}, s,
-                [&](double x, double y) { return in_bore(y) && std::abs(x) > portal ? 0.0 : ridge_z(x, y); },
-                always());
+  b.heightField(
+      {-30.0, 30.0, -20.0, 20.0}, s,
+      [&](double x, double y) { return in_bore(y) && std::abs(x) > portal ? 0.0 : ridge_z(x, y); }, always());
   const Rect bore{-portal, portal, -kHalfWidth, kHalfWidth};
   b.plane(bore, s, 0.0);        // tunnel floor
   b.plane(bore, s, kCeilingZ);  // tunnel ceiling
@@ -451,8 +458,9 @@ Scene tunnelScene(std::uint64_t seed, double s) {
     b.wall({end, -kHalfWidth}, {end, kHalfWidth}, s, kCeilingZ, kPortalZ);
 
   return finish(
-      "tunnel", "Ground z = 0 (x in [-30, 30], y in [-20, 20]); ridge across the full width, 8 m high, 35 deg flanks "
-                "(|x| <= 13.43); tunnel |y| <= 2 along x, floor z = 0, flat ceiling z = 0.8 over |x| <= 11.71.",
+      "tunnel",
+      "Ground z = 0 (x in [-30, 30], y in [-20, 20]); ridge across the full width, 8 m high, 35 deg flanks "
+      "(|x| <= 13.43); tunnel |y| <= 2 along x, floor z = 0, flat ceiling z = 0.8 over |x| <= 11.71.",
       b,
       {query("through_tunnel", -20.0, 0.0, 0.0, 0.0, 20.0, 0.0, 0.0, 0.0, true,
              "Only way past the ridge is the 0.8 m high tunnel: solvable for the short (0.5 m) body, blocked for "
@@ -464,11 +472,12 @@ Scene roughPatchScene(std::uint64_t seed, double s) {
   const Rect patch{-10.0, 10.0, -8.0, 8.0};
   constexpr double kSigma = 0.06, kClamp = 0.12;  // mean |deviation| about 0.045 m; clearance spikes < 0.2 m
   CloudBuilder b(seed, s);
-  b.heightField({-30.0, 30.0, -20.0, 20.0}, s,
-                [&](double x, double y) {
-                  return patch.contains(x, y) ? std::clamp(kSigma * b.rng.gaussian(), -kClamp, kClamp) : 0.0;
-                },
-                always());
+  b.heightField(
+      {-30.0, 30.0, -20.0, 20.0}, s,
+      [&](double x, double y) {
+        return patch.contains(x, y) ? std::clamp(kSigma * b.rng.gaussian(), -kClamp, kClamp) : 0.0;
+      },
+      always());
   return finish("rough_patch",
                 "60 m x 40 m plane z = 0 (x in [-30, 30], y in [-20, 20]) with a rough patch x in [-10, 10], y in "
                 "[-8, 8] (z noise sigma 0.06 m clamped to +-0.12 m: traversable but costly); smooth ground round it.",
@@ -521,14 +530,15 @@ Scene rocksScene(std::uint64_t seed, double s) {
   const std::vector<Rock> rocks = rockField();
   CloudBuilder b(seed, s);
   // Ground and rock tops as one height field.
-  b.heightField({-30.0, 30.0, -20.0, 20.0}, s,
-                [&](double x, double y) {
-                  double z = 0.0;
-                  for (const Rock& r : rocks)
-                    if (std::abs(x - r.cx) < 1.2 && std::abs(y - r.cy) < 1.2) z = std::max(z, r.z(x, y));
-                  return z;
-                },
-                always());
+  b.heightField(
+      {-30.0, 30.0, -20.0, 20.0}, s,
+      [&](double x, double y) {
+        double z = 0.0;
+        for (const Rock& r : rocks)
+          if (std::abs(x - r.cx) < 1.2 && std::abs(y - r.cy) < 1.2) z = std::max(z, r.z(x, y));
+        return z;
+      },
+      always());
   // The steep lower flanks of the big rocks, which a grid in x-y samples too sparsely: horizontal rings.
   for (const Rock& r : rocks) {
     if (!r.big()) continue;
@@ -556,7 +566,6 @@ Scene rocksScene(std::uint64_t seed, double s) {
                        "Rocks block the straight line; the path weaves through >= 3 m gaps or over small rocks.")});
 }
 
-
 // ---- Multi-level structures: every slab is scanned on both faces (top at the spacing, underside at three times,
 // at the slab's real thickness below) and on its edge faces (walls); parapets and railings are walls too. ----------
 
@@ -578,9 +587,9 @@ Scene carParkScene(std::uint64_t seed, double s) {
   constexpr double kDeckZ = 3.0, kSlab = 0.25, kUnderZ = kDeckZ - kSlab, kParapet = 1.0, kGrade = 0.12;
   constexpr double kColumn = 0.45, kCarH = 1.5;
   const Rect deck{-20.0, 20.0, -12.0, 12.0};
-  const double foot = deck.x1 + kDeckZ / kGrade;             // 45: the ramp meets the ground
-  const double fill_x = foot - (1.0 + kSlab) / kGrade;       // 34.58: underside 1.0 m up
-  const Rect lane{deck.x1, foot, -12.0, -8.5};               // the ramp
+  const double foot = deck.x1 + kDeckZ / kGrade;        // 45: the ramp meets the ground
+  const double fill_x = foot - (1.0 + kSlab) / kGrade;  // 34.58: underside 1.0 m up
+  const Rect lane{deck.x1, foot, -12.0, -8.5};          // the ramp
   const auto ramp_z = [=](double x, double) { return kGrade * (foot - x); };
   const auto ramp_under = [=](double x, double y) { return ramp_z(x, y) - kSlab; };
   const auto in_fill = [=](double x, double y) {
@@ -591,7 +600,8 @@ Scene carParkScene(std::uint64_t seed, double s) {
     for (const double cy : {-8.0, 0.0, 8.0})
       columns.push_back({cx - kColumn / 2, cx + kColumn / 2, cy - kColumn / 2, cy + kColumn / 2});
   // Cars, long axis along y (bays) or x (kerb-side).
-  const std::vector<Rect> ground_cars = {{-12.9, -11.1, 1.75, 6.25}, {3.1, 4.9, -6.25, -1.75}, {27.75, 32.25, 7.1, 8.9}};
+  const std::vector<Rect> ground_cars = {
+      {-12.9, -11.1, 1.75, 6.25}, {3.1, 4.9, -6.25, -1.75}, {27.75, 32.25, 7.1, 8.9}};
   const Rect deck_car{-4.9, -3.1, 3.75, 8.25};
   const auto zero = [](double, double) { return 0.0; };
 
@@ -601,11 +611,14 @@ Scene carParkScene(std::uint64_t seed, double s) {
     return !inAny(columns, x, y) && !inAny(ground_cars, x, y) && !in_fill(x, y);
   });
   // Deck 1: top, underside (columns stand under it), parapets / edge faces.
-  b.heightField(deck, s, [](double, double) { return kDeckZ; },
-                [&](double x, double y) { return !deck_car.contains(x, y); });
-  b.heightField(deck, b.undersideStep(), [](double, double) { return kUnderZ; },
-                [&](double x, double y) { return !inAny(columns, x, y); });
-  const auto parapet = [&](Eigen::Vector2d a, Eigen::Vector2d c) { b.wall(a, c, b.wallStep(), kUnderZ, kDeckZ + kParapet); };
+  b.heightField(
+      deck, s, [](double, double) { return kDeckZ; }, [&](double x, double y) { return !deck_car.contains(x, y); });
+  b.heightField(
+      deck, b.undersideStep(), [](double, double) { return kUnderZ; },
+      [&](double x, double y) { return !inAny(columns, x, y); });
+  const auto parapet = [&](Eigen::Vector2d a, Eigen::Vector2d c) {
+    b.wall(a, c, b.wallStep(), kUnderZ, kDeckZ + kParapet);
+  };
   parapet({deck.x0, deck.y0}, {deck.x1, deck.y0});
   parapet({deck.x1, lane.y1}, {deck.x1, deck.y1});  // east edge, open over the lane
   parapet({deck.x1, deck.y1}, {deck.x0, deck.y1});
@@ -659,7 +672,8 @@ Scene footbridgeScene(std::uint64_t seed, double s) {
   CloudBuilder b(seed, s);
   // Plateaus and the gorge floor.
   b.heightField({-30.0, 30.0, -kHalfY, kHalfY}, s, zero, [&](double x, double y) { return !in_gap(x, y); });
-  b.heightField({-kHalfGorge, kHalfGorge, -kHalfY, kHalfY}, s, [](double, double) { return kFloorZ; }, in_gap);
+  b.heightField(
+      {-kHalfGorge, kHalfGorge, -kHalfY, kHalfY}, s, [](double, double) { return kFloorZ; }, in_gap);
   // Rock walls; under the bridge's ends they stop at its underside (the bearings).
   for (const double side : {-kHalfGorge, kHalfGorge}) {
     b.wall({side, -kHalfY}, {side, -kHalfWidth}, b.wallStep(), kFloorZ, 0.0);
@@ -669,7 +683,8 @@ Scene footbridgeScene(std::uint64_t seed, double s) {
   // Deck: top, underside, edge faces.
   const Rect deck{-kHalfGorge, kHalfGorge, -kHalfWidth, kHalfWidth};
   b.heightField(deck, s, zero, in_gap);
-  b.heightField(deck, b.undersideStep(), [](double, double) { return -kSlab; }, in_gap);
+  b.heightField(
+      deck, b.undersideStep(), [](double, double) { return -kSlab; }, in_gap);
   for (const double side : {-kHalfWidth, kHalfWidth})
     b.wall({-kHalfGorge, side}, {kHalfGorge, side}, b.wallStep(), -kSlab, 0.0);
   // Railings: posts, knee rail, handrail (top and bottom of the 0.1 m rail).
@@ -710,12 +725,12 @@ Scene galleryScene(std::uint64_t seed, double s) {
   constexpr double kTread = 0.28, kRiser = kTopZ / kRisers;
   const Rect hall{-15.0, 15.0, -10.0, 10.0};
   const std::vector<Rect> gallery = {{-15.0, 15.0, 6.0, 10.0}, {-15.0, -11.0, -4.0, 6.0}, {11.0, 15.0, -7.5, 6.0}};
-  const double run = kFlightRise / kGrade;        // 20.83 m per flight
-  const double x_turn = kArmX - run;              // -9.83: flights meet the landing
+  const double run = kFlightRise / kGrade;  // 20.83 m per flight
+  const double x_turn = kArmX - run;        // -9.83: flights meet the landing
   const Rect flight1{x_turn, kArmX, -10.0, -8.0}, flight2{x_turn, kArmX, -7.5, -5.5};
   const Rect landing{x_turn - 3.0, x_turn, -10.0, -5.5};
-  const auto z1 = [=](double x, double) { return kGrade * (kArmX - x); };               // flight 1 top
-  const auto z2 = [=](double x, double) { return kTopZ - kGrade * (kArmX - x); };       // flight 2 top
+  const auto z1 = [=](double x, double) { return kGrade * (kArmX - x); };          // flight 1 top
+  const auto z2 = [=](double x, double) { return kTopZ - kGrade * (kArmX - x); };  // flight 2 top
   const double fill_x = kArmX - (1.0 + kSlab) / kGrade;  // 0.17: flight 1's underside 1.0 m up
   const Rect fill{fill_x, kArmX, flight1.y0, flight1.y1};
   const double stair_y0 = 6.0 - (kRisers - 1) * kTread;  // -1.84
@@ -725,8 +740,12 @@ Scene galleryScene(std::uint64_t seed, double s) {
     return static_cast<double>(k + 1) * kRiser;
   };
   const std::vector<Rect> tables = {{-6.8, -5.2, 1.6, 2.4}, {5.2, 6.8, 1.6, 2.4}, {-6.8, -5.2, -2.4, -1.6}};
-  struct Box { Rect r; double h; };
-  const std::vector<Box> boxes = {{{5.4, 6.6, -2.4, -1.6}, 0.8}, {{-8.6, -7.4, 7.4, 8.6}, 1.0}, {{12.6, 13.4, 0.4, 1.6}, 0.8}};
+  struct Box {
+    Rect r;
+    double h;
+  };
+  const std::vector<Box> boxes = {
+      {{5.4, 6.6, -2.4, -1.6}, 0.8}, {{-8.6, -7.4, 7.4, 8.6}, 1.0}, {{12.6, 13.4, 0.4, 1.6}, 0.8}};
   const auto in_box = [&](double x, double y) {
     for (const Box& bx : boxes)
       if (bx.r.contains(x, y)) return true;
@@ -781,18 +800,23 @@ Scene galleryScene(std::uint64_t seed, double s) {
   b.heightField(flight1, s, z1, always());
   b.heightField(flight2, s, z2, [](double x, double) { return x < kArmX - 1e-9; });  // the arm starts at x = 11
   b.heightField(landing, s, constant(kLandingZ), [&](double x, double) { return x < landing.x1 - 1e-9; });
-  b.heightField({x_turn, fill_x, flight1.y0, flight1.y1}, b.undersideStep(),
-                [&](double x, double y) { return z1(x, y) - kSlab; }, [&](double x, double y) { return open_in(flight1, x, y); });
-  b.heightField(flight2, b.undersideStep(), [&](double x, double y) { return z2(x, y) - kSlab; },
-                [&](double x, double y) { return open_in(flight2, x, y); });
+  b.heightField(
+      {x_turn, fill_x, flight1.y0, flight1.y1}, b.undersideStep(), [&](double x, double y) { return z1(x, y) - kSlab; },
+      [&](double x, double y) { return open_in(flight1, x, y); });
+  b.heightField(
+      flight2, b.undersideStep(), [&](double x, double y) { return z2(x, y) - kSlab; },
+      [&](double x, double y) { return open_in(flight2, x, y); });
   b.heightField(landing, b.undersideStep(), constant(kLandingZ - kSlab), always());
   const auto rail1 = [&](double x, double y) { return z1(x, y) + kParapet; };
   const auto rail2 = [&](double x, double y) { return z2(x, y) + kParapet; };
-  b.wall({x_turn, flight1.y1}, {fill_x, flight1.y1}, b.wallStep(), [&](double x, double y) { return z1(x, y) - kSlab; }, rail1);
+  b.wall(
+      {x_turn, flight1.y1}, {fill_x, flight1.y1}, b.wallStep(), [&](double x, double y) { return z1(x, y) - kSlab; },
+      rail1);
   b.wall({fill_x, flight1.y1}, {kArmX, flight1.y1}, b.wallStep(), zero, rail1);
   b.wall({fill_x, flight1.y0}, {fill_x, flight1.y1}, b.wallStep(), 0.0, 1.0);
   for (const double side : {flight2.y0, flight2.y1})
-    b.wall({x_turn, side}, {kArmX, side}, b.wallStep(), [&](double x, double y) { return z2(x, y) - kSlab; }, rail2);
+    b.wall(
+        {x_turn, side}, {kArmX, side}, b.wallStep(), [&](double x, double y) { return z2(x, y) - kSlab; }, rail2);
   const double landing_rail = kLandingZ + kParapet;
   b.wall({landing.x0, landing.y0}, {landing.x0, landing.y1}, b.wallStep(), kLandingZ - kSlab, landing_rail);
   b.wall({landing.x0, landing.y1}, {landing.x1, landing.y1}, b.wallStep(), kLandingZ - kSlab, landing_rail);
@@ -846,7 +870,7 @@ Scene spiralScene(std::uint64_t seed, double s) {
   constexpr double kCore = 5.5, kOuter = 9.5, kPitch = 4.0, kSlab = 0.3, kParapet = 1.0, kTopZ = 12.0;
   constexpr int kTurns = 3;
   const double fill_theta = (1.0 + kSlab) / kPitch * 2.0 * kPi;  // 117 deg: underside 1.0 m up
-  const auto angle = [](double x, double y) {  // [0, 2 pi)
+  const auto angle = [](double x, double y) {                    // [0, 2 pi)
     const double a = std::atan2(y, x);
     return a < 0.0 ? a + 2.0 * kPi : a;
   };
@@ -870,46 +894,57 @@ Scene spiralScene(std::uint64_t seed, double s) {
 
   CloudBuilder b(seed, s);
   // Ground: outside the core, not under the fill.
-  b.heightField({-20.0, 20.0, -20.0, 20.0}, s, [](double, double) { return 0.0; },
-                [&](double x, double y) { return std::hypot(x, y) > kCore + 1e-9 && !in_fill(x, y); });
+  b.heightField(
+      {-20.0, 20.0, -20.0, 20.0}, s, [](double, double) { return 0.0; },
+      [&](double x, double y) { return std::hypot(x, y) > kCore + 1e-9 && !in_fill(x, y); });
   // The ramp's turns: tops, and undersides where suspended.
   for (int k = 0; k < kTurns; ++k) {
     const auto top = [&, k](double x, double y) { return ramp_z(angle(x, y) + 2.0 * kPi * k); };
     b.heightField(square, s, top, in_annulus);
-    b.heightField(square, b.undersideStep(), [&](double x, double y) { return top(x, y) - kSlab; },
-                  [&, k](double x, double y) { return in_annulus(x, y) && (k > 0 || !in_fill(x, y)); });
+    b.heightField(
+        square, b.undersideStep(), [&](double x, double y) { return top(x, y) - kSlab; },
+        [&, k](double x, double y) { return in_annulus(x, y) && (k > 0 || !in_fill(x, y)); });
   }
   // Top deck: the core's roof and the annulus half, its underside over the third turn.
-  b.heightField({-kCore, kCore, -kCore, kCore}, s, [](double, double) { return kTopZ; },
-                [=](double x, double y) { return std::hypot(x, y) < kCore - 1e-9; });
-  b.heightField(square, s, [](double, double) { return kTopZ; },
-                [&](double x, double y) { return in_annulus(x, y) && under_deck(angle(x, y)); });
-  b.heightField(square, b.undersideStep(), [](double, double) { return kTopZ - kSlab; },
-                [&](double x, double y) { return in_annulus(x, y) && under_deck(angle(x, y)); });
+  b.heightField(
+      {-kCore, kCore, -kCore, kCore}, s, [](double, double) { return kTopZ; },
+      [=](double x, double y) { return std::hypot(x, y) < kCore - 1e-9; });
+  b.heightField(
+      square, s, [](double, double) { return kTopZ; },
+      [&](double x, double y) { return in_annulus(x, y) && under_deck(angle(x, y)); });
+  b.heightField(
+      square, b.undersideStep(), [](double, double) { return kTopZ - kSlab; },
+      [&](double x, double y) { return in_annulus(x, y) && under_deck(angle(x, y)); });
   // The ramp's outer edge face + parapet (down to the ground along the fill).
   const auto yes = [](double, double) { return true; };
-  b.arcWall(kOuter, 0.0, 2.0 * kPi * kTurns, false, b.wallStep(),
-            [&](double t) { return t < fill_theta ? 0.0 : ramp_z(t) - kSlab; },
-            [&](double t) { return ramp_z(t) + kParapet; }, yes);
+  b.arcWall(
+      kOuter, 0.0, 2.0 * kPi * kTurns, false, b.wallStep(),
+      [&](double t) { return t < fill_theta ? 0.0 : ramp_z(t) - kSlab; },
+      [&](double t) { return ramp_z(t) + kParapet; }, yes);
   // The fill's end face.
   b.wall({kCore * std::cos(fill_theta), kCore * std::sin(fill_theta)},
          {kOuter * std::cos(fill_theta), kOuter * std::sin(fill_theta)}, b.wallStep(), 0.0, 1.0);
   // The core's face from the ground to its roof (to its parapet over the opening), except inside the slabs.
-  b.arcWall(kCore, 0.0, 2.0 * kPi, true, b.wallStep(), [](double) { return 0.0; },
-            [&](double t) { return under_deck(t) ? kTopZ : kTopZ + kParapet; },
-            [&](double t, double z) { return !solid(t, z); });
+  b.arcWall(
+      kCore, 0.0, 2.0 * kPi, true, b.wallStep(), [](double) { return 0.0; },
+      [&](double t) { return under_deck(t) ? kTopZ : kTopZ + kParapet; },
+      [&](double t, double z) { return !solid(t, z); });
   // The top deck's outer edge and its cut edge at 180 deg: edge faces + parapets.
-  b.arcWall(kOuter, 0.0, kPi, false, b.wallStep(), [](double) { return kTopZ - kSlab; },
-            [](double) { return kTopZ + kParapet; }, yes);
+  b.arcWall(
+      kOuter, 0.0, kPi, false, b.wallStep(), [](double) { return kTopZ - kSlab; },
+      [](double) { return kTopZ + kParapet; }, yes);
   b.wall({-kCore, 0.0}, {-kOuter, 0.0}, b.wallStep(), kTopZ - kSlab, kTopZ + kParapet);
 
   const double gradient = kPitch / (2.0 * kPi * (kCore + kOuter) / 2.0);
   return finish(
       "spiral",
       "Ground z = 0 (x, y in [-20, 20]); solid core r < 5.5 up to z = 12; helical ramp r in [5.5, 9.5] from the "
-      "ground at +x counter-clockwise, 4.0 m per turn (" + fmt(100.0 * gradient, 2) + " % on r = 7.5), 3 turns to "
-      "a top deck z = 12 (core roof + annulus half 0-180 deg); 0.3 m slabs, 1 m outer parapets; solid fill over the "
-      "first 117 deg, open under the slab beyond.",
+      "ground at +x counter-clockwise, 4.0 m per turn (" +
+          fmt(100.0 * gradient, 2) +
+          " % on r = 7.5), 3 turns to "
+          "a top deck z = 12 (core roof + annulus half 0-180 deg); 0.3 m slabs, 1 m outer parapets; solid fill over "
+          "the "
+          "first 117 deg, open under the slab beyond.",
       b,
       {query("ground_to_top_deck", 15.0, -12.0, 0.0, kPi / 2.0, 0.0, 7.5, kTopZ, kPi, true,
              "12 m up: the only way is three turns of the 8.5 % helix; the goal is above three turns of it."),
@@ -931,11 +966,20 @@ struct SceneEntry {
 };
 
 const SceneEntry kScenes[] = {
-    {"flat", flatScene},         {"ramp_gentle", rampGentleScene}, {"ramp_steep", rampSteepScene},
-    {"hills", hillsScene},       {"pit", pitScene},                {"bridge", bridgeScene},
-    {"pier", pierScene},         {"tunnel", tunnelScene},          {"rough_patch", roughPatchScene},
-    {"rocks", rocksScene},       {"car_park", carParkScene},       {"footbridge", footbridgeScene},
-    {"gallery", galleryScene},   {"spiral", spiralScene},
+    {"flat", flatScene},
+    {"ramp_gentle", rampGentleScene},
+    {"ramp_steep", rampSteepScene},
+    {"hills", hillsScene},
+    {"pit", pitScene},
+    {"bridge", bridgeScene},
+    {"pier", pierScene},
+    {"tunnel", tunnelScene},
+    {"rough_patch", roughPatchScene},
+    {"rocks", rocksScene},
+    {"car_park", carParkScene},
+    {"footbridge", footbridgeScene},
+    {"gallery", galleryScene},
+    {"spiral", spiralScene},
 };
 
 }  // namespace

@@ -12,6 +12,7 @@ namespace surfel_nav {
 /// @brief Writes `path` through `write` (binary stream) into a temporary file beside it, then renames it
 /// over `path`: a failed write leaves an existing file untouched and no temporary behind.
 /// @throws IoError naming the path and the reason; exceptions thrown by `write` propagate.
-SURFEL_NAV_CORE_EXPORT void writeFileAtomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+SURFEL_NAV_CORE_EXPORT void writeFileAtomically(const std::string& path,
+                                                const std::function<void(std::ostream&)>& write);
 
 }  // namespace surfel_nav

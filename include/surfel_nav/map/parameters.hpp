@@ -34,9 +34,9 @@ struct SURFEL_NAV_CORE_EXPORT ParameterInfo {
   bool min_open = false;  ///< min itself is refused
   double max = std::numeric_limits<double>::infinity();
   bool max_open = false;
-  bool length = false;    ///< a length the local frame must hold: at most the largest map extent (100 km)
-  std::string choices;    ///< Choice: the accepted names, ", "-separated
-  std::string meaning;    ///< what it does (no default: that is the struct's)
+  bool length = false;  ///< a length the local frame must hold: at most the largest map extent (100 km)
+  std::string choices;  ///< Choice: the accepted names, ", "-separated
+  std::string meaning;  ///< what it does (no default: that is the struct's)
 
   /// The member's name: the key after its last '.' ("sampling_voxel_m").
   std::string name() const;

@@ -14,7 +14,8 @@ namespace surfel_nav {
 /// order (x, then y, then z index), so the same input gives the same output. Non-finite points are dropped. It is
 /// the filter SurfelMap::build applies for PreprocessParams::voxel_leaf_m.
 /// @throws ParameterError unless leaf_m is finite and > 0; CloudError if the cloud spans more than 2^62 voxels.
-SURFEL_NAV_CORE_EXPORT std::vector<Eigen::Vector3d> voxelDownsample(const std::vector<Eigen::Vector3d>& points, double leaf_m);
+SURFEL_NAV_CORE_EXPORT std::vector<Eigen::Vector3d> voxelDownsample(const std::vector<Eigen::Vector3d>& points,
+                                                                    double leaf_m);
 
 /// @brief Rounds every z to the nearest multiple of `step_m` (halves away from zero), x and y unchanged: a cloud
 /// as stored on a height grid of that resolution. Non-finite points are kept as they are.

@@ -33,8 +33,8 @@ struct CriticValues {
 
 /// @brief A surface element: centre v_s, unit normal n_s, critics and cost J_s (paper Sec. III).
 struct Surfel {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();  ///< v_s, world frame [m].
-  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ(); ///< n_s, unit, oriented with n_z >= 0.
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();   ///< v_s, world frame [m].
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();  ///< n_s, unit, oriented with n_z >= 0.
   float tilt_deg = 0.f;
   float roughness_m = 0.f;
   float height_diff_m = 0.f;
@@ -43,8 +43,8 @@ struct Surfel {
   /// and min_headroom_m): what the cost cloud shows. A robot's own judgement of the same measured critics:
   /// Traversability.
   float cost = 0.f;
-  std::uint32_t num_neighbors = 0;///< Points within r_s used for the fit.
-  std::uint8_t failed = 0;        ///< CriticFlag bits for the build-time robot (see `cost`); 0: traversable.
+  std::uint32_t num_neighbors = 0;  ///< Points within r_s used for the fit.
+  std::uint8_t failed = 0;          ///< CriticFlag bits for the build-time robot (see `cost`); 0: traversable.
   /// Free height above the surface: distance along the normal to the lowest material directly above it
   /// (across a gap of layer_gap_m), at most SurfelMapParams::headroomSearch() (nothing found below that).
   float headroom_m = 0.f;

@@ -25,16 +25,16 @@ struct MapAccess;  // how the library's own translation units reach it
 
 /// @brief What a build saw and produced.
 struct MapStats {
-  std::size_t points_in = 0;        ///< Points handed to the build.
-  std::size_t points_used = 0;      ///< After removing non-finite points and the optional preprocessing.
+  std::size_t points_in = 0;    ///< Points handed to the build.
+  std::size_t points_used = 0;  ///< After removing non-finite points and the optional preprocessing.
   std::size_t surfels = 0;
   std::size_t traversable = 0;
-  std::size_t too_few_points = 0;   ///< Surfels with fewer than `min_neighbors` neighbours.
-  std::size_t max_layers = 0;       ///< Most separate surfaces (tilt <= 45 deg) over one column of the map.
+  std::size_t too_few_points = 0;  ///< Surfels with fewer than `min_neighbors` neighbours.
+  std::size_t max_layers = 0;      ///< Most separate surfaces (tilt <= 45 deg) over one column of the map.
   /// Height step of a z-quantised cloud (stored on a height or voxel grid), detected by the build; 0 if the
   /// heights are not on a lattice of >= 1 cm. The RANSAC threshold is at least 0.75 of it (README).
   double z_quantum_m = 0.0;
-  double build_seconds = 0.0;      ///< Wall time of the build; 0 for a map read by load().
+  double build_seconds = 0.0;  ///< Wall time of the build; 0 for a map read by load().
 };
 
 /// @brief Progress of SurfelMap::build: the current phase ("preprocessing", "gridding", "sampling",
@@ -47,10 +47,10 @@ using BuildProgress = std::function<void(const char* phase, double fraction)>;
 /// @brief Where a query met the elevated surfel layer.
 struct SurfacePoint {
   static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
-  std::uint32_t surfel = kNone;            ///< Index into SurfelMap::surfels().
+  std::uint32_t surfel = kNone;                        ///< Index into SurfelMap::surfels().
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  ///< On the surfel's elevated plane, at the query x, y.
-  double lateral_m = 0.0;                  ///< Horizontal distance of the query from the elevated centre.
-  double offset_m = 0.0;                   ///< Query z minus `position.z()` (signed, vertical).
+  double lateral_m = 0.0;                              ///< Horizontal distance of the query from the elevated centre.
+  double offset_m = 0.0;                               ///< Query z minus `position.z()` (signed, vertical).
   explicit operator bool() const { return surfel != kNone; }
 };
 

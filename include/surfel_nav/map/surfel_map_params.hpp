@@ -44,14 +44,14 @@ struct PreprocessParams {
 
 /// @brief Cost critic ranges and weights (paper Sec. III-A, eqs. 2-6). Units: tilt in degrees, lengths in m.
 struct CriticParams {
-  CriticRange tilt_deg{0.0, 20.0};     ///< t_s, max of roll and pitch of the surfel normal (eq. 2).
-  CriticRange roughness_m{0.0, 0.08};  ///< pd_s, mean point distance to the surfel plane (eq. 3).
-  CriticRange height_diff_m{0.0, 0.5}; ///< hd_s, the step within the neighbourhood (SurfelMapParams::height_diff).
-  CriticRange clearance_m{0.0, 0.2};   ///< gc_s, farthest point above the plane along the normal (eq. 5).
-  double w_tilt = 0.25;       ///< w_t of eq. 6.
-  double w_roughness = 0.25;  ///< w_pd of eq. 6.
-  double w_height_diff = 0.25;///< w_hd of eq. 6.
-  double w_clearance = 0.25;  ///< w_gc of eq. 6.
+  CriticRange tilt_deg{0.0, 20.0};      ///< t_s, max of roll and pitch of the surfel normal (eq. 2).
+  CriticRange roughness_m{0.0, 0.08};   ///< pd_s, mean point distance to the surfel plane (eq. 3).
+  CriticRange height_diff_m{0.0, 0.5};  ///< hd_s, the step within the neighbourhood (SurfelMapParams::height_diff).
+  CriticRange clearance_m{0.0, 0.2};    ///< gc_s, farthest point above the plane along the normal (eq. 5).
+  double w_tilt = 0.25;                 ///< w_t of eq. 6.
+  double w_roughness = 0.25;            ///< w_pd of eq. 6.
+  double w_height_diff = 0.25;          ///< w_hd of eq. 6.
+  double w_clearance = 0.25;            ///< w_gc of eq. 6.
   /// M: costs are scaled to [0, M]; a non-traversable surfel gets M.
   double max_cost = 255.0;
 };

@@ -22,7 +22,8 @@ class SurfelDistribution;
 /// DubinsStateSpace can abort the process on an internal assertion), or OMPL's ReedsSheppStateSpace.
 /// ElevationStateSpace composes it with z; a planner on another map (a 2-D grid, say) gets the same curves.
 /// @throws ParameterError when a Dubins or Reeds-Shepp radius is not finite and > 0.
-SURFEL_NAV_OMPL_EXPORT std::shared_ptr<ompl::base::SE2StateSpace> makePlanarSpace(MotionModel model, double turning_radius_m);
+SURFEL_NAV_OMPL_EXPORT std::shared_ptr<ompl::base::SE2StateSpace> makePlanarSpace(MotionModel model,
+                                                                                  double turning_radius_m);
 
 /// @brief The paper's elevation state space: SE2 (plain, Dubins or Reeds-Shepp) composed with z
 /// (Sec. III-B). Bounds come from the map. Interpolation follows the terrain: the SE2 part is interpolated

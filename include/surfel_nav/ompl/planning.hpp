@@ -32,8 +32,8 @@ struct PlannerOptions {
   bool surfel_sampling = true;       ///< false: OMPL's default uniform sampling (for comparisons)
   bool cost_weighted_sampling = false;
   bool restrict_to_start_region = false;  ///< sample only the region connected to the start
-  double snap_tolerance_m = 1.0;     ///< start/goal must be within this of a traversable surface
-  double goal_tolerance_m = 0.2;     ///< exact solution: goal gap under this (the paper's 0.2 m)
+  double snap_tolerance_m = 1.0;          ///< start/goal must be within this of a traversable surface
+  double goal_tolerance_m = 0.2;          ///< exact solution: goal gap under this (the paper's 0.2 m)
   /// Shortcut and smooth an exact solution (keeps it valid; kept only if the objective does not get worse).
   /// A fixed amount of work (OMPL's simplifyMax), not a time budget: the same seed gives the same path
   /// under any machine load. It runs after, and is not counted in, `time_s`.
@@ -44,7 +44,7 @@ struct PlannerOptions {
 struct SnappedPose {
   Eigen::Vector4d pose = Eigen::Vector4d::Zero();  ///< x, y, z (elevated layer), yaw
   std::uint32_t surfel = SurfacePoint::kNone;
-  double moved_m = 0.0;                            ///< distance from the requested position
+  double moved_m = 0.0;  ///< distance from the requested position
 };
 
 /// @brief The outcome of a plan.
@@ -61,17 +61,17 @@ struct SnappedPose {
 ///   to the goal than the start itself): no path at all rather than a one-state "path".
 /// `goal_gap_m` is always that of the path returned, and simpleSetup()'s solution path is that path too.
 struct PlanResult {
-  bool solved = false;        ///< a path was returned (exact, or approximate with at least two states)
-  bool exact = false;         ///< its end is within goal_tolerance_m of the goal
-  double goal_gap_m = 0.0;    ///< 3-D distance from the path's end to the goal
-  double length_m = 0.0;      ///< 3-D length of the densely interpolated path
-  double cost = 0.0;          ///< integrated surfel cost along it (SCOO's motion cost, cost x m)
-  double objective_cost = 0.0;///< the planner objective's value of the path
-  double time_s = 0.0;        ///< planning time
+  bool solved = false;          ///< a path was returned (exact, or approximate with at least two states)
+  bool exact = false;           ///< its end is within goal_tolerance_m of the goal
+  double goal_gap_m = 0.0;      ///< 3-D distance from the path's end to the goal
+  double length_m = 0.0;        ///< 3-D length of the densely interpolated path
+  double cost = 0.0;            ///< integrated surfel cost along it (SCOO's motion cost, cost x m)
+  double objective_cost = 0.0;  ///< the planner objective's value of the path
+  double time_s = 0.0;          ///< planning time
   std::string planner;
   SnappedPose start, goal;
   std::vector<Eigen::Vector4d> states;  ///< x, y, z, yaw from the start, at most motion_resolution_m apart
-  std::string message;        ///< why nothing was found, when not solved
+  std::string message;                  ///< why nothing was found, when not solved
 };
 
 /// @brief One call from a SurfelMap and a RobotModel to a ready ompl::geometric::SimpleSetup: space,
@@ -132,6 +132,7 @@ SURFEL_NAV_OMPL_EXPORT std::vector<std::string> plannerNames();
 SURFEL_NAV_OMPL_EXPORT std::string canonicalPlannerName(const std::string& name);
 
 /// @brief Allocates an OMPL geometric planner by name. @throws ParameterError for an unknown name.
-SURFEL_NAV_OMPL_EXPORT ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr& si, const std::string& name);
+SURFEL_NAV_OMPL_EXPORT ompl::base::PlannerPtr allocatePlanner(const ompl::base::SpaceInformationPtr& si,
+                                                              const std::string& name);
 
 }  // namespace surfel_nav

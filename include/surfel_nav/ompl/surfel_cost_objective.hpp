@@ -36,7 +36,8 @@ SURFEL_NAV_OMPL_EXPORT std::string toString(ObjectiveKind k);
 SURFEL_NAV_OMPL_EXPORT ObjectiveKind parseObjective(const std::string& name);  ///< "length", "cost", "combined"
 
 /// @brief Allocates the objective; `cost_weight` scales SCOO in the combined objective (per cost unit).
-SURFEL_NAV_OMPL_EXPORT ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si, ObjectiveKind kind,
-                                                   double cost_weight = 1.0 / 255.0);
+SURFEL_NAV_OMPL_EXPORT ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si,
+                                                                          ObjectiveKind kind,
+                                                                          double cost_weight = 1.0 / 255.0);
 
 }  // namespace surfel_nav

@@ -68,7 +68,8 @@ private:
 /// sampling settings (cost weighting, region) at that time. `space` must outlive the allocator.
 /// @brief The PRM family's valid-state sampler over the space's default distribution (every traversable
 /// surfel): for SpaceInformation::setValidStateSamplerAllocator.
-SURFEL_NAV_OMPL_EXPORT ompl::base::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(const ElevationStateSpace& space);
+SURFEL_NAV_OMPL_EXPORT ompl::base::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(
+    const ElevationStateSpace& space);
 /// @brief Same, drawing from `dist` (a region, cost weighting).
 SURFEL_NAV_OMPL_EXPORT ompl::base::ValidStateSamplerAllocator surfelValidStateSamplerAllocator(
     std::shared_ptr<const SurfelDistribution> dist);

@@ -24,11 +24,13 @@ SURFEL_NAV_PCL_EXPORT std::vector<Eigen::Vector3d> toPoints(const pcl::PointClou
 
 /// @brief Builds the surfel map of a PCL cloud (any point type with x, y, z among the instantiated ones).
 template <typename PointT>
-SURFEL_NAV_PCL_EXPORT SurfelMap buildSurfelMap(const pcl::PointCloud<PointT>& cloud, const SurfelMapParams& params = {});
+SURFEL_NAV_PCL_EXPORT SurfelMap buildSurfelMap(const pcl::PointCloud<PointT>& cloud,
+                                               const SurfelMapParams& params = {});
 
 /// @brief Same, from a `pcl::PointCloud<PointT>::ConstPtr`. @throws CloudError for a null pointer.
 template <typename PointT>
-SurfelMap buildSurfelMap(const std::shared_ptr<const pcl::PointCloud<PointT>>& cloud, const SurfelMapParams& params = {}) {
+SurfelMap buildSurfelMap(const std::shared_ptr<const pcl::PointCloud<PointT>>& cloud,
+                         const SurfelMapParams& params = {}) {
   if (!cloud) throw CloudError("the cloud pointer is null");
   return buildSurfelMap<PointT>(*cloud, params);
 }

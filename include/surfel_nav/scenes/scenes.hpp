@@ -12,11 +12,11 @@ namespace surfel_nav {
 
 /// @brief A start/goal pose pair on a scene's surface, with what physics says about it.
 struct SceneQuery {
-  std::string name;          ///< e.g. "under_bridge_to_deck".
-  Eigen::Vector4d start;     ///< x, y, z (on the ground surface), yaw [rad].
-  Eigen::Vector4d goal;      ///< x, y, z (on the ground surface), yaw [rad].
-  bool solvable = true;      ///< Whether a robot with the default RobotModel can drive it.
-  std::string why;           ///< One line: what the query proves.
+  std::string name;       ///< e.g. "under_bridge_to_deck".
+  Eigen::Vector4d start;  ///< x, y, z (on the ground surface), yaw [rad].
+  Eigen::Vector4d goal;   ///< x, y, z (on the ground surface), yaw [rad].
+  bool solvable = true;   ///< Whether a robot with the default RobotModel can drive it.
+  std::string why;        ///< One line: what the query proves.
 };
 
 /// @brief A deterministic synthetic point cloud (z up, metres) and the queries it was built for.
@@ -24,7 +24,7 @@ struct Scene {
   std::string name;
   std::vector<Eigen::Vector3d> points;
   std::vector<SceneQuery> queries;
-  std::string description;   ///< One line.
+  std::string description;  ///< One line.
 };
 
 /// @brief Names of the built-in scenes: flat, ramp_gentle, ramp_steep, hills, pit, bridge, pier, tunnel,
