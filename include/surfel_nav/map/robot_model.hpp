@@ -21,7 +21,8 @@ enum class MotionModel : std::uint8_t {
 SURFEL_NAV_CORE_EXPORT std::string toString(MotionModel m);
 SURFEL_NAV_CORE_EXPORT MotionModel parseMotionModel(const std::string& name);
 
-/// @brief Every physical and kinematic parameter of the robot, in one place. Lengths in metres.
+/// @brief Every physical and kinematic parameter of the robot, in one place. Lengths in metres. Accepted values
+/// and meanings: robotParameterTable() (surfel_nav/map/parameters.hpp; key "robot.<member>").
 struct SURFEL_NAV_CORE_EXPORT RobotModel {
   MotionModel motion_model = MotionModel::SE2;
   double turning_radius_m = 2.0;  ///< Dubins / Reeds-Shepp minimum turning radius.

@@ -56,8 +56,9 @@ struct CriticParams {
   double max_cost = 255.0;
 };
 
-/// @brief Every parameter of the map build, each with a unit and a default. Call `validate()` (the builder
-/// does) to get a ParameterError naming the first bad value.
+/// @brief Every parameter of the map build, each with a unit and a default. The accepted values and the full
+/// meaning of each are in the parameter table (mapParameterTable(), surfel_nav/map/parameters.hpp; key
+/// "map.<member>"). Call `validate()` (the builder does) to get a ParameterError naming the first bad value.
 struct SURFEL_NAV_CORE_EXPORT SurfelMapParams {
   PreprocessParams preprocess;
   /// Smallest accepted d_s [m].
@@ -65,7 +66,6 @@ struct SURFEL_NAV_CORE_EXPORT SurfelMapParams {
   /// d_s: voxel size of the uniform sampling that gives the surfel centres [m]; at least kMinSamplingVoxel.
   double sampling_voxel_m = 0.2;
   /// r_s (neighbourhood): radius around each centre whose original points fit the surfel's plane [m].
-  /// Default 0.6 m for d_s = 0.2 m, the published implementation's configuration.
   double neighbor_radius_m = 0.6;
   /// Surfel disc radius [m]; <= 0 means d_s / 2, the paper's choice.
   double disc_radius_m = 0.0;

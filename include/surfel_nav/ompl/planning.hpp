@@ -20,7 +20,7 @@
 
 namespace surfel_nav {
 
-/// @brief How a plan is set up.
+/// @brief How a plan is set up. Accepted values and meanings: plannerParameterTable() (key "planner.<member>").
 struct PlannerOptions {
   /// OMPL geometric planner by name (case-insensitive, '*' or "star"): PRM, PRMstar, LazyPRM, LazyPRMstar,
   /// RRT, RRTConnect, RRTstar, InformedRRTstar, BITstar, FMT, KPIECE1, BKPIECE1, LBKPIECE1, SBL, EST,
