@@ -43,8 +43,7 @@ std::string formatDouble(double v) {
 /// The library's description of a YAML key: its entry in the map, robot or planner table
 /// (surfel_nav/map/parameters.hpp); a critic's "robot.critics.tilt_deg.min" / ".max" is its range's entry.
 const ParameterInfo& infoOf(const std::string& key) {
-  for (const ParameterInfo& p : plannerParameterTable())
-    if (p.key == key) return p;
+  if (key.compare(0, 8, "planner.") == 0) return plannerParameterInfo(key);
   for (const char* bound : {".min", ".max"}) {
     const std::string b = bound;
     if (key.size() > b.size() && key.compare(key.size() - b.size(), b.size(), b) == 0)

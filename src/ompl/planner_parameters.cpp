@@ -2,6 +2,8 @@
 // Copyright (c) 2026, the surfel_nav developers
 #include "surfel_nav/ompl/planning.hpp"
 
+#include "surfel_nav/errors.hpp"
+
 namespace surfel_nav {
 namespace {
 
@@ -59,6 +61,12 @@ const std::vector<ParameterInfo>& plannerParameterTable() {
     return t;
   }();
   return table;
+}
+
+const ParameterInfo& plannerParameterInfo(const std::string& key) {
+  for (const ParameterInfo& p : plannerParameterTable())
+    if (p.key == key) return p;
+  throw ParameterError("unknown parameter '" + key + "'");
 }
 
 }  // namespace surfel_nav

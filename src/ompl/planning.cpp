@@ -187,10 +187,7 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
     : robot_(robot), options_(options) {
   if (!findPlanner(options.planner, &options_.planner)) throw ParameterError(unknownPlanner(options.planner));
   // Ranges and messages: plannerParameterTable().
-  const auto check = [](const char* key, double v) {
-    for (const ParameterInfo& p : plannerParameterTable())
-      if (p.key == key) return p.check(v);
-  };
+  const auto check = [](const char* key, double v) { plannerParameterInfo(key).check(v); };
   check("planner.time_s", options.time_s);
   check("planner.snap_tolerance_m", options.snap_tolerance_m);
   check("planner.goal_tolerance_m", options.goal_tolerance_m);
@@ -214,10 +211,13 @@ void SurfelPlanner::useSampling(std::int32_t region) {
     si->clearValidStateSamplerAllocator();
     return;
   }
+  if (!unrestricted_)
+    unrestricted_ = options_.cost_weighted_sampling
+                        ? std::make_shared<const SurfelDistribution>(*trav_, /*cost_weighted=*/true, /*region=*/-1)
+                        : space_->surfelDistribution();
   const std::shared_ptr<const SurfelDistribution> dist =
-      region < 0 && !options_.cost_weighted_sampling
-          ? space_->surfelDistribution()
-          : std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
+      region < 0 ? unrestricted_
+                 : std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
   space_->setStateSamplerAllocator(surfelStateSamplerAllocator(dist));
   si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(dist));
 }

@@ -117,11 +117,17 @@ private:
   std::shared_ptr<ElevationStateSpace> space_;
   std::shared_ptr<ompl::geometric::SimpleSetup> ss_;
   std::shared_ptr<SurfelValidityChecker> checker_;
+  /// The distribution of unrestricted queries (PlannerOptions' weighting over every traversable surfel),
+  /// built once with the planner; a query restricted to a region builds its own.
+  std::shared_ptr<const SurfelDistribution> unrestricted_;
 };
 
 /// @brief PlannerOptions described as the map's and the robot's parameters are (surfel_nav/map/parameters.hpp),
 /// keys "planner.*"; SurfelPlanner checks its options against it.
 SURFEL_NAV_OMPL_EXPORT const std::vector<ParameterInfo>& plannerParameterTable();
+/// @brief The entry of `key` ("planner.time_s") in plannerParameterTable(). @throws ParameterError for an
+/// unknown key.
+SURFEL_NAV_OMPL_EXPORT const ParameterInfo& plannerParameterInfo(const std::string& key);
 
 /// @brief Names accepted by PlannerOptions::planner (canonical spelling).
 SURFEL_NAV_OMPL_EXPORT std::vector<std::string> plannerNames();
