@@ -114,6 +114,7 @@ if(SURFEL_NAV_WITH_OMPL)
     src/ompl/planner_parameters.cpp
     src/ompl/planning.cpp
     src/ompl/surfel_cost_objective.cpp
+    src/ompl/surfel_goal.cpp
     src/ompl/surfel_samplers.cpp
     src/ompl/surfel_validity.cpp
   )

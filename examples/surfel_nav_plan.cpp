@@ -104,7 +104,9 @@ int run(int argc, char** argv) {
           dflt("planner.objective") + ", model " + dflt("robot.motion_model") + ", seed 1.",
       "  0  an exact solution: the path reaches the goal (within planner.goal_tolerance_m)\n"
       "  2  an approximate solution: the path ends short of the goal (goal_gap_m in summary.json)\n"
-      "  1  no solution, or bad input: missing or malformed file, start or goal off the map or on\n"
+      "  1  no solution; an unreachable goal (not in the start's connected region: answered at once,\n"
+      "     with the reachable surface nearest to it); or bad input: missing or malformed file, start or goal off the "
+      "map or on\n"
       "     non-traversable ground, unknown planner or model, malformed number, invalid config\n");
   std::string cloud, map_file, config, out, start_text, goal_text, model, planner_name, objective, time_text,
       seed_text = "1";
@@ -241,6 +243,8 @@ int run(int argc, char** argv) {
     std::snprintf(title, sizeof title, "%s path: %.1f m, cost %.0f, %s %s, %.2f s", r.exact ? "exact" : "approximate",
                   r.length_m, r.cost, r.planner.c_str(), surfel_nav::toString(cfg.robot.motion_model).c_str(),
                   r.time_s);
+  else if (r.unreachable)
+    std::snprintf(title, sizeof title, "unreachable: the goal is not in the start's connected region");
   else
     std::snprintf(title, sizeof title, "no path found: %s %s, %.1f s", r.planner.c_str(),
                   surfel_nav::toString(cfg.robot.motion_model).c_str(), cfg.planner.time_s);
@@ -250,7 +254,14 @@ int run(int argc, char** argv) {
   Json j;
   j["tool"] = kTool;
   j["version"] = SURFEL_NAV_VERSION_STRING;
-  j["status"] = r.exact ? "exact" : r.solved ? "approximate" : "none";
+  j["status"] = r.exact ? "exact" : r.solved ? "approximate" : r.unreachable ? "unreachable" : "none";
+  j["unreachable"] = r.unreachable;
+  if (r.unreachable && std::isfinite(r.nearest_reachable_m))
+    j["nearest_reachable"] = {{"position",
+                               {st::rounded(r.nearest_reachable.x(), 4), st::rounded(r.nearest_reachable.y(), 4),
+                                st::rounded(r.nearest_reachable.z(), 4)}},
+                              {"distance_m", st::rounded(r.nearest_reachable_m, 4)}};
+  j["setup_s"] = st::rounded(r.setup_s, 4);
   j["exit_code"] = code;
   j["solved"] = r.solved;
   j["exact"] = r.exact;
@@ -291,6 +302,8 @@ int run(int argc, char** argv) {
                 r.exact ? "exact" : "approximate", r.length_m, r.cost, r.goal_gap_m, r.states.size(), r.planner.c_str(),
                 surfel_nav::toString(cfg.robot.motion_model).c_str(),
                 surfel_nav::toString(cfg.planner.objective).c_str(), r.time_s, out.c_str());
+  else if (r.unreachable)
+    std::printf("%s: unreachable, answered in %.3f s without planning -> %s\n", kTool, r.setup_s, out.c_str());
   else
     std::printf("%s: no solution from %s to %s within %.1f s (%s) -> %s\n", kTool, formatPose(r.start.pose).c_str(),
                 formatPose(r.goal.pose).c_str(), cfg.planner.time_s, r.planner.c_str(), out.c_str());

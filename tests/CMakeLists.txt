@@ -61,6 +61,8 @@ surfel_nav_test(test_elevation_state_space test_elevation_state_space.cpp)
 surfel_nav_test(test_planning test_planning.cpp)
 # The multi-level scenes (car_park, footbridge, gallery, spiral), raw and voxel-downsampled: the route physics allows.
 surfel_nav_test(test_multilevel_planning test_multilevel_planning.cpp)
+# Regions agree with the motion validator on every scene; unreachable goals, pockets, heading tolerance.
+surfel_nav_test(test_regions test_regions.cpp)
 # Approximate solutions begin at the start, for every planner; with the tools built, also path.csv's first row.
 surfel_nav_test(test_approximate_paths test_approximate_paths.cpp)
 if(TARGET surfel_nav_plan)

@@ -129,6 +129,7 @@ TEST(RRTConnectApproximate, IsTheStartTreeNodeNearestTheGoal) {
     PlannerOptions opt;
     opt.planner = "RRTConnect";
     opt.time_s = 0.5;
+    opt.refuse_unreachable = false;  // plan, so that there are trees (the query is answered unreachable otherwise)
     SurfelPlanner planner(sceneMap(), RobotModel{}, opt);
     const PlanResult r = planner.plan(q.start, q.goal);
     const std::string who = "attempt " + std::to_string(attempt);

@@ -338,10 +338,16 @@ const std::vector<Field>& fields() {
     f.push_back(flag(
         "planner.restrict_to_start_region", [](ToolConfig& c) -> bool& { return c.planner.restrict_to_start_region; },
         false));
+    f.push_back(flag(
+        "planner.refuse_unreachable", [](ToolConfig& c) -> bool& { return c.planner.refuse_unreachable; }, false));
+
     f.push_back(num(
         "planner.snap_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.snap_tolerance_m; }, false));
     f.push_back(num(
         "planner.goal_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.goal_tolerance_m; }, false));
+    f.push_back(num(
+        "planner.goal_heading_tolerance_deg",
+        [](ToolConfig& c) -> double& { return c.planner.goal_heading_tolerance_deg; }, false));
     f.push_back(flag(
         "planner.simplify", [](ToolConfig& c) -> bool& { return c.planner.simplify; }, false));
     return f;

@@ -2,20 +2,26 @@
 // Copyright (c) 2026, the surfel_nav developers
 #include "surfel_nav/map/traversability.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "map/build_stages.hpp"
+#include "map/surfel_map_impl.hpp"
 #include "surfel_nav/errors.hpp"
 
 namespace surfel_nav {
-namespace {
-/// Two traversable surfels are neighbours of one region within this many d_s horizontally: the diagonal
-/// neighbour of a d_s grid (sqrt 2 = 1.41) with a margin for centres off the voxel centres.
-constexpr double kRegionReachVoxels = 1.5;
-/// Candidates looked at per surfel: the 3 x 3 columns of 1.5 d_s hold at most a few surfels per layer.
-constexpr std::size_t kRegionNeighbours = 32;
-}  // namespace
+std::string Validity::describe() const {
+  switch (reason) {
+    case InvalidReason::None: return "valid";
+    case InvalidReason::OutOfBounds: return "outside the map bounds";
+    case InvalidReason::OffSurface: return "off the surface (not inside any surfel's occupancy volume)";
+    case InvalidReason::NonTraversable: return "non-traversable surfel (" + CostCritics::describe(failed_critics) + ")";
+    case InvalidReason::BodyCollision: return "the robot body collides with the cloud (low ceiling or obstacle)";
+  }
+  return "?";
+}
 
 Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const RobotModel& robot)
     : map_(std::move(map)), robot_(robot) {
@@ -40,6 +46,69 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
     cost_[i] = j.cost;
     if (!failed_[i]) traversable_.push_back(static_cast<std::uint32_t>(i));
   }
+  max_step_between_checks_ =
+      robot_.max_step_m + robot_.motion_resolution_m * std::tan(robot_.maxTiltDeg() * M_PI / 180.0);
+}
+
+Validity Traversability::stateValidity(const Eigen::Vector3d& p, double yaw) const {
+  Validity v;
+  if (!p.allFinite() || !std::isfinite(yaw)) return {InvalidReason::OutOfBounds, 0, SurfacePoint::kNone};
+  const SurfacePoint occ = occupant(p);
+  if (!occ) return {InvalidReason::OffSurface, 0, SurfacePoint::kNone};
+  v.surfel = occ.surfel;
+  if (!traversable(occ.surfel)) {
+    v.reason = InvalidReason::NonTraversable;
+    v.failed_critics = failed(occ.surfel);
+    return v;
+  }
+  if (robot_.check_body) {
+    // Body box: footprint x [ground clearance, height] above the ground under the state, axes = (heading
+    // projected on the surfel plane, normal x heading, normal).
+    const Eigen::Vector3d n = map_->surfel(occ.surfel).normal.cast<double>();
+    const Eigen::Vector3d ground = occ.position - robot_.elevation_m * n;
+    const Eigen::Vector3d h(std::cos(yaw), std::sin(yaw), 0.0);
+    Eigen::Vector3d ax = h - h.dot(n) * n;
+    if (ax.norm() < 1e-9) ax = Eigen::Vector3d::UnitX();
+    ax.normalize();
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.linear().col(0) = ax;
+    pose.linear().col(1) = n.cross(ax);
+    pose.linear().col(2) = n;
+    const double clearance = robot_.groundClearance(), body = robot_.height_m - clearance;
+    pose.translation() = ground + n * (clearance + 0.5 * body);
+    if (map_->anyPointInBox(pose, {0.5 * robot_.length_m, 0.5 * robot_.width_m, 0.5 * body}))
+      v.reason = InvalidReason::BodyCollision;
+  }
+  return v;
+}
+
+double Traversability::followSurface(double x, double y, double z_line) const {
+  const SurfacePoint sp = map_->surfaceNear({x, y, z_line}, std::numeric_limits<double>::infinity());
+  return sp ? sp.position.z() : z_line;
+}
+
+unsigned int Traversability::motionSteps(double planar_m, double dz_m) const {
+  const double len = std::max(planar_m, std::abs(dz_m));
+  return std::max(1u, static_cast<unsigned int>(std::ceil(len / robot_.motion_resolution_m)));
+}
+
+bool Traversability::straightMotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
+  const Eigen::Vector2d d = (b - a).head<2>();
+  const double yaw = d.norm() > 0.0 ? std::atan2(d.y(), d.x()) : 0.0;
+  const unsigned int n = motionSteps(d.norm(), b.z() - a.z());
+  // The ends as they are, the states between them as ElevationStateSpace::interpolate puts them.
+  if (!stateValidity(a, yaw)) return false;
+  double prev_z = a.z();
+  for (unsigned int k = 1; k <= n; ++k) {
+    const double t = static_cast<double>(k) / n;
+    Eigen::Vector3d p = b;
+    if (k < n)
+      p = {a.x() + t * d.x(), a.y() + t * d.y(),
+           followSurface(a.x() + t * d.x(), a.y() + t * d.y(), a.z() + t * (b.z() - a.z()))};
+    if (std::abs(p.z() - prev_z) > max_step_between_checks_ || !stateValidity(p, yaw)) return false;
+    prev_z = p.z();
+  }
+  return true;
 }
 
 double Traversability::costAt(const Eigen::Vector3d& p) const {
@@ -52,8 +121,23 @@ bool Traversability::traversableAt(const Eigen::Vector3d& p) const {
   return s && traversable(s.surfel);
 }
 
+float Traversability::footprintRadius(std::uint32_t i) const {
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
+  const float nz = std::min(1.f, std::abs(m.surfels[i].normal.z()));
+  return m.reach + m.half_thickness * std::sqrt(std::max(0.f, 1.f - nz * nz));
+}
+
+bool Traversability::transitionAllowed(std::uint32_t i, std::uint32_t j, const Eigen::Vector3f& at) const {
+  // A motion's consecutive checked states on surfel i's and surfel j's layers, both near `at`: within one
+  // step of each other in z (the states' z is their layer's, ElevationStateSpace::interpolate).
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
+  return std::abs(m.layerZ(i, at.x(), at.y()) - m.layerZ(j, at.x(), at.y())) <=
+         static_cast<float>(max_step_between_checks_);
+}
+
 const std::vector<std::int32_t>& Traversability::regions() const {
   std::call_once(regions_once_, [this] {
+    const detail::MapImpl& m = detail::MapAccess::data(*map_);
     const std::size_t n = map_->size();
     std::vector<std::uint32_t> parent(n);
     std::iota(parent.begin(), parent.end(), 0u);
@@ -61,18 +145,27 @@ const std::vector<std::int32_t>& Traversability::regions() const {
       while (parent[a] != a) a = parent[a] = parent[parent[a]];
       return a;
     };
-    const double ds = map_->params().sampling_voxel_m, reach = kRegionReachVoxels * ds;
-    const double max_dz = robot_.max_step_m + reach * std::tan(robot_.maxTiltDeg() * M_PI / 180.0);
+    // Surfel i's occupancy volume reaches footprintRadius(i) horizontally from its centre; a motion passes from
+    // i's volume to j's between two checked states (motion_resolution apart) only where the volumes come that
+    // close, and only if the layers there are within one step (transitionAllowed). Those pairs are joined.
+    float max_radius = 0.f;
+    for (std::uint32_t i : traversable_) max_radius = std::max(max_radius, footprintRadius(i));
+    const float res = static_cast<float>(robot_.motion_resolution_m);
+    const float window = 2.f * max_radius + res;
+    const float max_dz =
+        static_cast<float>(window * std::tan(robot_.maxTiltDeg() * M_PI / 180.0) + 2.0 * max_step_between_checks_);
     for (std::uint32_t i : traversable_) {
-      const Eigen::Vector3d e = map_->elevatedPosition(i);
-      for (std::uint32_t j : map_->nearestSurfels(e, kRegionNeighbours, reach + max_dz)) {
-        if (j == i || failed_[j]) continue;
-        const Eigen::Vector3d d = map_->elevatedPosition(j) - e;
-        if (d.head<2>().norm() <= reach && std::abs(d.z()) <= max_dz) {
-          const std::uint32_t a = find(i), b = find(j);
-          if (a != b) parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root: deterministic
-        }
-      }
+      const Eigen::Vector3f& e = m.elevated[i];
+      const float ri = footprintRadius(i);
+      m.surfel_grid.forEachNear(e.x(), e.y(), window, e.z() - max_dz, e.z() + max_dz, [&](std::uint32_t slot) {
+        const std::uint32_t j = m.surfel_grid.id(slot);
+        if (j <= i || failed_[j]) return;  // each pair once
+        const float reach = ri + footprintRadius(j) + res;
+        if ((m.elevated[j] - e).head<2>().squaredNorm() > reach * reach) return;
+        const std::uint32_t a = find(i), b = find(j);
+        if (a == b || !transitionAllowed(i, j, 0.5f * (e + m.elevated[j]))) return;
+        parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root: deterministic
+      });
     }
     regions_.assign(n, -1);
     std::vector<std::int32_t> label(n, -1);
@@ -84,6 +177,27 @@ const std::vector<std::int32_t>& Traversability::regions() const {
     }
   });
   return regions_;
+}
+
+std::vector<std::int32_t> Traversability::regionsAt(const Eigen::Vector3d& p) const {
+  const auto& reg = regions();
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
+  std::vector<std::int32_t> out;
+  const SurfacePoint occ = occupant(p);
+  if (!occ || !traversable(occ.surfel)) return out;
+  out.push_back(reg[occ.surfel]);
+  // The surfels a motion from p can pass to: their volumes within one check of p, their layer within a step.
+  const Eigen::Vector3f q = m.toLocal(p);
+  const float res = static_cast<float>(robot_.motion_resolution_m), window = 2.f * m.reach + res + 1.f;
+  m.surfel_grid.forEachNear(q.x(), q.y(), window, q.z() - window, q.z() + window, [&](std::uint32_t slot) {
+    const std::uint32_t j = m.surfel_grid.id(slot);
+    if (failed_[j] || std::find(out.begin(), out.end(), reg[j]) != out.end()) return;
+    const float reach = footprintRadius(j) + res;
+    if ((m.elevated[j] - q).head<2>().squaredNorm() > reach * reach) return;
+    if (transitionAllowed(occ.surfel, j, q)) out.push_back(reg[j]);
+  });
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 std::vector<std::uint32_t> Traversability::regionMembers(std::int32_t r) const {

@@ -118,10 +118,8 @@ void ElevationStateSpace::interpolate(const ob::State* from, const ob::State* to
   auto* out = state->as<StateType>();
   components_[0]->interpolate(from->as<StateType>()->components[0], to->as<StateType>()->components[0], t,
                               out->components[0]);
-  const double z_line = z0 + t * (z1 - z0);
-  const SurfacePoint sp =
-      trav_->map().surfaceNear({out->getX(), out->getY(), z_line}, std::numeric_limits<double>::infinity());
-  out->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = sp ? sp.position.z() : z_line;
+  out->as<ob::RealVectorStateSpace::StateType>(1)->values[0] =
+      trav_->followSurface(out->getX(), out->getY(), z0 + t * (z1 - z0));
 }
 
 void ElevationStateSpace::sanityChecks() const {

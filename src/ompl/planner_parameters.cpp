@@ -51,11 +51,19 @@ const std::vector<ParameterInfo>& plannerParameterTable() {
                       "sample states on traversable surfels (the paper's SVSS); false: OMPL's uniform sampling"));
     t.push_back(entry("planner.cost_weighted_sampling", K::Flag, "", 0.0, false, "sample cheap surfels more often"));
     t.push_back(entry("planner.restrict_to_start_region", K::Flag, "", 0.0, false,
-                      "sample only the traversable region connected to the start"));
+                      "sample only the connected region of the start and the goal"));
+    t.push_back(entry("planner.refuse_unreachable", K::Flag, "", 0.0, false,
+                      "answer at once, without planning, when the start and the goal are in different connected "
+                      "regions (no motion joins them), naming the reachable surface nearest to the goal"));
+
     t.push_back(entry("planner.snap_tolerance_m", K::Real, "m", 0.0, true,
                       "how far the start and goal may be from traversable ground"));
     t.push_back(entry("planner.goal_tolerance_m", K::Real, "m", 0.0, true,
                       "a solution is exact when it ends this close to the goal (the paper's 0.2 m)"));
+    t.push_back(entry("planner.goal_heading_tolerance_deg", K::Real, "deg", 0.0, false,
+                      "and, to be exact, with a heading within ± this of the goal's (180: any heading, the "
+                      "paper's goal; for Dubins and Reeds-Shepp robots a parking tolerance such as 15)"));
+    t.back().max = 180.0;
     t.push_back(entry("planner.simplify", K::Flag, "", 0.0, false,
                       "shortcut and smooth exact solutions (a fixed amount of work after `time_s`)"));
     return t;

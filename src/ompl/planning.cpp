@@ -25,6 +25,8 @@
 #include <ompl/geometric/planners/sst/SST.h>
 
 #include <algorithm>
+#include <chrono>
+#include <iterator>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -192,6 +194,7 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
   check("planner.snap_tolerance_m", options.snap_tolerance_m);
   check("planner.goal_tolerance_m", options.goal_tolerance_m);
   check("planner.cost_weight", options.cost_weight);
+  check("planner.goal_heading_tolerance_deg", options.goal_heading_tolerance_deg);
   trav_ = std::make_shared<Traversability>(std::move(map), robot);
   space_ = std::make_shared<ElevationStateSpace>(trav_);
   ss_ = std::make_shared<og::SimpleSetup>(space_);
@@ -201,6 +204,8 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
   si->setMotionValidator(std::make_shared<SurfelMotionValidator>(si));
   ss_->setOptimizationObjective(makeObjective(si, options.objective, options.cost_weight));
   useSampling(-1);
+  // The regions are a one-time cost of the map and the robot, paid here rather than by the first query.
+  if (options_.refuse_unreachable || options_.restrict_to_start_region) trav_->regions();
 }
 
 void SurfelPlanner::useSampling(std::int32_t region) {
@@ -325,18 +330,71 @@ bool SurfelPlanner::solutionFromStart(const ob::State* start, const Eigen::Vecto
   return true;
 }
 
+PreparedQuery SurfelPlanner::prepare(const Eigen::Vector4d& start, const Eigen::Vector4d& goal) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparedQuery q;
+  q.start = snap(start, "start");
+  q.goal = snap(goal, "goal");
+  ss_->clear();
+  ss_->getProblemDefinition()->clearStartStates();
+  if (options_.refuse_unreachable || options_.restrict_to_start_region) {
+    const std::vector<std::int32_t> from = trav_->regionsAt(q.start.pose.head<3>());
+    const std::vector<std::int32_t> to = trav_->regionsAt(q.goal.pose.head<3>());
+    std::vector<std::int32_t> shared;
+    std::set_intersection(from.begin(), from.end(), to.begin(), to.end(), std::back_inserter(shared));
+    if (shared.empty() && options_.refuse_unreachable) {
+      q.reachable = false;
+      // The reachable surface nearest to the goal: the elevated centres of the start's regions.
+      const SurfelMap& map = trav_->map();
+      const auto& reg = trav_->regions();
+      const Eigen::Vector3d g = q.goal.pose.head<3>();
+      for (std::uint32_t i : trav_->traversableIndices()) {
+        if (!std::binary_search(from.begin(), from.end(), reg[i])) continue;
+        const double d = (map.elevatedPosition(i) - g).norm();
+        if (!(d >= q.nearest_reachable_m)) {
+          q.nearest_reachable_m = d;
+          q.nearest_reachable = map.elevatedPosition(i);
+        }
+      }
+      std::ostringstream msg;
+      msg.precision(3);
+      msg << "unreachable: the goal " << fmt(g) << " is not in the connected region of the start "
+          << fmt(q.start.pose.head<3>()) << " (no motion this robot can make joins them)";
+      if (std::isfinite(q.nearest_reachable_m))
+        msg << "; the reachable surface nearest to the goal is " << q.nearest_reachable_m << " m from it at "
+            << fmt(q.nearest_reachable);
+      q.message = msg.str();
+      q.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return q;
+    }
+    if (!shared.empty() && options_.restrict_to_start_region) q.region = shared.front();
+  }
+  useSampling(q.region);
+  const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
+  ob::ScopedState<ElevationStateSpace> s(space_);
+  s->setXYZYaw(q.start.pose[0], q.start.pose[1], q.start.pose[2], q.start.pose[3]);
+  ss_->setStartState(s);
+  ss_->setGoal(std::make_shared<SurfelGoal>(si, q.goal.pose, options_.goal_tolerance_m,
+                                            options_.goal_heading_tolerance_deg * M_PI / 180.0));
+  q.setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return q;
+}
+
 PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector4d& goal) {
   PlanResult r;
   r.planner = options_.planner;
-  r.start = snap(start, "start");
-  r.goal = snap(goal, "goal");
+  const PreparedQuery q = prepare(start, goal);
+  r.start = q.start;
+  r.goal = q.goal;
+  r.setup_s = q.setup_s;
+  if (!q.reachable) {
+    r.unreachable = true;
+    r.nearest_reachable = q.nearest_reachable;
+    r.nearest_reachable_m = q.nearest_reachable_m;
+    r.message = q.message;
+    return r;
+  }
   const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
-  useSampling(options_.restrict_to_start_region ? trav_->regions()[r.start.surfel] : -1);
-  ss_->clear();
-  ob::ScopedState<ElevationStateSpace> s(space_), g(space_);
-  s->setXYZYaw(r.start.pose[0], r.start.pose[1], r.start.pose[2], r.start.pose[3]);
-  g->setXYZYaw(r.goal.pose[0], r.goal.pose[1], r.goal.pose[2], r.goal.pose[3]);
-  ss_->setStartAndGoalStates(s, g, options_.goal_tolerance_m);
   ss_->setPlanner(allocatePlanner(si, options_.planner));
   ss_->setup();
   if (options_.time_s <= 0.0) {
@@ -351,6 +409,8 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
   }
   bool exact = status == ob::PlannerStatus::EXACT_SOLUTION;
   og::PathGeometric path(si);
+  ob::ScopedState<ElevationStateSpace> s(space_);
+  s->setXYZYaw(r.start.pose[0], r.start.pose[1], r.start.pose[2], r.start.pose[3]);
   if (!solutionFromStart(s.get(), r.goal.pose.head<3>(), &exact, &path, &r.message)) return r;
   const ob::OptimizationObjectivePtr& objective = ss_->getOptimizationObjective();
   // Densified along the terrain-following motions at the motion-check resolution: the states the motion
@@ -410,8 +470,18 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
   r.cost = pathCost(r.states);
   r.goal_gap_m = (r.states.back().head<3>() - r.goal.pose.head<3>()).norm();
   r.solved = true;
-  r.exact = exact && r.goal_gap_m < options_.goal_tolerance_m + 1e-9;
-  if (!r.exact) r.message = "approximate solution: the path ends " + std::to_string(r.goal_gap_m) + " m from the goal";
+  const auto* goal_region = static_cast<const SurfelGoal*>(ss_->getGoal().get());
+  ob::ScopedState<ElevationStateSpace> end(space_);
+  end->setXYZYaw(r.states.back()[0], r.states.back()[1], r.states.back()[2], r.states.back()[3]);
+  r.exact = exact && r.goal_gap_m < options_.goal_tolerance_m + 1e-9 && goal_region->isSatisfied(end.get());
+  if (!r.exact) {
+    std::ostringstream msg;
+    msg.precision(3);
+    msg << "approximate solution: the path ends " << std::to_string(r.goal_gap_m) << " m from the goal";
+    if (goal_region->headingGap(end.get()) > options_.goal_heading_tolerance_deg * M_PI / 180.0 + 1e-12)
+      msg << ", " << goal_region->headingGap(end.get()) * 180.0 / M_PI << " deg off its heading";
+    r.message = msg.str();
+  }
   return r;
 }
 

@@ -956,6 +956,144 @@ Scene spiralScene(std::uint64_t seed, double s) {
              "open edge, with all three turns and the deck overhead.")});
 }
 
+/// Walled yards and a dead-end corridor on flat ground (z = 0, x in [-30, 30], y in [-18, 18]): goals in pockets.
+/// Walls are 0.2 m thick and 2.5 m tall, scanned on both faces and the top. Yard A (x in [4, 14], y in [3, 11])
+/// has one 2.0 m opening in its south wall (x in [8, 10]); yard B (x in [-14, -6], y in [3, 9]) is closed. The
+/// corridor runs along x from its open west end (x = -22) to a closed east end at x = -4.2, 2.2 m wide between its
+/// walls (y in [-11, -8.8]). The surfels within r_s = 0.6 m of a wall see it in their neighbourhood and are not
+/// traversable, so for the default robot the opening leaves a strip about 0.8 m wide and the corridor about 1 m:
+/// barely wider than the 0.6 m robot.
+Scene pocketsScene(std::uint64_t seed, double s) {
+  constexpr double kWallH = 2.5;
+  const std::vector<Rect> walls = {// yard A, opening x in [8, 10] in the south wall
+                                   {4.0, 8.0, 3.0, 3.2},
+                                   {10.0, 14.0, 3.0, 3.2},
+                                   {4.0, 14.0, 10.8, 11.0},
+                                   {4.0, 4.2, 3.2, 10.8},
+                                   {13.8, 14.0, 3.2, 10.8},
+                                   // yard B, closed
+                                   {-14.0, -6.0, 3.0, 3.2},
+                                   {-14.0, -6.0, 8.8, 9.0},
+                                   {-14.0, -13.8, 3.2, 8.8},
+                                   {-6.2, -6.0, 3.2, 8.8},
+                                   // corridor, open at x = -22
+                                   {-22.0, -4.0, -11.2, -11.0},
+                                   {-22.0, -4.0, -8.8, -8.6},
+                                   {-4.2, -4.0, -11.0, -8.8}};
+  CloudBuilder b(seed, s);
+  b.heightField(
+      {-30.0, 30.0, -18.0, 18.0}, s, [](double, double) { return 0.0; },
+      [&](double x, double y) { return !inAny(walls, x, y); });
+  for (const Rect& w : walls) b.box(w, 0.0, kWallH);
+  return finish(
+      "pockets",
+      "Flat ground z = 0 (x in [-30, 30], y in [-18, 18]) with 0.2 m thick, 2.5 m walls: yard A (x in [4, 14], y in "
+      "[3, 11]) open through a 2.0 m gap in its south wall (x in [8, 10]), closed yard B (x in [-14, -6], y in [3, "
+      "9]), and a 2.2 m wide corridor (y in [-11, -8.8]) from its open end at x = -22 to a dead end at x = -4.2.",
+      b,
+      {query("hall_to_yard", 0.0, -2.0, 0.0, 0.0, 9.0, 8.0, 0.0, kPi / 2, true,
+             "Into yard A through its 2.0 m opening: the only way in, a strip of traversable surfels about 0.8 m "
+             "wide."),
+       query("hall_to_corridor_end", 10.0, -4.0, 0.0, kPi, -5.5, -9.9, 0.0, 0.0, true,
+             "To the dead end of the corridor: round its west end at x = -22 and 17 m back east inside it."),
+       query("hall_to_closed_yard", 0.0, -2.0, 0.0, 0.0, -10.0, 6.0, 0.0, 0.0, false,
+             "Into yard B, which no opening joins to the rest: unreachable.")});
+}
+
+/// One simulated spinning-lidar scan (64 beams, elevations -24.8 to +2 deg, 0.2 deg azimuth steps, 80 m range,
+/// 2 cm range noise) from a sensor 1.8 m above the ground at the origin, of an outdoor scene: rolling ground
+/// (z = 0.4 sin(x / 14) cos(y / 18) + 0.02 x, 0 at the sensor), parked cars, two buildings, tree trunks and a low
+/// wall. The cloud has what a real single scan has: rings on the ground that drift apart with range (about 1.6
+/// m at 20 m), shadows behind every obstacle, and no points under the cars or behind the buildings, so its
+/// traversable surface is fragmented.
+Scene lidarScanScene(std::uint64_t seed, double /*spacing: a scan has its own*/) {
+  constexpr int kBeams = 64, kAzimuths = 1800;
+  constexpr double kSensorZ = 1.8, kMaxRange = 80.0, kRangeNoise = 0.02;
+  const auto ground = [](double x, double y) { return 0.4 * std::sin(x / 14.0) * std::cos(y / 18.0) + 0.02 * x; };
+  struct Box {
+    Rect r;
+    double height;
+  };
+  const std::vector<Box> boxes = {{{6.0, 10.5, 3.0, 4.8}, 1.5},    {{-9.0, -4.5, -5.0, -3.2}, 1.5},
+                                  {{12.0, 13.8, -9.0, -4.5}, 1.5}, {{-3.0, 1.5, 9.0, 10.8}, 1.5},
+                                  {{20.0, 32.0, 8.0, 18.0}, 6.0},  {{-30.0, -20.0, -18.0, -6.0}, 6.0},
+                                  {{-6.0, 6.0, -14.0, -13.7}, 1.0}};  // cars, buildings, a low wall
+  struct Trunk {
+    double x, y, r;
+  };
+  std::vector<Trunk> trunks;
+  Rng layout(0x5ca11ed);  // the layout is fixed; `seed` only draws the noise
+  while (trunks.size() < 30) {
+    const double x = layout.uniform(-40.0, 40.0), y = layout.uniform(-40.0, 40.0);
+    if (std::hypot(x, y) < 6.0) continue;
+    trunks.push_back({x, y, layout.uniform(0.15, 0.4)});
+  }
+  CloudBuilder b(seed, 0.1);
+  const Eigen::Vector3d o(0.0, 0.0, ground(0.0, 0.0) + kSensorZ);
+  for (int beam = 0; beam < kBeams; ++beam) {
+    const double elev = radians(-24.8 + 26.8 * beam / (kBeams - 1));
+    for (int k = 0; k < kAzimuths; ++k) {
+      const double az = 2.0 * kPi * k / kAzimuths;
+      const Eigen::Vector3d d(std::cos(elev) * std::cos(az), std::cos(elev) * std::sin(az), std::sin(elev));
+      double t_hit = kMaxRange;
+      for (const Box& bx : boxes) {  // slab test, the box from the ground at its centre to `height` above it
+        const double z0 = ground(0.5 * (bx.r.x0 + bx.r.x1), 0.5 * (bx.r.y0 + bx.r.y1)) - 0.5;
+        const double lo[3] = {bx.r.x0, bx.r.y0, z0}, hi[3] = {bx.r.x1, bx.r.y1, z0 + 0.5 + bx.height};
+        double t0 = 0.0, t1 = t_hit;
+        for (int a = 0; a < 3 && t0 <= t1; ++a) {
+          if (std::abs(d[a]) < 1e-12) {
+            if (o[a] < lo[a] || o[a] > hi[a]) t0 = t1 + 1.0;
+            continue;
+          }
+          double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        if (t0 <= t1 && t0 > 0.0) t_hit = std::min(t_hit, t0);
+      }
+      for (const Trunk& tr : trunks) {  // vertical cylinders, 6 m tall
+        const double ox = o.x() - tr.x, oy = o.y() - tr.y, a = d.x() * d.x() + d.y() * d.y();
+        const double bq = 2.0 * (ox * d.x() + oy * d.y()), c = ox * ox + oy * oy - tr.r * tr.r;
+        const double disc = bq * bq - 4.0 * a * c;
+        if (a < 1e-12 || disc < 0.0) continue;
+        const double t = (-bq - std::sqrt(disc)) / (2.0 * a);
+        if (t > 0.0 && t < t_hit && o.z() + t * d.z() < ground(tr.x, tr.y) + 6.0) t_hit = t;
+      }
+      // The ground: march along the ray in steps growing with range, then bisect the crossing.
+      double t_ground = -1.0, prev = 0.0;
+      for (double t = 0.3; t < t_hit; t += std::clamp(0.01 * t, 0.05, 0.5)) {
+        const Eigen::Vector3d p = o + t * d;
+        if (p.z() <= ground(p.x(), p.y())) {
+          double lo = prev, hi = t;
+          for (int it = 0; it < 20; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            const Eigen::Vector3d q = o + mid * d;
+            (q.z() <= ground(q.x(), q.y()) ? hi : lo) = mid;
+          }
+          t_ground = hi;
+          break;
+        }
+        prev = t;
+      }
+      if (t_ground > 0.0) t_hit = t_ground;
+      if (t_hit >= kMaxRange) continue;  // no return
+      b.points.push_back(o + (t_hit + kRangeNoise * b.rng.gaussian()) * d);
+    }
+  }
+  return finish(
+      "lidar_scan",
+      "One simulated 64-beam lidar scan (elevations -24.8 to +2 deg, 0.2 deg azimuth, 80 m range) from 1.8 m above "
+      "rolling ground at the origin: rings drifting apart with range, shadows behind cars, two buildings, 30 trunks "
+      "and a low wall.",
+      b,
+      {query(
+           "near_ring_to_ring", 5.5, 0.0, ground(5.5, 0.0), 0.0, -5.0, 5.0, ground(-5.0, 5.0), kPi, true,
+           "Between two points of the dense scan 5.5 and 7 m from the sensor, round the blind disc (3.9 m) under it."),
+       query("into_car_shadow", 0.0, 3.0, ground(0.0, 3.0), 0.0, 9.0, 6.5, ground(9.0, 6.5), 0.0, false,
+             "The goal is in the shadow behind a parked car: the scan has no ground there.")});
+}
+
 // ----------------------------------------------------------------------------------------------------------------
 
 using SceneFactory = Scene (*)(std::uint64_t, double);
@@ -980,6 +1118,8 @@ const SceneEntry kScenes[] = {
     {"footbridge", footbridgeScene},
     {"gallery", galleryScene},
     {"spiral", spiralScene},
+    {"pockets", pocketsScene},
+    {"lidar_scan", lidarScanScene},
 };
 
 }  // namespace

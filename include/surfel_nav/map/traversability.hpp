@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "surfel_nav/map/cost_critics.hpp"
@@ -13,6 +14,25 @@
 #include "surfel_nav/map/export.hpp"
 
 namespace surfel_nav {
+
+/// @brief Why a state is invalid.
+enum class InvalidReason : std::uint8_t {
+  None,            ///< valid
+  OutOfBounds,     ///< outside the space's bounds
+  OffSurface,      ///< not inside the occupancy volume of any surfel
+  NonTraversable,  ///< on a surfel whose critics leave the robot's ranges (see `failed_critics`)
+  BodyCollision,   ///< the robot's body box holds a point of the cloud (a low ceiling, an overhang)
+};
+
+/// @brief A state's validity, with the reason when it is invalid.
+struct SURFEL_NAV_CORE_EXPORT Validity {
+  InvalidReason reason = InvalidReason::None;
+  std::uint8_t failed_critics = 0;  ///< CriticFlag bits, for NonTraversable
+  std::uint32_t surfel = SurfacePoint::kNone;
+  explicit operator bool() const { return reason == InvalidReason::None; }
+  /// One line, e.g. "non-traversable surfel (tilt, ground clearance)".
+  std::string describe() const;
+};
 
 /// @brief A SurfelMap seen by one robot: which surfels it may drive on and what each costs, judged by the
 /// robot's critic ranges and weights on the critics stored in the map (so one map serves several robots).
@@ -62,18 +82,51 @@ public:
     return map_->snap(p, tolerance_m, [this](std::uint32_t i) { return traversable(i); });
   }
 
-  /// Connected region of each traversable surfel (-1 for non-traversable ones): neighbours within 1.5 d_s
-  /// horizontally whose elevated layers differ by at most max_step + 1.5 d_s tan(max tilt).
+  /// @name The motion rule (SurfelValidityChecker, SurfelMotionValidator and regions() all use it)
+  /// @{
+  /// A state at p (on an elevated layer) with heading `yaw`, bounds aside: inside the occupancy volume of a
+  /// surfel this robot may drive on and, with RobotModel::check_body, its body box (footprint x [ground
+  /// clearance, height] on that surfel, axes along the heading and the normal) holds no cloud point.
+  Validity stateValidity(const Eigen::Vector3d& p, double yaw) const;
+  /// The z of a terrain-following state at (x, y) whose straight-line z would be `z_line`: the elevated layer
+  /// there nearest z_line (SurfelMap::surfaceNear), z_line itself off the surface.
+  double followSurface(double x, double y, double z_line) const;
+  /// Largest rise or drop between consecutive checked states of a motion: a step plus the slope the robot may
+  /// climb over one check, max_step + motion_resolution tan(max tilt).
+  double maxStepBetweenChecks() const { return max_step_between_checks_; }
+  /// Number of checked states of a motion of planar length `planar_m` and height change `dz_m`:
+  /// ceil(max(planar, |dz|) / motion_resolution), at least 1.
+  unsigned int motionSteps(double planar_m, double dz_m) const;
+  /// Whether the straight drive from a to b (heading along the line, z following the surface) passes the rule
+  /// every motion is checked by: each of its motionSteps() states valid, consecutive ones at most
+  /// maxStepBetweenChecks() apart in z. What SurfelMotionValidator decides for that motion in any model.
+  bool straightMotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  /// @}
+
+  /// Connected region of each traversable surfel (-1 for non-traversable ones), by the motion rule: surfels i
+  /// and j are joined where a motion can pass from i's occupancy volume to j's between two checked states,
+  /// i.e. their centres are within footprint(i) + footprint(j) + motion_resolution horizontally (a volume's
+  /// horizontal reach: surfaceReach() plus half its thickness times sin(tilt)), and there their layers are
+  /// within maxStepBetweenChecks() in z. So a motion the validator accepts does not leave its region
+  /// (tests/test_regions.cpp grows trees on every scene), and a step it refuses splits a region. The body check
+  /// is left out: a passage only the body closes stays joined (planning then ends approximate). Computed once.
   const std::vector<std::int32_t>& regions() const;
+  /// The regions a state at p (on an elevated layer) drives into: its occupant's, and those of the surfels a
+  /// motion from p can pass to by regions()' rule; sorted, unique; empty off traversable ground.
+  std::vector<std::int32_t> regionsAt(const Eigen::Vector3d& p) const;
   /// Traversable surfels of region r, in map order.
   std::vector<std::uint32_t> regionMembers(std::int32_t r) const;
 
 private:
+  float footprintRadius(std::uint32_t i) const;
+  bool transitionAllowed(std::uint32_t i, std::uint32_t j, const Eigen::Vector3f& at) const;
+
   std::shared_ptr<const SurfelMap> map_;
   RobotModel robot_;
   std::vector<std::uint8_t> failed_;
   std::vector<float> cost_;
   std::vector<std::uint32_t> traversable_;
+  double max_step_between_checks_ = 0.0;
   mutable std::once_flag regions_once_;
   mutable std::vector<std::int32_t> regions_;
 };

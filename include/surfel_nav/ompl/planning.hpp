@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "surfel_nav/map/parameters.hpp"
 #include "surfel_nav/ompl/elevation_state_space.hpp"
 #include "surfel_nav/ompl/surfel_cost_objective.hpp"
+#include "surfel_nav/ompl/surfel_goal.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
 #include "surfel_nav/ompl/surfel_validity.hpp"
 #include "surfel_nav/ompl/export.hpp"
@@ -31,9 +33,15 @@ struct PlannerOptions {
   double time_s = 5.0;               ///< planning time budget [s]
   bool surfel_sampling = true;       ///< false: OMPL's default uniform sampling (for comparisons)
   bool cost_weighted_sampling = false;
-  bool restrict_to_start_region = false;  ///< sample only the region connected to the start
-  double snap_tolerance_m = 1.0;          ///< start/goal must be within this of a traversable surface
-  double goal_tolerance_m = 0.2;          ///< exact solution: goal gap under this (the paper's 0.2 m)
+  /// Sample only the connected region of the start and the goal (off by default until measured on the hard
+  /// problem set, CHANGELOG.md).
+  bool restrict_to_start_region = false;
+  /// Start and goal in different connected regions (Traversability::regions): answered at once, unplanned.
+  bool refuse_unreachable = true;
+  double snap_tolerance_m = 1.0;  ///< start/goal must be within this of a traversable surface
+  double goal_tolerance_m = 0.2;  ///< exact solution: goal gap under this (the paper's 0.2 m)
+  /// ... and heading within +- this of the goal's [deg]; 180: any heading (the paper's goal).
+  double goal_heading_tolerance_deg = 180.0;
   /// Shortcut and smooth an exact solution (keeps it valid; kept only if the objective does not get worse).
   /// A fixed amount of work (OMPL's simplifyMax), not a time budget: the same seed gives the same path
   /// under any machine load. It runs after, and is not counted in, `time_s`.
@@ -45,6 +53,18 @@ struct SnappedPose {
   Eigen::Vector4d pose = Eigen::Vector4d::Zero();  ///< x, y, z (elevated layer), yaw
   std::uint32_t surfel = SurfacePoint::kNone;
   double moved_m = 0.0;  ///< distance from the requested position
+};
+
+/// @brief One query set up on SurfelPlanner::simpleSetup() (SurfelPlanner::prepare): the snapped poses, and
+/// whether the start's connected region holds the goal.
+struct PreparedQuery {
+  SnappedPose start, goal;
+  bool reachable = true;     ///< start and goal share a connected region (or the check is off)
+  std::int32_t region = -1;  ///< the shared region sampled (-1: every traversable surfel)
+  Eigen::Vector3d nearest_reachable = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double nearest_reachable_m = std::numeric_limits<double>::quiet_NaN();  ///< its 3-D distance to the goal
+  std::string message;                                                    ///< why the goal is unreachable
+  double setup_s = 0.0;  ///< snapping, regions on first use, the query's sampling
 };
 
 /// @brief The outcome of a plan.
@@ -61,13 +81,19 @@ struct SnappedPose {
 ///   to the goal than the start itself): no path at all rather than a one-state "path".
 /// `goal_gap_m` is always that of the path returned, and simpleSetup()'s solution path is that path too.
 struct PlanResult {
-  bool solved = false;          ///< a path was returned (exact, or approximate with at least two states)
-  bool exact = false;           ///< its end is within goal_tolerance_m of the goal
+  bool solved = false;  ///< a path was returned (exact, or approximate with at least two states)
+  bool exact = false;   ///< its end is within goal_tolerance_m (and the heading tolerance) of the goal
+  /// The start's connected region does not hold the goal: refused without planning (PlannerOptions::
+  /// refuse_unreachable); `message` says where the reachable surface nearest to the goal is.
+  bool unreachable = false;
+  Eigen::Vector3d nearest_reachable = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double nearest_reachable_m = std::numeric_limits<double>::quiet_NaN();
   double goal_gap_m = 0.0;      ///< 3-D distance from the path's end to the goal
   double length_m = 0.0;        ///< 3-D length of the densely interpolated path
   double cost = 0.0;            ///< integrated surfel cost along it (SCOO's motion cost, cost x m)
   double objective_cost = 0.0;  ///< the planner objective's value of the path
   double time_s = 0.0;          ///< planning time
+  double setup_s = 0.0;         ///< the query's set-up before planning (PreparedQuery::setup_s)
   std::string planner;
   SnappedPose start, goal;
   std::vector<Eigen::Vector4d> states;  ///< x, y, z, yaw from the start, at most motion_resolution_m apart
@@ -88,7 +114,15 @@ public:
   /// one is and why the nearby surface is refused) or when the state is invalid (body collision).
   SnappedPose snap(const Eigen::Vector4d& pose, const char* what = "pose") const;
 
-  /// Plans from start to goal (x, y, z, yaw), within options().time_s.
+  /// Sets up the query on simpleSetup() as plan() does, without planning: snaps the start and the goal,
+  /// compares their connected regions, sets the start, a SurfelGoal (position and heading tolerance) and the
+  /// query's sampling (the shared region). For driving OMPL yourself, e.g. from
+  /// ompl::tools::Benchmark's pre-run event. When `reachable` is false nothing is set.
+  /// @throws PlanningError for a start or goal that cannot be snapped.
+  PreparedQuery prepare(const Eigen::Vector4d& start, const Eigen::Vector4d& goal);
+
+  /// Plans from start to goal (x, y, z, yaw), within options().time_s. An unreachable goal
+  /// (PlanResult::unreachable) is answered without planning, in milliseconds.
   /// @throws PlanningError for a start or goal that cannot be snapped.
   PlanResult plan(const Eigen::Vector4d& start, const Eigen::Vector4d& goal);
 

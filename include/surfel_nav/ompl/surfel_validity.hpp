@@ -13,27 +13,12 @@
 
 namespace surfel_nav {
 
-/// @brief Why a state is invalid.
-enum class InvalidReason : std::uint8_t {
-  None,            ///< valid
-  OutOfBounds,     ///< outside the space's bounds
-  OffSurface,      ///< not inside the occupancy volume of any surfel
-  NonTraversable,  ///< on a surfel whose critics leave the robot's ranges (see `failed_critics`)
-  BodyCollision,   ///< the robot's body box holds a point of the cloud (a low ceiling, an overhang)
-};
+// Validity and InvalidReason: surfel_nav/map/traversability.hpp (the motion rule is the core's).
 
-struct SURFEL_NAV_OMPL_EXPORT Validity {
-  InvalidReason reason = InvalidReason::None;
-  std::uint8_t failed_critics = 0;  ///< CriticFlag bits, for NonTraversable
-  std::uint32_t surfel = SurfacePoint::kNone;
-  explicit operator bool() const { return reason == InvalidReason::None; }
-  /// One line, e.g. "non-traversable surfel (tilt, ground clearance)".
-  std::string describe() const;
-};
-
-/// @brief Valid only inside the occupancy volume of a surfel traversable for the robot; optionally the
-/// robot body (a box of footprint x [ground clearance, height] on the surfel, oriented by its normal and
-/// the heading) must hold no cloud point. Thread-safe (const, no scratch state).
+/// @brief Valid only inside the space's bounds and Traversability::stateValidity: inside the occupancy volume of a
+/// surfel traversable for the robot; optionally the robot body (a box of footprint x [ground clearance, height] on
+/// the surfel, oriented by its normal and the heading) must hold no cloud point. Thread-safe (const, no scratch
+/// state).
 class SURFEL_NAV_OMPL_EXPORT SurfelValidityChecker : public ompl::base::StateValidityChecker {
 public:
   explicit SurfelValidityChecker(const ompl::base::SpaceInformationPtr& si);
@@ -49,7 +34,8 @@ private:
 
 /// @brief Checks motions state by state every `motion_resolution_m` metres along the terrain-following
 /// interpolation (not a fraction of the space's extent), and refuses a motion that jumps between layers or
-/// climbs / drops a step higher than the robot's `max_step_m` between consecutive checked states.
+/// climbs / drops a step higher than the robot's `max_step_m` between consecutive checked states: the rule of
+/// Traversability (motionSteps, maxStepBetweenChecks), which its regions() follow too.
 /// Thread-safe: states are allocated per call, and OMPL's valid/invalid motion counters (plain integers in
 /// OMPL 1.5, a data race under PRM's threads) are left untouched.
 class SURFEL_NAV_OMPL_EXPORT SurfelMotionValidator : public ompl::base::MotionValidator {
@@ -61,12 +47,11 @@ public:
   /// Number of checked steps for the motion s1 -> s2.
   unsigned int steps(const ompl::base::State* s1, const ompl::base::State* s2) const;
   /// Largest z change allowed between consecutive checked states.
-  double maxStepBetweenChecks() const { return max_dz_; }
+  double maxStepBetweenChecks() const { return trav_->maxStepBetweenChecks(); }
 
 private:
   const ElevationStateSpace* space_;
-  double resolution_;
-  double max_dz_;
+  const Traversability* trav_;
 };
 
 }  // namespace surfel_nav

@@ -28,8 +28,9 @@ struct Scene {
 };
 
 /// @brief Names of the built-in scenes: flat, ramp_gentle, ramp_steep, hills, pit, bridge, pier, tunnel,
-/// rough_patch, rocks, and the multi-level structures car_park, footbridge, gallery, spiral (every slab scanned on
-/// both faces at its real thickness).
+/// rough_patch, rocks, the multi-level structures car_park, footbridge, gallery, spiral (every slab scanned on
+/// both faces at its real thickness), pockets (goals behind narrow openings and at a dead end) and lidar_scan (one
+/// simulated 64-beam scan from 1.8 m: rings and shadows; its points do not depend on the spacing).
 SURFEL_NAV_SCENES_EXPORT std::vector<std::string> sceneNames();
 
 /// @brief Generates scene `name`; the same name, seed and spacing give the same points bit for bit.

@@ -1,0 +1,292 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// Connected regions and the motion rule agree (Traversability::regions, SurfelMotionValidator): on every scene
+// a tree grown by OMPL's RRT, every edge a motion the validator accepted, never leaves the start's region, and
+// every solvable scene query has its start and goal in one region. Unreachable goals are refused at once with the
+// nearest reachable surface; a kerb the motions cannot climb splits a region that the old proximity rule joined.
+// Sampling can be restricted to the shared region; Dubins and Reeds-Shepp goals honour a heading
+// tolerance.
+#include <gtest/gtest.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/planners/rrt/RRT.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "surfel_nav/ompl/planning.hpp"
+#include "surfel_nav/scenes/scenes.hpp"
+#include "test_util.hpp"
+
+namespace surfel_nav {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+constexpr double kPi = 3.14159265358979323846;
+
+const bool kQuiet = [] {
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  return true;
+}();
+
+std::shared_ptr<const SurfelMap> sceneMap(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const SurfelMap>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& m = cache[name];
+  if (!m) m = std::make_shared<const SurfelMap>(SurfelMap::build(makeScene(name).points));
+  return m;
+}
+
+/// The robot the scene's queries are built for (the body check where a ceiling is the point).
+RobotModel sceneRobot(const std::string& name) {
+  RobotModel robot;
+  if (name == "tunnel" || name == "pier") {
+    robot.check_body = true;
+    robot.height_m = 0.5;
+  }
+  return robot;
+}
+
+bool shareRegion(const Traversability& trav, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const auto ra = trav.regionsAt(a), rb = trav.regionsAt(b);
+  for (std::int32_t r : ra)
+    if (std::find(rb.begin(), rb.end(), r) != rb.end()) return true;
+  return false;
+}
+
+class EveryScene : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryScene, MotionsTheValidatorAcceptsStayInTheirRegion) {
+  const std::string name = GetParam();
+  const Scene scene = makeScene(name);
+  ompl::RNG::setSeed(11);
+  PlannerOptions opt;
+  opt.restrict_to_start_region = false;  // let the tree try every surfel
+  opt.refuse_unreachable = false;
+  SurfelPlanner planner(sceneMap(name), sceneRobot(name), opt);
+  const Traversability& trav = planner.traversability();
+  const auto& regions = trav.regions();
+  std::size_t vertices = 0;
+  for (const SceneQuery& q : scene.queries) {
+    SnappedPose start;
+    try {
+      start = planner.snap(q.start, "start");
+    } catch (const PlanningError&) {
+      continue;  // a start the robot cannot stand on (the scenes' refusals)
+    }
+    const std::vector<std::int32_t> start_regions = trav.regionsAt(start.pose.head<3>());
+    ASSERT_FALSE(start_regions.empty()) << name << "/" << q.name;
+    // Grow an RRT from the start with a goal it cannot reach (off the map): all its edges are validated motions.
+    auto& ss = *planner.simpleSetup();
+    ss.clear();
+    ss.getProblemDefinition()->clearStartStates();
+    ob::ScopedState<ElevationStateSpace> s(planner.space()), g(planner.space());
+    s->setXYZYaw(start.pose[0], start.pose[1], start.pose[2], start.pose[3]);
+    g->setXYZYaw(1e4, 1e4, 0.0, 0.0);
+    ss.setStartAndGoalStates(s, g, 0.1);
+    auto rrt = std::make_shared<og::RRT>(ss.getSpaceInformation());
+    rrt->setRange(3.0);
+    ss.setPlanner(rrt);
+    ss.setup();
+    ss.solve(0.3);
+    ob::PlannerData data(ss.getSpaceInformation());
+    rrt->getPlannerData(data);
+    for (unsigned int v = 0; v < data.numVertices(); ++v) {
+      const auto* st = data.getVertex(v).getState()->as<ElevationStateSpace::StateType>();
+      const SurfacePoint occ = trav.occupant(st->position());
+      ASSERT_TRUE(occ && trav.traversable(occ.surfel)) << name;
+      // Each vertex's own surfel is in a region the start drives into.
+      EXPECT_NE(std::find(start_regions.begin(), start_regions.end(), regions[occ.surfel]), start_regions.end())
+          << name << "/" << q.name << ": a tree vertex at " << st->position().transpose()
+          << " reached by validated motions is in region " << regions[occ.surfel];
+      ++vertices;
+    }
+  }
+  EXPECT_GT(vertices, 50u) << name << ": the trees must have grown to test anything";
+}
+
+TEST_P(EveryScene, SolvableQueriesShareARegion) {
+  const std::string name = GetParam();
+  SurfelPlanner planner(sceneMap(name), sceneRobot(name), PlannerOptions{});
+  for (const SceneQuery& q : makeScene(name).queries) {
+    if (!q.solvable) continue;
+    const PreparedQuery p = planner.prepare(q.start, q.goal);
+    EXPECT_TRUE(p.reachable) << name << "/" << q.name << ": " << p.message;
+    EXPECT_TRUE(shareRegion(planner.traversability(), p.start.pose.head<3>(), p.goal.pose.head<3>()))
+        << name << "/" << q.name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::ValuesIn(sceneNames()),
+                         [](const auto& info) { return info.param; });
+
+/// Flat ground 24 m x 16 m with a raised island (x in [2, 8], |y| <= 3) behind a 14 cm kerb on every side;
+/// `ramp`: a dropped kerb, a 1.5 m wide 1:8 ramp up the island's west side.
+constexpr double kKerb = 0.14;
+std::shared_ptr<const SurfelMap> kerbIsland(bool ramp) {
+  const auto height = [&](double x, double y) {
+    if (x >= 2.0 && x <= 8.0 && std::abs(y) <= 3.0) return kKerb;
+    if (ramp && std::abs(y) <= 0.75 && x < 2.0 && x >= 2.0 - 8.0 * kKerb) return kKerb - (2.0 - x) / 8.0;
+    return 0.0;
+  };
+  return std::make_shared<const SurfelMap>(
+      SurfelMap::build(test::heightField(-12.0, 12.0, -8.0, 8.0, 0.05, height, 0.005)));
+}
+
+/// A small-wheeled robot (a delivery robot, a wheelchair): 4 cm steps.
+RobotModel smallWheels() {
+  RobotModel robot;
+  robot.max_step_m = 0.04;
+  return robot;
+}
+
+TEST(Regions, AKerbTheMotionsCannotClimbSplitsTheRegion) {
+  const auto map = kerbIsland(false);
+  SurfelPlanner planner(map, smallWheels(), PlannerOptions{});
+  const Traversability& trav = planner.traversability();
+  // Both sides of the kerb are traversable ground (a 14 cm step is within the critics' ranges) and 0.3 m apart,
+  // which the old proximity rule joined (max_step + 1.5 d_s tan(max tilt) = 0.149 m >= 0.14 m) ...
+  const SurfacePoint below = trav.snap({1.85, 0.0, 0.2}, 0.3), above = trav.snap({2.15, 0.0, 0.2 + kKerb}, 0.3);
+  ASSERT_TRUE(below);
+  ASSERT_TRUE(above);
+  EXPECT_NEAR(above.position.z() - below.position.z(), kKerb, 0.04);
+  // ... but the motion validator refuses the drive over it, and so the regions part there.
+  EXPECT_FALSE(trav.straightMotionValid(below.position, above.position));
+  EXPECT_GT(kKerb, trav.maxStepBetweenChecks());
+  EXPECT_FALSE(shareRegion(trav, below.position, above.position));
+  ob::ScopedState<ElevationStateSpace> a(planner.space()), b(planner.space());
+  a->setXYZYaw(below.position.x(), 0.0, below.position.z(), 0.0);
+  b->setXYZYaw(above.position.x(), 0.0, above.position.z(), 0.0);
+  EXPECT_FALSE(planner.simpleSetup()->getSpaceInformation()->checkMotion(a.get(), b.get()));
+  const PlanResult r = planner.plan({-8.0, 0.0, 0.2, 0.0}, {5.0, 0.0, 0.2 + kKerb, 0.0});
+  EXPECT_TRUE(r.unreachable) << r.message;
+  EXPECT_FALSE(r.solved);
+  EXPECT_EQ(r.time_s, 0.0) << "nothing planned";
+  // The reachable ground nearest to the island's centre is on the road just outside its kerb, 3 m away.
+  ASSERT_TRUE(std::isfinite(r.nearest_reachable_m));
+  EXPECT_GT(r.nearest_reachable_m, 2.9);
+  EXPECT_LT(r.nearest_reachable_m, 3.4);
+  EXPECT_LT(r.nearest_reachable.z(), 0.25) << "on the road, not on the island";
+  // With the check off, the planner searches and ends short.
+  PlannerOptions search;
+  search.refuse_unreachable = false;
+  search.time_s = 0.5;
+  SurfelPlanner searching(map, smallWheels(), search);
+  const PlanResult s = searching.plan({-8.0, 0.0, 0.2, 0.0}, {5.0, 0.0, 0.2 + kKerb, 0.0});
+  EXPECT_FALSE(s.unreachable);
+  EXPECT_FALSE(s.exact) << "no motion climbs the kerb";
+  EXPECT_NE(r.message.find("unreachable"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("nearest to the goal"), std::string::npos) << r.message;
+}
+
+TEST(Regions, ADroppedKerbJoinsTheIslandAndThePlannerUsesIt) {
+  const auto map = kerbIsland(true);
+  PlannerOptions opt;
+  opt.time_s = 10.0;
+  SurfelPlanner planner(map, smallWheels(), opt);
+  const PreparedQuery q = planner.prepare({-8.0, 0.0, 0.2, 0.0}, {5.0, 2.0, 0.2 + kKerb, 0.0});
+  ASSERT_TRUE(q.reachable) << q.message;
+  const PlanResult r = planner.plan({-8.0, 0.0, 0.2, 0.0}, {5.0, 2.0, 0.2 + kKerb, 0.0});
+  ASSERT_TRUE(r.exact) << r.message;
+  // The path climbs the ramp (|y| <= 0.75 at the kerb line x = 2), not the kerb.
+  for (std::size_t k = 1; k < r.states.size(); ++k) {
+    const Eigen::Vector4d& a = r.states[k - 1];
+    const Eigen::Vector4d& b = r.states[k];
+    if ((a.x() < 1.9) != (b.x() < 1.9)) {
+      EXPECT_LE(std::abs(a.y()), 0.9) << "crosses the kerb line at y = " << a.y();
+    }
+  }
+}
+
+TEST(Regions, SamplingIsRestrictedToTheSharedRegion) {
+  const auto map = kerbIsland(false);
+  EXPECT_TRUE(PlannerOptions{}.refuse_unreachable);
+  PlannerOptions restricted;
+  restricted.restrict_to_start_region = true;
+  SurfelPlanner planner(map, smallWheels(), restricted);
+  const Traversability& trav = planner.traversability();
+  const PreparedQuery q = planner.prepare({-8.0, 0.0, 0.2, 0.0}, {-2.0, 5.0, 0.2, 0.0});
+  ASSERT_TRUE(q.reachable);
+  ASSERT_GE(q.region, 0);
+  // Every state the space's sampler draws is on the road, none on the island.
+  ob::StateSamplerPtr sampler = planner.space()->allocStateSampler();
+  ob::ScopedState<ElevationStateSpace> st(planner.space());
+  for (int k = 0; k < 2000; ++k) {
+    sampler->sampleUniform(st.get());
+    const SurfacePoint occ = trav.occupant(st->position());
+    ASSERT_TRUE(occ);
+    ASSERT_EQ(trav.regions()[occ.surfel], q.region) << st->position().transpose();
+  }
+  // Switched off, the island is sampled too.
+  PlannerOptions all;
+  all.restrict_to_start_region = false;
+  SurfelPlanner unrestricted(map, smallWheels(), all);
+  unrestricted.prepare({-8.0, 0.0, 0.2, 0.0}, {-2.0, 5.0, 0.2, 0.0});
+  ob::StateSamplerPtr s2 = unrestricted.space()->allocStateSampler();
+  int on_island = 0;
+  for (int k = 0; k < 2000; ++k) {
+    s2->sampleUniform(st.get());
+    on_island += st->getZ() > 0.2 + 0.5 * kKerb;
+  }
+  EXPECT_GT(on_island, 20);
+}
+
+TEST(Regions, AnUnreachableSceneQueryIsRefusedWithoutPlanning) {
+  PlannerOptions opt;
+  opt.time_s = 30.0;
+  SurfelPlanner planner(sceneMap("pockets"), RobotModel{}, opt);
+  const SceneQuery q = makeScene("pockets").queries.at(2);
+  ASSERT_EQ(q.name, "hall_to_closed_yard");
+  const PlanResult r = planner.plan(q.start, q.goal);
+  EXPECT_TRUE(r.unreachable) << r.message;
+  EXPECT_EQ(r.time_s, 0.0);
+  // The nearest reachable ground is outside yard B's walls: beyond the 0.2 m wall and the 0.6 m bands either side.
+  EXPECT_GT(r.nearest_reachable_m, 2.0);
+  EXPECT_LT(r.nearest_reachable_m, 5.0);
+}
+
+class HeadingTolerance : public ::testing::TestWithParam<MotionModel> {};
+
+TEST_P(HeadingTolerance, ExactMeansWithinTheGoalsHeadingTolerance) {
+  const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(test::flatPlane(12.0, 0.1)));
+  RobotModel robot;
+  robot.motion_model = GetParam();
+  robot.turning_radius_m = 2.0;
+  for (const double tol_deg : {10.0, 90.0}) {
+    ompl::RNG::setSeed(3);
+    PlannerOptions opt;
+    opt.planner = "RRTConnect";
+    opt.time_s = 10.0;
+    opt.goal_heading_tolerance_deg = tol_deg;
+    SurfelPlanner planner(map, robot, opt);
+    // The goal faces back towards the start: a car must turn round to arrive within the tolerance.
+    const PlanResult r = planner.plan({-6.0, 0.0, 0.2, 0.0}, {6.0, 0.0, 0.2, kPi});
+    ASSERT_TRUE(r.exact) << toString(GetParam()) << " " << tol_deg << ": " << r.message;
+    const double end_yaw = r.states.back()[3];
+    EXPECT_LE(std::abs(std::remainder(end_yaw - kPi, 2.0 * kPi)), tol_deg * kPi / 180.0 + 1e-6)
+        << toString(GetParam()) << " ends at heading " << end_yaw;
+    // The goal region says the same.
+    const auto* goal = dynamic_cast<const SurfelGoal*>(planner.simpleSetup()->getGoal().get());
+    ASSERT_NE(goal, nullptr);
+    ob::ScopedState<ElevationStateSpace> wrong(planner.space());
+    wrong->setXYZYaw(6.0, 0.0, r.goal.pose[2], kPi + (tol_deg + 5.0) * kPi / 180.0);
+    EXPECT_FALSE(goal->isSatisfied(wrong.get()));
+    wrong->setXYZYaw(6.0, 0.0, r.goal.pose[2], kPi + (tol_deg - 5.0) * kPi / 180.0);
+    EXPECT_TRUE(goal->isSatisfied(wrong.get()));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(CarLike, HeadingTolerance, ::testing::Values(MotionModel::Dubins, MotionModel::ReedsShepp),
+                         [](const auto& info) { return toString(info.param); });
+
+}  // namespace
+}  // namespace surfel_nav
