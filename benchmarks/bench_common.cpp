@@ -201,7 +201,8 @@ nlohmann::json ProblemSet::toJson() const {
                     {"max_distance_m", options.max_distance_m},
                     {"verify_time_s", options.verify_time_s},
                     {"verify_planner", options.verify_planner},
-                    {"seed", options.seed}};
+                    {"seed", options.seed},
+                    {"class", options.problem_class}};
   j["min_distance_m"] = min_distance_m;
   j["max_distance_m"] = max_distance_m;
   j["distance_scaled"] = distance_scaled;
@@ -235,6 +236,7 @@ ProblemSet ProblemSet::fromJson(const nlohmann::json& j) {
   s.options.verify_time_s = r.at("verify_time_s");
   s.options.verify_planner = r.at("verify_planner");
   s.options.seed = r.at("seed");
+  s.options.problem_class = r.value("class", "random");
   s.min_distance_m = j.at("min_distance_m");
   s.max_distance_m = j.at("max_distance_m");
   s.distance_scaled = j.at("distance_scaled");
@@ -266,6 +268,10 @@ void addProblemOptions(CLI::App& app, ProblemOptions& opt, std::string& problems
   app.add_option("--verify-time", opt.verify_time_s,
                  "Time of the verification run (PRM* with surfel sampling, stops at the first exact solution) [s]")
       ->capture_default_str();
+  app.add_option("--class", opt.problem_class, "Problem class: random, long, scan, multilevel, pocket")
+      ->check(CLI::IsMember({"random", "long", "scan", "multilevel", "pocket"}))
+      ->capture_default_str();
+  app.add_option("--verify-planner", opt.verify_planner, "Planner of the verification run")->capture_default_str();
   app.add_option("--max-attempts", opt.max_attempts, "Verify at most this many candidates (0 = 20 x --problems)")
       ->capture_default_str();
   app.add_option("--problems-file", problems_file,
@@ -328,6 +334,20 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
   std::uniform_real_distribution<double> yaw(-kPi, kPi);
   const std::vector<std::uint32_t>& cand = trav.traversableIndices();
   std::uniform_int_distribution<std::size_t> pick(0, cand.size() - 1);
+  const bool multilevel = opt.problem_class == "multilevel", pocket = opt.problem_class == "pocket";
+  const double ds = m.map->params().sampling_voxel_m;
+  const double disc = kPi * kPocketRadius * kPocketRadius / (ds * ds);  // surfels a full disc holds
+  const auto openness = [&](std::uint32_t g) {
+    std::size_t same = 0;
+    for (std::uint32_t j : m.map->nearestSurfels(m.map->elevatedPosition(g), 4096, kPocketRadius))
+      same += trav.traversable(j) && regions[j] == regions[g];
+    return static_cast<double>(same) / disc;
+  };
+  const auto goalFits = [&](std::uint32_t a, std::uint32_t c) {
+    if (multilevel && std::abs(m.map->elevatedPosition(c).z() - m.map->elevatedPosition(a).z()) < kMultilevelDz)
+      return false;
+    return !pocket || (regions[c] == regions[a] && openness(c) <= kPocketOpenness);
+  };
   const std::size_t max_attempts = opt.max_attempts > 0 ? opt.max_attempts : 20 * std::max<std::size_t>(1, opt.count);
   std::size_t verified = 0;
   while (set.problems.size() < opt.count && verified < max_attempts) {
@@ -338,7 +358,7 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
     for (int k = 0; k < 2000 && b == SurfacePoint::kNone; ++k) {
       const std::uint32_t c = cand[pick(rng)];
       const double d = (m.map->elevatedPosition(c) - pa).norm();
-      if (d >= set.min_distance_m && d <= set.max_distance_m) b = c;
+      if (d >= set.min_distance_m && d <= set.max_distance_m && goalFits(a, c)) b = c;
     }
     if (b == SurfacePoint::kNone) continue;
     ++set.candidates;
@@ -367,7 +387,7 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
       continue;
     }
     char name[32];
-    std::snprintf(name, sizeof(name), "random_%03zu", set.problems.size());
+    std::snprintf(name, sizeof(name), "%s_%03zu", opt.problem_class.c_str(), set.problems.size());
     p.name = name;
     set.problems.push_back(p);
     std::fprintf(stderr, "  problem %zu/%zu: %.1f m, verified in %.2f s (path %.1f m)\n", set.problems.size(),

@@ -102,7 +102,16 @@ struct ProblemOptions {
   std::string verify_planner = "PRMstar";
   std::uint64_t seed = 1;
   std::size_t max_attempts = 0;  ///< candidates verified at most (0: 20 x count)
+  /// The hard set's classes (issue 11): "random" (the paper's), "long" and "scan" (random with their own
+  /// distances), "multilevel" (start and goal at least kMultilevelDz apart in height: different levels),
+  /// "pocket" (goals where at most kPocketOpenness of the disc of kPocketRadius around them is traversable
+  /// ground of their region: dead ends, behind narrow openings, strips).
+  std::string problem_class = "random";
 };
+
+constexpr double kMultilevelDz = 1.5;
+constexpr double kPocketRadius = 1.5;
+constexpr double kPocketOpenness = 0.45;
 
 struct ProblemSet {
   std::string map_source;

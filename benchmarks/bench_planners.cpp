@@ -213,38 +213,35 @@ const std::vector<std::string>& unsafeProgressProperties() {
 struct Experiment {
   const LoadedMap* map = nullptr;
   SurfelPlanner* sp = nullptr;
+  PlannerOptions options;  ///< the library's query set-up (region, guide, goal heading) each configuration uses
   const std::vector<SnappedPose>* starts = nullptr;
   const std::vector<SnappedPose>* goals = nullptr;
   std::string name;  ///< experiment name, e.g. hills_se2_1s
 };
 
+/// Sets problem i up as SurfelPlanner::plan() does (SurfelPlanner::prepare: start, SurfelGoal, the query's
+/// sampling); the problems are verified, so their start and goal share a region.
 void setProblem(const Experiment& e, std::size_t i) {
-  const auto& space = e.sp->space();
-  const SnappedPose& a = (*e.starts)[i];
-  const SnappedPose& b = (*e.goals)[i];
-  ob::ScopedState<ElevationStateSpace> s(space), g(space);
-  s->setXYZYaw(a.pose[0], a.pose[1], a.pose[2], a.pose[3]);
-  g->setXYZYaw(b.pose[0], b.pose[1], b.pose[2], b.pose[3]);
-  e.sp->simpleSetup()->getProblemDefinition()->setStartAndGoalStates(s, g, kExactGap);
+  const PreparedQuery q = e.sp->prepare((*e.starts)[i].pose, (*e.goals)[i].pose);
+  if (!q.reachable) throw std::runtime_error("problem " + std::to_string(i) + ": " + q.message);
 }
 
 /// In the child: benchmarks configuration `c` on problems [first, n) with ompl::tools::Benchmark, writes each
 /// run to `fd` as it completes and the OMPL log to `log_path`.
-void runConfig(const Experiment& e, const Config& c, std::size_t first, int fd, const std::string& log_path) {
-  SurfelPlanner& sp = *e.sp;
+void runConfig(const Experiment& shared, const Config& c, std::size_t first, int fd, const std::string& log_path) {
+  // This configuration's own planner: the sampler (surfel or uniform) is part of the query set-up.
+  PlannerOptions options = shared.options;
+  options.planner = c.planner;
+  options.surfel_sampling = c.surfel;
+  options.time_s = c.budget_s;
+  SurfelPlanner sp(shared.map->map, shared.sp->robot(), options);
+  Experiment e = shared;
+  e.sp = &sp;
   const std::shared_ptr<og::SimpleSetup>& ss = sp.simpleSetup();
   const ob::SpaceInformationPtr& si = ss->getSpaceInformation();
   const ob::ProblemDefinitionPtr& pdef = ss->getProblemDefinition();
-  const std::shared_ptr<ElevationStateSpace>& space = sp.space();
   const std::size_t n = e.starts->size();
 
-  if (c.surfel) {
-    space->setStateSamplerAllocator(surfelStateSamplerAllocator(space->surfelDistribution()));
-    si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(*space));
-  } else {
-    space->setStateSamplerAllocator(uniformStateSamplerAllocator());
-    si->clearValidStateSamplerAllocator();
-  }
   setProblem(e, first);
   ss->setPlanner(allocatePlanner(si, c.planner));
   ss->setup();
@@ -464,6 +461,16 @@ int main(int argc, char** argv) {
   app.add_option("--models", models_arg, "se2, dubins, reeds_shepp (comma-separated)")->capture_default_str();
   app.add_option("--budgets", budgets_arg, "Comma-separated time budgets per problem [s]")->capture_default_str();
   app.add_option("--time", time_s, "One time budget per problem [s] (overrides --budgets)");
+  PlannerOptions query_options;
+  app.add_option("--guide-fraction", query_options.guide_sampling_fraction,
+                 "planner.guide_sampling_fraction of the surfel configurations (0: no route guide)")
+      ->capture_default_str();
+  app.add_option("--heading-tolerance", query_options.goal_heading_tolerance_deg,
+                 "planner.goal_heading_tolerance_deg [deg] (180: any heading)")
+      ->capture_default_str();
+  app.add_option("--restrict-region", query_options.restrict_to_start_region,
+                 "planner.restrict_to_start_region (true/false)")
+      ->capture_default_str();
   app.add_option("--seed", seed, "Seed of the problem generator and of OMPL's random numbers")->capture_default_str();
   app.add_option("--out", out_dir, "Output directory (logs, CSV, problems)")->capture_default_str();
   app.add_option("--json", json_path, "Summary JSON (default: OUT/planners_<map>[_<tag>].json)");
@@ -529,6 +536,7 @@ int main(int argc, char** argv) {
         Experiment e;
         e.map = &m;
         e.sp = &sp;
+        e.options = query_options;
         e.starts = &starts;
         e.goals = &goals;
         e.name = m.name + "_" + toString(model) + "_" + fmtBudget(budget) + "s";
@@ -583,7 +591,15 @@ int main(int argc, char** argv) {
     for (const Problem& p : problems.problems) d.push_back(p.distance_m);
     pj["median_distance_m"] = median(d);
     out["problems"] = pj;
+    out["problem_class"] = problems.options.problem_class;
     out["exact_gap_m"] = kExactGap;
+    out["query_setup"] = {{"guide_sampling_fraction", query_options.guide_sampling_fraction},
+                          {"guide_radius_m", query_options.guide_radius_m},
+                          {"goal_heading_tolerance_deg", query_options.goal_heading_tolerance_deg},
+                          {"restrict_to_start_region", query_options.restrict_to_start_region},
+                          {"note",
+                           "every configuration sets its problems up with SurfelPlanner::prepare, as plan() "
+                           "does; the uniform configurations have no route guide"}};
     out["approximate_gap_m"] = kApproxGap;
     out["seed"] = seed;
     out["tag"] = tag;

@@ -165,6 +165,41 @@ class Report:
         return (f"; the sparsest cloud, {os.path.basename(r['source'])}, gets {r['voxel_m']:g} m / {r['radius_m']:g} m "
                 "(section 4)")
 
+    def hard(self):
+        """Section 6: the hard problem set (scripts/bench-hard), from results/hard/summary.json and its runs."""
+        summary = maybe(os.path.join(self.results, "hard", "summary.json"))
+        if not summary:
+            return
+        self.add("## 6. The hard problem set (issue 11)")
+        self.add()
+        runs = [load(f) for f in sorted(glob.glob(os.path.join(self.results, "hard", "planners_*_hard_*.json")))]
+        budgets = sorted({c["time_budget_s"] for j in runs for c in j.get("configurations", [])})
+        self.add("`scripts/bench-hard`: per class and map, problems generated and verified by RRTConnect (20 s, its "
+                 "first solution), saved and reloaded; SE2, budget " + ", ".join("%g s" % b for b in budgets) +
+                 "; exact: within 0.2 m of the goal. Every configuration sets its problems up as `SurfelPlanner::plan()` "
+                 "does (regions, the route guide for surfel sampling, `SurfelGoal`). Uniform sampling has no route "
+                 "guide. The `long` class has no map yet.")
+        self.add()
+        for j in runs:
+            p = j.get("problems", {})
+            confs = j.get("configurations", [])
+            self.add("- `%s` on `%s`: %d problems, median start-goal distance %s m" %
+                     (j.get("problem_class", "?"), confs[0]["map"] if confs else "?",
+                      confs[0]["problems"] if confs else 0, fmt(p.get("median_distance_m"), 1)))
+        self.add()
+        rows = {}
+        for r in summary:
+            rows[(r["class"], r["planner"], r["sampler"])] = r
+        out = []
+        for cls, planner in sorted({(r["class"], r["planner"]) for r in summary}):
+            s, u = rows.get((cls, planner, "surfel")), rows.get((cls, planner, "uniform"))
+            f = lambda r: "%d/%d" % (r["exact"], r["problems"]) if r else "-"
+            ratio = ("%.2f" % (s["exact"] / u["exact"]) if s and u and u["exact"] else
+                     ("no uniform success" if s and s["exact"] else "-"))
+            out.append([cls, planner, f(s), f(u), ratio])
+        self.add(table(["class", "planner", "surfel exact", "uniform exact", "surfel / uniform"], out))
+        self.add()
+
     def commands(self):
         self.add("## Reproducing")
         self.add()
@@ -668,6 +703,7 @@ def main():
     body.baselines()
     body.map_build()
     body.micro()
+    body.hard()
     claims = Report(rep.results, rep.root)
     claims.planner_data = getattr(body, "planner_data", {})
     claims.obj_data = getattr(body, "obj_data", {})

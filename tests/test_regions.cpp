@@ -4,8 +4,8 @@
 // a tree grown by OMPL's RRT, every edge a motion the validator accepted, never leaves the start's region, and
 // every solvable scene query has its start and goal in one region. Unreachable goals are refused at once with the
 // nearest reachable surface; a kerb the motions cannot climb splits a region that the old proximity rule joined.
-// Sampling can be restricted to the shared region; Dubins and Reeds-Shepp goals honour a heading
-// tolerance.
+// Sampling is restricted to the shared region by default; RRT* reaches a dead end with the route guide; Dubins
+// and Reeds-Shepp goals honour a heading tolerance.
 #include <gtest/gtest.h>
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ScopedState.h>
@@ -207,12 +207,11 @@ TEST(Regions, ADroppedKerbJoinsTheIslandAndThePlannerUsesIt) {
   }
 }
 
-TEST(Regions, SamplingIsRestrictedToTheSharedRegion) {
+TEST(Regions, SamplingIsRestrictedToTheSharedRegionByDefault) {
   const auto map = kerbIsland(false);
+  EXPECT_TRUE(PlannerOptions{}.restrict_to_start_region);
   EXPECT_TRUE(PlannerOptions{}.refuse_unreachable);
-  PlannerOptions restricted;
-  restricted.restrict_to_start_region = true;
-  SurfelPlanner planner(map, smallWheels(), restricted);
+  SurfelPlanner planner(map, smallWheels(), PlannerOptions{});
   const Traversability& trav = planner.traversability();
   const PreparedQuery q = planner.prepare({-8.0, 0.0, 0.2, 0.0}, {-2.0, 5.0, 0.2, 0.0});
   ASSERT_TRUE(q.reachable);
@@ -252,6 +251,34 @@ TEST(Regions, AnUnreachableSceneQueryIsRefusedWithoutPlanning) {
   // The nearest reachable ground is outside yard B's walls: beyond the 0.2 m wall and the 0.6 m bands either side.
   EXPECT_GT(r.nearest_reachable_m, 2.0);
   EXPECT_LT(r.nearest_reachable_m, 5.0);
+}
+
+/// RRT* (a single tree, the paper's planner) to the dead end of the pockets scene's corridor: round its open end
+/// and 17 m back inside it, between walls whose far sides the tree reaches first. With the route guide most seeds
+/// arrive within the budget; without it none does (measured 0/8 at 3 s): the tree's nearest states to samples in
+/// the corridor are behind its walls.
+TEST(Pockets, RrtStarReachesTheDeadEndOfACorridorWithTheRouteGuide) {
+  const SceneQuery q = makeScene("pockets").queries.at(1);
+  ASSERT_EQ(q.name, "hall_to_corridor_end");
+  int guided = 0, unguided = 0;
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    for (const bool guide : {true, false}) {
+      ompl::RNG::setSeed(seed);
+      PlannerOptions opt;
+      opt.planner = "RRTstar";
+      opt.time_s = 5.0;
+      if (!guide) opt.guide_sampling_fraction = 0.0;
+      SurfelPlanner planner(sceneMap("pockets"), RobotModel{}, opt);
+      const PlanResult r = planner.plan(q.start, q.goal);
+      (guide ? guided : unguided) += r.exact;
+      if (r.exact) {
+        EXPECT_LT(r.states.back().x(), -5.0);  // at the dead end, inside the corridor
+        EXPECT_GT(r.length_m, 40.0) << "round the corridor's open end";
+      }
+    }
+  }
+  EXPECT_GE(guided, 2) << "RRT* with the route guide, 3 seeds";
+  EXPECT_GT(guided, unguided);
 }
 
 class HeadingTolerance : public ::testing::TestWithParam<MotionModel> {};

@@ -342,6 +342,11 @@ const std::vector<Field>& fields() {
         "planner.refuse_unreachable", [](ToolConfig& c) -> bool& { return c.planner.refuse_unreachable; }, false));
 
     f.push_back(num(
+        "planner.guide_sampling_fraction", [](ToolConfig& c) -> double& { return c.planner.guide_sampling_fraction; },
+        false));
+    f.push_back(num(
+        "planner.guide_radius_m", [](ToolConfig& c) -> double& { return c.planner.guide_radius_m; }, false));
+    f.push_back(num(
         "planner.snap_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.snap_tolerance_m; }, false));
     f.push_back(num(
         "planner.goal_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.goal_tolerance_m; }, false));

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <queue>
 
 #include "map/build_stages.hpp"
 #include "map/surfel_map_impl.hpp"
@@ -48,6 +49,13 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
   }
   max_step_between_checks_ =
       robot_.max_step_m + robot_.motion_resolution_m * std::tan(robot_.maxTiltDeg() * M_PI / 180.0);
+  // regions()' neighbour search: the largest two footprints and a check apart; within the slope over that and
+  // two steps in z.
+  float max_radius = 0.f;
+  for (std::uint32_t i : traversable_) max_radius = std::max(max_radius, footprintRadius(i));
+  join_window_ = 2.f * max_radius + static_cast<float>(robot_.motion_resolution_m);
+  join_dz_ =
+      static_cast<float>(join_window_ * std::tan(robot_.maxTiltDeg() * M_PI / 180.0) + 2.0 * max_step_between_checks_);
 }
 
 Validity Traversability::stateValidity(const Eigen::Vector3d& p, double yaw) const {
@@ -135,9 +143,22 @@ bool Traversability::transitionAllowed(std::uint32_t i, std::uint32_t j, const E
          static_cast<float>(max_step_between_checks_);
 }
 
+template <class Skip, class F>
+void Traversability::forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const {
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
+  const Eigen::Vector3f& e = m.elevated[i];
+  const float ri = footprintRadius(i), res = static_cast<float>(robot_.motion_resolution_m);
+  m.surfel_grid.forEachNear(e.x(), e.y(), join_window_, e.z() - join_dz_, e.z() + join_dz_, [&](std::uint32_t slot) {
+    const std::uint32_t j = m.surfel_grid.id(slot);
+    if (j == i || failed_[j]) return;
+    const float reach = ri + footprintRadius(j) + res;
+    if ((m.elevated[j] - e).head<2>().squaredNorm() > reach * reach || skip(j)) return;
+    if (transitionAllowed(i, j, 0.5f * (e + m.elevated[j]))) f(j);
+  });
+}
+
 const std::vector<std::int32_t>& Traversability::regions() const {
   std::call_once(regions_once_, [this] {
-    const detail::MapImpl& m = detail::MapAccess::data(*map_);
     const std::size_t n = map_->size();
     std::vector<std::uint32_t> parent(n);
     std::iota(parent.begin(), parent.end(), 0u);
@@ -148,24 +169,13 @@ const std::vector<std::int32_t>& Traversability::regions() const {
     // Surfel i's occupancy volume reaches footprintRadius(i) horizontally from its centre; a motion passes from
     // i's volume to j's between two checked states (motion_resolution apart) only where the volumes come that
     // close, and only if the layers there are within one step (transitionAllowed). Those pairs are joined.
-    float max_radius = 0.f;
-    for (std::uint32_t i : traversable_) max_radius = std::max(max_radius, footprintRadius(i));
-    const float res = static_cast<float>(robot_.motion_resolution_m);
-    const float window = 2.f * max_radius + res;
-    const float max_dz =
-        static_cast<float>(window * std::tan(robot_.maxTiltDeg() * M_PI / 180.0) + 2.0 * max_step_between_checks_);
     for (std::uint32_t i : traversable_) {
-      const Eigen::Vector3f& e = m.elevated[i];
-      const float ri = footprintRadius(i);
-      m.surfel_grid.forEachNear(e.x(), e.y(), window, e.z() - max_dz, e.z() + max_dz, [&](std::uint32_t slot) {
-        const std::uint32_t j = m.surfel_grid.id(slot);
-        if (j <= i || failed_[j]) return;  // each pair once
-        const float reach = ri + footprintRadius(j) + res;
-        if ((m.elevated[j] - e).head<2>().squaredNorm() > reach * reach) return;
-        const std::uint32_t a = find(i), b = find(j);
-        if (a == b || !transitionAllowed(i, j, 0.5f * (e + m.elevated[j]))) return;
-        parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root: deterministic
-      });
+      forEachJoined(
+          i, [&](std::uint32_t j) { return j < i || find(i) == find(j); },  // each pair once; joined already
+          [&](std::uint32_t j) {
+            const std::uint32_t a = find(i), b = find(j);
+            parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root: deterministic
+          });
     }
     regions_.assign(n, -1);
     std::vector<std::int32_t> label(n, -1);
@@ -198,6 +208,43 @@ std::vector<std::int32_t> Traversability::regionsAt(const Eigen::Vector3d& p) co
   });
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::vector<std::uint32_t> Traversability::route(std::uint32_t from, std::uint32_t to) const {
+  const std::size_t n = map_->size();
+  if (from >= n || to >= n || failed_[from] || failed_[to]) return {};
+  const auto& reg = regions();
+  if (reg[from] != reg[to]) return {};
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
+  constexpr std::uint32_t kNone = SurfacePoint::kNone;
+  std::vector<float> g(n, std::numeric_limits<float>::infinity());
+  std::vector<std::uint32_t> came(n, kNone);
+  const Eigen::Vector3f goal = m.elevated[to];
+  using Entry = std::pair<float, std::uint32_t>;  // f = g + h, surfel; ties by index: deterministic
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  g[from] = 0.f;
+  open.emplace((m.elevated[from] - goal).norm(), from);
+  while (!open.empty()) {
+    const auto [f, i] = open.top();
+    open.pop();
+    if (i == to) break;
+    if (f > g[i] + (m.elevated[i] - goal).norm() + 1e-4f) continue;  // a stale entry
+    forEachJoined(
+        i, [](std::uint32_t) { return false; },
+        [&](std::uint32_t j) {
+          const float gj = g[i] + (m.elevated[j] - m.elevated[i]).norm();
+          if (gj < g[j]) {
+            g[j] = gj;
+            came[j] = i;
+            open.emplace(gj + (m.elevated[j] - goal).norm(), j);
+          }
+        });
+  }
+  if (from != to && came[to] == kNone) return {};
+  std::vector<std::uint32_t> chain{to};
+  while (chain.back() != from) chain.push_back(came[chain.back()]);
+  std::reverse(chain.begin(), chain.end());
+  return chain;
 }
 
 std::vector<std::uint32_t> Traversability::regionMembers(std::int32_t r) const {

@@ -56,6 +56,14 @@ const std::vector<ParameterInfo>& plannerParameterTable() {
                       "answer at once, without planning, when the start and the goal are in different connected "
                       "regions (no motion joins them), naming the reachable surface nearest to the goal"));
 
+    t.push_back(entry("planner.guide_sampling_fraction", K::Real, "", 0.0, false,
+                      "fraction of the surfel samples drawn from a tube around the shortest chain of surfels from "
+                      "the start to the goal, with its heading, for the single-tree planners RRT, RRTstar, "
+                      "InformedRRTstar and TRRT: reaches goals at dead ends, behind narrow openings, along strips"));
+    t.back().max = 1.0;
+    t.back().max_open = true;
+    t.push_back(entry("planner.guide_radius_m", K::Real, "m", 0.0, true,
+                      "radius of that tube around each surfel of the chain"));
     t.push_back(entry("planner.snap_tolerance_m", K::Real, "m", 0.0, true,
                       "how far the start and goal may be from traversable ground"));
     t.push_back(entry("planner.goal_tolerance_m", K::Real, "m", 0.0, true,

@@ -32,6 +32,7 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
@@ -43,6 +44,17 @@ namespace surfel_nav {
 namespace {
 
 using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
+
+/// Surfels gathered around each surfel of a sampling guide: a disc of 1 m holds about 80 at d_s = 0.2 m.
+constexpr std::size_t kGuideNeighbours = 256;
+
+/// The planners the route guide is for: single trees grown from the start, which cannot reach into a pocket
+/// whose far side they reach first (measured on the pockets scene: RRT* 0/8 at 3 s without it, 6/8 with it). SST
+/// lost successes with it (14/16 against 16/16 on the flat scene), and the bidirectional and roadmap planners
+/// do not need it.
+bool usesRouteGuide(const std::string& planner) {
+  return planner == "RRT" || planner == "RRTstar" || planner == "InformedRRTstar" || planner == "TRRT";
+}
 
 template <class P>
 PlannerFactory make() {
@@ -195,6 +207,8 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
   check("planner.goal_tolerance_m", options.goal_tolerance_m);
   check("planner.cost_weight", options.cost_weight);
   check("planner.goal_heading_tolerance_deg", options.goal_heading_tolerance_deg);
+  check("planner.guide_sampling_fraction", options.guide_sampling_fraction);
+  check("planner.guide_radius_m", options.guide_radius_m);
   trav_ = std::make_shared<Traversability>(std::move(map), robot);
   space_ = std::make_shared<ElevationStateSpace>(trav_);
   ss_ = std::make_shared<og::SimpleSetup>(space_);
@@ -208,7 +222,7 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
   if (options_.refuse_unreachable || options_.restrict_to_start_region) trav_->regions();
 }
 
-void SurfelPlanner::useSampling(std::int32_t region) {
+void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint32_t>& guide) {
   // A distribution of its own, handed to OMPL for this problem; the space's default one when it is the same.
   const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
   if (!options_.surfel_sampling) {
@@ -220,9 +234,32 @@ void SurfelPlanner::useSampling(std::int32_t region) {
     unrestricted_ = options_.cost_weighted_sampling
                         ? std::make_shared<const SurfelDistribution>(*trav_, /*cost_weighted=*/true, /*region=*/-1)
                         : space_->surfelDistribution();
-  const std::shared_ptr<const SurfelDistribution> dist =
+  std::shared_ptr<const SurfelDistribution> dist =
       region < 0 ? unrestricted_
                  : std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
+  if (!guide.empty() && options_.guide_sampling_fraction > 0.0) {
+    // The tube: every surfel the distribution allows within guide_radius of a surfel of the route.
+    // Each with the route's heading where the route first comes within guide_radius of it.
+    const SurfelMap& map = trav_->map();
+    std::vector<std::uint8_t> in_tube(map.size(), 0);
+    std::vector<std::pair<std::uint32_t, float>> tube;
+    for (std::size_t k = 0; k < guide.size(); ++k) {
+      const Eigen::Vector3d a = map.elevatedPosition(guide[k > 0 ? k - 1 : k]);
+      const Eigen::Vector3d b = map.elevatedPosition(guide[k + 1 < guide.size() ? k + 1 : k]);
+      const float heading = static_cast<float>(std::atan2(b.y() - a.y(), b.x() - a.x()));
+      for (std::uint32_t j :
+           map.nearestSurfels(map.elevatedPosition(guide[k]), kGuideNeighbours, options_.guide_radius_m))
+        if (!in_tube[j] && dist->allows(j)) {
+          in_tube[j] = 1;
+          tube.emplace_back(j, heading);
+        }
+    }
+    std::sort(tube.begin(), tube.end());  // map order
+    std::vector<std::uint32_t> members(tube.size());
+    std::vector<float> headings(tube.size());
+    for (std::size_t k = 0; k < tube.size(); ++k) std::tie(members[k], headings[k]) = tube[k];
+    dist = dist->withFocus(std::move(members), options_.guide_sampling_fraction, std::move(headings));
+  }
   space_->setStateSamplerAllocator(surfelStateSamplerAllocator(dist));
   si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(dist));
 }
@@ -369,7 +406,17 @@ PreparedQuery SurfelPlanner::prepare(const Eigen::Vector4d& start, const Eigen::
     }
     if (!shared.empty() && options_.restrict_to_start_region) q.region = shared.front();
   }
-  useSampling(q.region);
+  std::vector<std::uint32_t> guide;
+  if (options_.surfel_sampling && options_.guide_sampling_fraction > 0.0 && usesRouteGuide(options_.planner)) {
+    const SurfacePoint a = trav_->occupant(q.start.pose.head<3>()), b = trav_->occupant(q.goal.pose.head<3>());
+    if (a && b) guide = trav_->route(a.surfel, b.surfel);
+    if (!guide.empty()) {
+      q.guide_m = 0.0;
+      for (std::size_t k = 1; k < guide.size(); ++k)
+        q.guide_m += (trav_->map().elevatedPosition(guide[k]) - trav_->map().elevatedPosition(guide[k - 1])).norm();
+    }
+  }
+  useSampling(q.region, guide);
   const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
   ob::ScopedState<ElevationStateSpace> s(space_);
   s->setXYZYaw(q.start.pose[0], q.start.pose[1], q.start.pose[2], q.start.pose[3]);

@@ -114,11 +114,18 @@ public:
   /// The regions a state at p (on an elevated layer) drives into: its occupant's, and those of the surfels a
   /// motion from p can pass to by regions()' rule; sorted, unique; empty off traversable ground.
   std::vector<std::int32_t> regionsAt(const Eigen::Vector3d& p) const;
+  /// The shortest chain of surfels (3-D length between elevated centres, A*) from surfel `from` to surfel `to`
+  /// along the joins of regions(), both ends included; empty when none joins them or either is not traversable.
+  /// A guide for sampling (SurfelPlanner), not a path: it ignores headings and the body.
+  std::vector<std::uint32_t> route(std::uint32_t from, std::uint32_t to) const;
   /// Traversable surfels of region r, in map order.
   std::vector<std::uint32_t> regionMembers(std::int32_t r) const;
 
 private:
   float footprintRadius(std::uint32_t i) const;
+  /// Calls f(j) for each traversable j != i that regions() joins to i; `skip(j)` before the layer test.
+  template <class Skip, class F>
+  void forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const;
   bool transitionAllowed(std::uint32_t i, std::uint32_t j, const Eigen::Vector3f& at) const;
 
   std::shared_ptr<const SurfelMap> map_;
@@ -127,6 +134,7 @@ private:
   std::vector<float> cost_;
   std::vector<std::uint32_t> traversable_;
   double max_step_between_checks_ = 0.0;
+  float join_window_ = 0.f, join_dz_ = 0.f;  ///< regions()' neighbour search: horizontal radius, z window
   mutable std::once_flag regions_once_;
   mutable std::vector<std::int32_t> regions_;
 };

@@ -33,11 +33,14 @@ struct PlannerOptions {
   double time_s = 5.0;               ///< planning time budget [s]
   bool surfel_sampling = true;       ///< false: OMPL's default uniform sampling (for comparisons)
   bool cost_weighted_sampling = false;
-  /// Sample only the connected region of the start and the goal (off by default until measured on the hard
-  /// problem set, CHANGELOG.md).
-  bool restrict_to_start_region = false;
+  bool restrict_to_start_region = true;  ///< sample only the connected region of the start and the goal
   /// Start and goal in different connected regions (Traversability::regions): answered at once, unplanned.
   bool refuse_unreachable = true;
+  /// Fraction of the surfel samples drawn from a tube around the shortest route of surfels from the start to the
+  /// goal (Traversability::route), heading along it, for the single-tree planners RRT, RRTstar,
+  /// InformedRRTstar and TRRT: goals at dead ends, behind narrow openings, along strips (0: none).
+  double guide_sampling_fraction = 0.3;
+  double guide_radius_m = 1.0;    ///< the tube's radius (3-D, around each surfel of the route)
   double snap_tolerance_m = 1.0;  ///< start/goal must be within this of a traversable surface
   double goal_tolerance_m = 0.2;  ///< exact solution: goal gap under this (the paper's 0.2 m)
   /// ... and heading within +- this of the goal's [deg]; 180: any heading (the paper's goal).
@@ -64,6 +67,7 @@ struct PreparedQuery {
   Eigen::Vector3d nearest_reachable = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   double nearest_reachable_m = std::numeric_limits<double>::quiet_NaN();  ///< its 3-D distance to the goal
   std::string message;                                                    ///< why the goal is unreachable
+  double guide_m = std::numeric_limits<double>::quiet_NaN();              ///< length of the sampling guide's route
   double setup_s = 0.0;  ///< snapping, regions on first use, the query's sampling
 };
 
@@ -138,7 +142,7 @@ public:
 private:
   /// The sampling of one query (PlannerOptions: surfel or uniform, cost weighting; `region` >= 0 restricts
   /// it to that connected region), handed to OMPL's per-problem sampler allocators.
-  void useSampling(std::int32_t region);
+  void useSampling(std::int32_t region, const std::vector<std::uint32_t>& guide = {});
 
   /// The solved problem's path, made to begin at `start` (see PlanResult::states); it replaces OMPL's record
   /// of the solution when it differs. False, with the reason in `message`, when there is none.

@@ -19,10 +19,18 @@ namespace surfel_nav {
 class SURFEL_NAV_OMPL_EXPORT SurfelDistribution {
 public:
   SurfelDistribution(const Traversability& trav, bool cost_weighted, std::int32_t region);
+  /// This distribution with a fraction `fraction` of its draws made uniformly among `focus` (surfels it
+  /// allows, e.g. a tube around a route to a goal in a pocket), each with the heading `headings[k]` [rad] (the
+  /// route's direction; empty: random headings); no focus when `focus` is empty.
+  std::shared_ptr<const SurfelDistribution> withFocus(std::vector<std::uint32_t> focus, double fraction,
+                                                      std::vector<float> headings = {}) const;
+  /// Surfels drawn by the focus (empty when unfocused).
+  const std::vector<std::uint32_t>& focus() const { return focus_; }
   bool empty() const { return members_.empty(); }
   std::size_t size() const { return members_.size(); }
-  /// Draws a surfel index from u in [0, 1).
-  std::uint32_t draw(double u) const;
+  /// Draws a surfel index from u in [0, 1); `heading` (optional) is set to the focus' heading of a focus draw,
+  /// NaN otherwise.
+  std::uint32_t draw(double u, double* heading = nullptr) const;
   const std::vector<std::uint32_t>& members() const { return members_; }
   /// Whether surfel i may be sampled (traversable, and in the region when restricted).
   bool allows(std::uint32_t i) const;
@@ -33,6 +41,9 @@ private:
   std::int32_t region_;
   std::vector<std::uint32_t> members_;
   std::vector<double> cdf_;  // empty for the uniform distribution
+  std::vector<std::uint32_t> focus_;
+  std::vector<float> focus_heading_;
+  double focus_fraction_ = 0.0;
 };
 
 /// @brief StateSampler on the elevated traversable surfels with a uniform random heading (used by RRT*,
