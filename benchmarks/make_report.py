@@ -174,8 +174,8 @@ class Report:
         self.add()
         runs = [load(f) for f in sorted(glob.glob(os.path.join(self.results, "hard", "planners_*_hard_*.json")))]
         budgets = sorted({c["time_budget_s"] for j in runs for c in j.get("configurations", [])})
-        self.add("`scripts/bench-hard`: per class and map, problems generated and verified by RRTConnect (20 s, its "
-                 "first solution), saved and reloaded; SE2, budget " + ", ".join("%g s" % b for b in budgets) +
+        self.add("`scripts/bench-hard`: per class and map, problems generated and verified by RRTConnect (10 s, its "
+                 "first solution; candidates it cannot solve are dropped, so the set holds problems RRTConnect can solve), saved and reloaded; SE2, budget " + ", ".join("%g s" % b for b in budgets) +
                  "; exact: within 0.2 m of the goal. Every configuration sets its problems up as `SurfelPlanner::plan()` "
                  "does (regions, the route guide for surfel sampling, `SurfelGoal`). Uniform sampling has no route "
                  "guide. The `long` class has no map yet.")
@@ -186,6 +186,16 @@ class Report:
             self.add("- `%s` on `%s`: %d problems, median start-goal distance %s m" %
                      (j.get("problem_class", "?"), confs[0]["map"] if confs else "?",
                       confs[0]["problems"] if confs else 0, fmt(p.get("median_distance_m"), 1)))
+        for f in sorted(glob.glob(os.path.join(self.results, "hard", "problems_*.json"))):
+            ps = load(f)
+            if not ps.get("problems"):
+                self.add("- `%s` on `%s`: **no problem**: none of %d candidates was solved by the verification run" %
+                         (ps["requested"].get("class", "?"), os.path.basename(ps["map_source"]).replace("scene:", ""),
+                          ps.get("candidates", 0)))
+        crashes = [c for j in runs for c in j.get("crashes", [])]
+        if crashes:
+            self.add()
+            self.add("Crashes (the run counts as failed): " + "; ".join(crashes) + ".")
         self.add()
         rows = {}
         for r in summary:

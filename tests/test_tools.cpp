@@ -246,6 +246,25 @@ TEST(Tools, UnsolvableQueryIsReportedAsNotExact) {
   EXPECT_TRUE(isPng(out / "plan.png"));
 }
 
+TEST(Tools, UnreachableGoalExitsOneAtOnceNamingTheNearestReachableSurface) {
+  const fs::path dir = workDir();
+  const std::string map = buildMap(dir, sceneCloud(dir, "pockets"), "pockets");
+  const fs::path out = dir / "unreachable";
+  // hall_to_closed_yard: yard B has no opening. A 60 s budget that must not be used.
+  const ToolRun p = run(kPlan, {"--map", map, "--start", "0,-2,0", "--goal", "-10,6,0", "--time", "60", "--out",
+                                out.string(), "--image-size", "200"});
+  ASSERT_EQ(p.code, 1) << describe(p);
+  EXPECT_EQ(p.err.rfind("error: unreachable", 0), 0u) << p.err;
+  const Json s = readJson(out / "summary.json");
+  EXPECT_EQ(s["status"], "unreachable");
+  EXPECT_TRUE(s["unreachable"].get<bool>());
+  EXPECT_EQ(s["time_s"].get<double>(), 0.0) << "nothing planned";
+  const double d = s["nearest_reachable"]["distance_m"].get<double>();
+  EXPECT_GT(d, 2.0);  // outside yard B's walls and their bands of non-traversable surfels
+  EXPECT_LT(d, 5.0);
+  EXPECT_FALSE(fs::exists(out / "path.csv"));
+}
+
 TEST(Tools, PrintConfigRoundTripsThroughConfig) {
   const fs::path dir = workDir();
   const ToolRun a = run(kMap, {"--print-config"});
