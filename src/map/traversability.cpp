@@ -225,7 +225,8 @@ std::vector<std::uint32_t> Traversability::route(std::uint32_t from, std::uint32
   g[from] = 0.f;
   open.emplace((m.elevated[from] - goal).norm(), from);
   while (!open.empty()) {
-    const auto [f, i] = open.top();
+    const float f = open.top().first;
+    const std::uint32_t i = open.top().second;  // not a structured binding: lambdas below capture it (C++17)
     open.pop();
     if (i == to) break;
     if (f > g[i] + (m.elevated[i] - goal).norm() + 1e-4f) continue;  // a stale entry
