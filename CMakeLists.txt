@@ -115,6 +115,7 @@ if(SURFEL_NAV_WITH_OMPL)
     src/ompl/planning.cpp
     src/ompl/surfel_cost_objective.cpp
     src/ompl/surfel_goal.cpp
+    src/ompl/route_guide.cpp
     src/ompl/surfel_samplers.cpp
     src/ompl/surfel_validity.cpp
   )

@@ -336,23 +336,49 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
   std::uniform_int_distribution<std::size_t> pick(0, cand.size() - 1);
   const bool multilevel = opt.problem_class == "multilevel", pocket = opt.problem_class == "pocket";
   const double ds = m.map->params().sampling_voxel_m;
-  const double disc = kPi * kPocketRadius * kPocketRadius / (ds * ds);  // surfels a full disc holds
-  const auto openness = [&](std::uint32_t g) {
-    std::size_t same = 0;
-    for (std::uint32_t j : m.map->nearestSurfels(m.map->elevatedPosition(g), 4096, kPocketRadius))
-      same += trav.traversable(j) && regions[j] == regions[g];
-    return static_cast<double>(same) / disc;
+  // Openness of a goal: the fraction of kPocketRays horizontal rays from it that run kPocketRadius over
+  // traversable ground of its region (a point every d_s within d_s of such a surfel). Surfel counts would not
+  // do: surfels are denser along walls than in the open.
+  const auto onGround = [&](const Eigen::Vector3d& q, std::int32_t region) {
+    return static_cast<bool>(
+        m.map->snap(q, ds, [&](std::uint32_t j) { return trav.traversable(j) && regions[j] == region; }));
+  };
+  const auto openRays = [&](std::uint32_t g) {
+    const Eigen::Vector3d c = m.map->elevatedPosition(g);
+    int open = 0;
+    for (int k = 0; k < kPocketRays; ++k) {
+      const double a = 2.0 * kPi * k / kPocketRays;
+      bool clear = true;
+      for (double t = ds; t <= kPocketRadius + 1e-9 && clear; t += ds)
+        clear = onGround(c + t * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0), regions[g]);
+      open += clear;
+    }
+    return static_cast<double>(open) / kPocketRays;
+  };
+  // A pocket goal stands on solid ground (every ray clear for kSolidRadius: not on a sliver at the edge of a
+  // wall's band, which regions() may join but no motion reaches) with few rays clear to kPocketRadius: a dead
+  // end, a strip, a yard's corner.
+  const auto pocketGoal = [&](std::uint32_t a, std::uint32_t c) {
+    if (regions[c] != regions[a]) return false;
+    const Eigen::Vector3d p = m.map->elevatedPosition(c);
+    for (int k = 0; k < kPocketRays; ++k) {
+      const double t = 2.0 * kPi * k / kPocketRays;
+      if (!onGround(p + kSolidRadius * Eigen::Vector3d(std::cos(t), std::sin(t), 0.0), regions[c])) return false;
+    }
+    return openRays(c) <= kPocketOpenness;
   };
   const auto goalFits = [&](std::uint32_t a, std::uint32_t c) {
     if (multilevel && std::abs(m.map->elevatedPosition(c).z() - m.map->elevatedPosition(a).z()) < kMultilevelDz)
       return false;
-    return !pocket || (regions[c] == regions[a] && openness(c) <= kPocketOpenness);
+    return !pocket || pocketGoal(a, c);
   };
   const std::size_t max_attempts = opt.max_attempts > 0 ? opt.max_attempts : 20 * std::max<std::size_t>(1, opt.count);
-  std::size_t verified = 0;
+  std::size_t verified = 0, goalless_starts = 0;
   while (set.problems.size() < opt.count && verified < max_attempts) {
     // Start anywhere; goal at a distance in range (rejection sampling over the traversable surfels).
     const std::uint32_t a = cand[pick(rng)];
+    // The hard classes start on the largest region: not on a wall's top or a fragment of a scan.
+    if (opt.problem_class != "random" && regions[a] != largest) continue;
     const Eigen::Vector3d pa = m.map->elevatedPosition(a);
     std::uint32_t b = SurfacePoint::kNone;
     for (int k = 0; k < 2000 && b == SurfacePoint::kNone; ++k) {
@@ -360,7 +386,14 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
       const double d = (m.map->elevatedPosition(c) - pa).norm();
       if (d >= set.min_distance_m && d <= set.max_distance_m && goalFits(a, c)) b = c;
     }
-    if (b == SurfacePoint::kNone) continue;
+    if (b == SurfacePoint::kNone) {
+      if (++goalless_starts > 50 * max_attempts) {  // the class has (almost) no goal at this range
+        std::fprintf(stderr, "problems: no goal of class %s found from %zu starts; giving up\n",
+                     opt.problem_class.c_str(), goalless_starts);
+        break;
+      }
+      continue;
+    }
     ++set.candidates;
     if (regions[a] != regions[b]) {
       ++set.rejected_region;
@@ -376,8 +409,10 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
       const PlanResult r = verifier.plan(p.start, p.goal);
       if (!r.exact) {
         ++set.rejected_verify;
-        std::fprintf(stderr, "  candidate %zu (%.1f m): no exact solution in %.1f s, rejected\n", verified,
-                     p.distance_m, opt.verify_time_s);
+        std::fprintf(stderr,
+                     "  candidate %zu (%.1f m, (%.2f, %.2f, %.2f) to (%.2f, %.2f, %.2f)): no exact solution in %.1f "
+                     "s, rejected\n",
+                     verified, p.distance_m, pa.x(), pa.y(), pa.z(), pb.x(), pb.y(), pb.z(), opt.verify_time_s);
         continue;
       }
       p.verify_time_s = r.time_s;

@@ -104,14 +104,17 @@ struct ProblemOptions {
   std::size_t max_attempts = 0;  ///< candidates verified at most (0: 20 x count)
   /// The hard set's classes (issue 11): "random" (the paper's), "long" and "scan" (random with their own
   /// distances), "multilevel" (start and goal at least kMultilevelDz apart in height: different levels),
-  /// "pocket" (goals where at most kPocketOpenness of the disc of kPocketRadius around them is traversable
-  /// ground of their region: dead ends, behind narrow openings, strips).
+  /// "pocket" (goals on solid ground, traversable ground of their region all round them at kSolidRadius,
+  /// from which at most kPocketOpenness of kPocketRays horizontal rays run kPocketRadius over such ground:
+  /// dead ends, strips, the corners of yards behind narrow openings).
   std::string problem_class = "random";
 };
 
 constexpr double kMultilevelDz = 1.5;
-constexpr double kPocketRadius = 1.5;
-constexpr double kPocketOpenness = 0.45;
+constexpr double kPocketRadius = 3.0;
+constexpr double kPocketOpenness = 0.25;
+constexpr int kPocketRays = 16;
+constexpr double kSolidRadius = 0.3;
 
 struct ProblemSet {
   std::string map_source;

@@ -244,6 +244,7 @@ void runConfig(const Experiment& shared, const Config& c, std::size_t first, int
 
   setProblem(e, first);
   ss->setPlanner(allocatePlanner(si, c.planner));
+  sp.configurePlanner(*ss->getPlanner());
   ss->setup();
 
   ot::Benchmark bench(*ss, e.name);
@@ -253,6 +254,7 @@ void runConfig(const Experiment& shared, const Config& c, std::size_t first, int
   bench.addExperimentParameter("voxel", "REAL", std::to_string(e.map->map->params().sampling_voxel_m));
   bench.addExperimentParameter("radius", "REAL", std::to_string(e.map->map->params().neighbor_radius_m));
   ob::PlannerPtr planner = allocatePlanner(si, c.planner);
+  sp.configurePlanner(*planner);
   planner->setName(c.label());
   for (const std::string& name : unsafeProgressProperties()) ProgressAccess::of(*planner).erase(name);
   bench.addPlanner(planner);
@@ -465,6 +467,8 @@ int main(int argc, char** argv) {
   app.add_option("--guide-fraction", query_options.guide_sampling_fraction,
                  "planner.guide_sampling_fraction of the surfel configurations (0: no route guide)")
       ->capture_default_str();
+  app.add_option("--guide-window", query_options.guide_window_m, "planner.guide_window_m [m]")->capture_default_str();
+  app.add_option("--range", query_options.range_m, "planner.range_m [m] (0: OMPL's default)")->capture_default_str();
   app.add_option("--heading-tolerance", query_options.goal_heading_tolerance_deg,
                  "planner.goal_heading_tolerance_deg [deg] (180: any heading)")
       ->capture_default_str();
@@ -595,6 +599,8 @@ int main(int argc, char** argv) {
     out["exact_gap_m"] = kExactGap;
     out["query_setup"] = {{"guide_sampling_fraction", query_options.guide_sampling_fraction},
                           {"guide_radius_m", query_options.guide_radius_m},
+                          {"guide_window_m", query_options.guide_window_m},
+                          {"range_m", query_options.range_m},
                           {"goal_heading_tolerance_deg", query_options.goal_heading_tolerance_deg},
                           {"restrict_to_start_region", query_options.restrict_to_start_region},
                           {"note",

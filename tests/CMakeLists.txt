@@ -63,6 +63,8 @@ surfel_nav_test(test_planning test_planning.cpp)
 surfel_nav_test(test_multilevel_planning test_multilevel_planning.cpp)
 # Regions agree with the motion validator on every scene; unreachable goals, pockets, heading tolerance.
 surfel_nav_test(test_regions test_regions.cpp)
+# The route guide that follows the tree, and informed sampling from the problem's sampler.
+surfel_nav_test(test_route_guide test_route_guide.cpp)
 # Approximate solutions begin at the start, for every planner; with the tools built, also path.csv's first row.
 surfel_nav_test(test_approximate_paths test_approximate_paths.cpp)
 if(TARGET surfel_nav_plan)

@@ -347,6 +347,10 @@ const std::vector<Field>& fields() {
     f.push_back(num(
         "planner.guide_radius_m", [](ToolConfig& c) -> double& { return c.planner.guide_radius_m; }, false));
     f.push_back(num(
+        "planner.guide_window_m", [](ToolConfig& c) -> double& { return c.planner.guide_window_m; }, false));
+    f.push_back(num(
+        "planner.range_m", [](ToolConfig& c) -> double& { return c.planner.range_m; }, false));
+    f.push_back(num(
         "planner.snap_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.snap_tolerance_m; }, false));
     f.push_back(num(
         "planner.goal_tolerance_m", [](ToolConfig& c) -> double& { return c.planner.goal_tolerance_m; }, false));

@@ -58,12 +58,18 @@ const std::vector<ParameterInfo>& plannerParameterTable() {
 
     t.push_back(entry("planner.guide_sampling_fraction", K::Real, "", 0.0, false,
                       "fraction of the surfel samples drawn from a tube around the shortest chain of surfels from "
-                      "the start to the goal, with its heading, for the single-tree planners RRT, RRTstar, "
-                      "InformedRRTstar and TRRT: reaches goals at dead ends, behind narrow openings, along strips"));
+                      "the start to the goal, with its heading, just past how far the tree has got along it, for "
+                      "the planners that grow one tree from the start (RRT, RRTstar, InformedRRTstar, TRRT, "
+                      "BITstar): reaches goals at dead ends, behind narrow openings, along strips, up spiral ramps"));
     t.back().max = 1.0;
     t.back().max_open = true;
     t.push_back(entry("planner.guide_radius_m", K::Real, "m", 0.0, true,
                       "radius of that tube around each surfel of the chain"));
+    t.push_back(entry("planner.guide_window_m", K::Real, "m", 0.0, true,
+                      "how far past the tree's furthest point along the chain the tube's samples reach"));
+    t.push_back(entry("planner.range_m", K::Real, "m", 0.0, false,
+                      "longest motion a tree planner adds at once (OMPL's `range`, for RRT, RRTConnect, RRTstar, "
+                      "...); 0: OMPL's own choice, a fifth of the map's extent"));
     t.push_back(entry("planner.snap_tolerance_m", K::Real, "m", 0.0, true,
                       "how far the start and goal may be from traversable ground"));
     t.push_back(entry("planner.goal_tolerance_m", K::Real, "m", 0.0, true,

@@ -45,15 +45,15 @@ namespace {
 
 using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
 
-/// Surfels gathered around each surfel of a sampling guide: a disc of 1 m holds about 80 at d_s = 0.2 m.
-constexpr std::size_t kGuideNeighbours = 256;
-
 /// The planners the route guide is for: single trees grown from the start, which cannot reach into a pocket
-/// whose far side they reach first (measured on the pockets scene: RRT* 0/8 at 3 s without it, 6/8 with it). SST
-/// lost successes with it (14/16 against 16/16 on the flat scene), and the bidirectional and roadmap planners
-/// do not need it.
+/// whose far side they reach first, nor climb a spiral ramp whose upper turns are nearest to the turns below.
+/// Measured (5 s, SE2): RRT* 5/5 pocket goals in 0.08 s with the guide against 1/5 without; 5/5 on the spiral in
+/// 0.6 s against 0/5. BIT* found its car-park solutions sooner with it (4/5 either way). SST lost successes
+/// with an earlier guide (14/16 against 16/16 on the flat scene); the bidirectional and roadmap planners, and
+/// RRTConnect, whose goal tree would move the guide's progress, do not use it.
 bool usesRouteGuide(const std::string& planner) {
-  return planner == "RRT" || planner == "RRTstar" || planner == "InformedRRTstar" || planner == "TRRT";
+  return planner == "RRT" || planner == "RRTstar" || planner == "InformedRRTstar" || planner == "TRRT" ||
+         planner == "BITstar";
 }
 
 template <class P>
@@ -209,6 +209,8 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
   check("planner.goal_heading_tolerance_deg", options.goal_heading_tolerance_deg);
   check("planner.guide_sampling_fraction", options.guide_sampling_fraction);
   check("planner.guide_radius_m", options.guide_radius_m);
+  check("planner.guide_window_m", options.guide_window_m);
+  check("planner.range_m", options.range_m);
   trav_ = std::make_shared<Traversability>(std::move(map), robot);
   space_ = std::make_shared<ElevationStateSpace>(trav_);
   ss_ = std::make_shared<og::SimpleSetup>(space_);
@@ -225,6 +227,8 @@ SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotMo
 void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint32_t>& guide) {
   // A distribution of its own, handed to OMPL for this problem; the space's default one when it is the same.
   const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
+  auto* motions = dynamic_cast<SurfelMotionValidator*>(si->getMotionValidator().get());
+  if (motions) motions->reportProgressTo(nullptr);
   if (!options_.surfel_sampling) {
     space_->setStateSamplerAllocator(uniformStateSamplerAllocator());
     si->clearValidStateSamplerAllocator();
@@ -237,31 +241,21 @@ void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint
   std::shared_ptr<const SurfelDistribution> dist =
       region < 0 ? unrestricted_
                  : std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
+  std::shared_ptr<const RouteGuide> route_guide;
   if (!guide.empty() && options_.guide_sampling_fraction > 0.0) {
-    // The tube: every surfel the distribution allows within guide_radius of a surfel of the route.
-    // Each with the route's heading where the route first comes within guide_radius of it.
-    const SurfelMap& map = trav_->map();
-    std::vector<std::uint8_t> in_tube(map.size(), 0);
-    std::vector<std::pair<std::uint32_t, float>> tube;
-    for (std::size_t k = 0; k < guide.size(); ++k) {
-      const Eigen::Vector3d a = map.elevatedPosition(guide[k > 0 ? k - 1 : k]);
-      const Eigen::Vector3d b = map.elevatedPosition(guide[k + 1 < guide.size() ? k + 1 : k]);
-      const float heading = static_cast<float>(std::atan2(b.y() - a.y(), b.x() - a.x()));
-      for (std::uint32_t j :
-           map.nearestSurfels(map.elevatedPosition(guide[k]), kGuideNeighbours, options_.guide_radius_m))
-        if (!in_tube[j] && dist->allows(j)) {
-          in_tube[j] = 1;
-          tube.emplace_back(j, heading);
-        }
-    }
-    std::sort(tube.begin(), tube.end());  // map order
-    std::vector<std::uint32_t> members(tube.size());
-    std::vector<float> headings(tube.size());
-    for (std::size_t k = 0; k < tube.size(); ++k) std::tie(members[k], headings[k]) = tube[k];
-    dist = dist->withFocus(std::move(members), options_.guide_sampling_fraction, std::move(headings));
+    route_guide =
+        std::make_shared<const RouteGuide>(trav_->map(), guide, options_.guide_radius_m, options_.guide_window_m,
+                                           [&](std::uint32_t i) { return dist->allows(i); });
+    dist = dist->withGuide(route_guide, options_.guide_sampling_fraction);
   }
+  if (motions) motions->reportProgressTo(route_guide);  // the guide's window follows the tree
   space_->setStateSamplerAllocator(surfelStateSamplerAllocator(dist));
   si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(dist));
+}
+
+void SurfelPlanner::configurePlanner(ob::Planner& planner) const {
+  if (options_.range_m > 0.0 && planner.params().hasParam("range"))
+    planner.params().setParam("range", std::to_string(options_.range_m));
 }
 
 SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) const {
@@ -443,6 +437,7 @@ PlanResult SurfelPlanner::plan(const Eigen::Vector4d& start, const Eigen::Vector
   }
   const ob::SpaceInformationPtr& si = ss_->getSpaceInformation();
   ss_->setPlanner(allocatePlanner(si, options_.planner));
+  configurePlanner(*ss_->getPlanner());
   ss_->setup();
   if (options_.time_s <= 0.0) {
     r.message = "zero time budget: nothing planned";

@@ -4,7 +4,7 @@
 
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
-#include <ompl/base/samplers/informed/RejectionInfSampler.h>
+#include <ompl/base/samplers/InformedStateSampler.h>
 
 #include <cmath>
 
@@ -15,15 +15,59 @@ namespace ob = ompl::base;
 namespace surfel_nav {
 namespace {
 
-/// OMPL's path length, with rejection-based informed sampling: OMPL's direct informed sampler supports only
-/// RealVector, SE2 and SE3 spaces, so InformedRRT* and BIT* would throw on the elevation space. Rejection
-/// sampling draws from the space's (surfel) sampler and keeps states that could improve the solution.
+/// Rejection sampling of states whose heuristic solution cost through them is under the bound, drawn from the
+/// problem's sampler (problemInformedSampler).
+class ProblemRejectionSampler : public ob::InformedSampler {
+public:
+  ProblemRejectionSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls)
+      : ob::InformedSampler(pdef, max_calls), base_(space_->allocStateSampler()) {}
+  bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
+    return sampleBetween(state, nullptr, max_cost);
+  }
+  bool sampleUniform(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
+    return sampleBetween(state, &min_cost, max_cost);
+  }
+  bool hasInformedMeasure() const override { return false; }
+  double getInformedMeasure(const ob::Cost&) const override { return space_->getMeasure(); }
+  double getInformedMeasure(const ob::Cost&, const ob::Cost&) const override { return space_->getMeasure(); }
+
+private:
+  /// min_cost <= f(state) < max_cost, in at most numIters_ draws.
+  bool sampleBetween(ob::State* state, const ob::Cost* min_cost, const ob::Cost& max_cost) {
+    for (unsigned int k = 0; k < numIters_; ++k) {
+      base_->sampleUniform(state);
+      const ob::Cost f = heuristicSolnCost(state);
+      if (opt_->isCostBetterThan(f, max_cost) && (!min_cost || !opt_->isCostBetterThan(f, *min_cost))) return true;
+    }
+    return false;
+  }
+  ob::StateSamplerPtr base_;
+};
+
+/// OMPL's path length, with informed sampling from the problem's sampler: OMPL's direct informed sampler
+/// supports only RealVector, SE2 and SE3 spaces, so InformedRRT* and BIT* would throw on the elevation space.
 class ElevationPathLength : public ob::PathLengthOptimizationObjective {
 public:
   using ob::PathLengthOptimizationObjective::PathLengthOptimizationObjective;
   ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
                                                    unsigned int max_calls) const override {
-    return std::make_shared<ob::RejectionInfSampler>(pdef, max_calls);
+    return problemInformedSampler(pdef, max_calls);
+  }
+};
+
+/// length + w SCOO (OMPL's operators build the same MultiOptimizationObjective), with the same informed sampling.
+class ElevationCombined : public ob::MultiOptimizationObjective {
+public:
+  ElevationCombined(const ob::SpaceInformationPtr& si, const ob::OptimizationObjectivePtr& length,
+                    const ob::OptimizationObjectivePtr& scoo, double weight)
+      : ob::MultiOptimizationObjective(si) {
+    addObjective(length, 1.0);
+    addObjective(scoo, weight);
+    lock();
+  }
+  ob::InformedSamplerPtr allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                   unsigned int max_calls) const override {
+    return problemInformedSampler(pdef, max_calls);
   }
 };
 
@@ -35,6 +79,15 @@ SurfelCostObjective::SurfelCostObjective(const ob::SpaceInformationPtr& si)
   if (!space_) throw ParameterError("SurfelCostObjective needs an ElevationStateSpace");
   resolution_ = space_->traversability().robot().motion_resolution_m;
   description_ = "Surfel cost (SCOO)";
+}
+
+ob::InformedSamplerPtr problemInformedSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls) {
+  return std::make_shared<ProblemRejectionSampler>(pdef, max_calls);
+}
+
+ob::InformedSamplerPtr SurfelCostObjective::allocInformedStateSampler(const ob::ProblemDefinitionPtr& pdef,
+                                                                      unsigned int max_calls) const {
+  return problemInformedSampler(pdef, max_calls);
 }
 
 ob::Cost SurfelCostObjective::stateCost(const ob::State* s) const {
@@ -82,7 +135,7 @@ ob::OptimizationObjectivePtr makeObjective(const ob::SpaceInformationPtr& si, Ob
     case ObjectiveKind::Cost: return std::make_shared<SurfelCostObjective>(si);
     case ObjectiveKind::Combined: {
       const ob::OptimizationObjectivePtr scoo = std::make_shared<SurfelCostObjective>(si);
-      return length + cost_weight * scoo;  // OMPL's MultiOptimizationObjective
+      return std::make_shared<ElevationCombined>(si, length, scoo, cost_weight);
     }
   }
   return length;

@@ -28,27 +28,19 @@ SurfelDistribution::SurfelDistribution(const Traversability& trav, bool cost_wei
   for (double& c : cdf_) c /= acc;
 }
 
-std::shared_ptr<const SurfelDistribution> SurfelDistribution::withFocus(std::vector<std::uint32_t> focus,
-                                                                        double fraction,
-                                                                        std::vector<float> headings) const {
+std::shared_ptr<const SurfelDistribution> SurfelDistribution::withGuide(std::shared_ptr<const RouteGuide> guide,
+                                                                        double fraction) const {
   auto out = std::make_shared<SurfelDistribution>(*this);
-  out->focus_ = std::move(focus);
-  out->focus_heading_ = std::move(headings);
-  if (!out->focus_heading_.empty() && out->focus_heading_.size() != out->focus_.size())
-    throw ParameterError("withFocus: one heading per focus surfel, or none");
-  out->focus_fraction_ = out->focus_.empty() ? 0.0 : fraction;
+  const bool guided = guide && !guide->empty() && fraction > 0.0;
+  out->guide_ = guided ? std::move(guide) : nullptr;
+  out->guide_fraction_ = guided ? fraction : 0.0;
   return out;
 }
 
 std::uint32_t SurfelDistribution::draw(double u, double* heading) const {
   if (heading) *heading = std::numeric_limits<double>::quiet_NaN();
-  if (u < focus_fraction_) {  // u / fraction is uniform in [0, 1) again
-    const double v = u / focus_fraction_;
-    const std::size_t k = std::min(focus_.size() - 1, static_cast<std::size_t>(v * static_cast<double>(focus_.size())));
-    if (heading && !focus_heading_.empty()) *heading = focus_heading_[k];
-    return focus_[k];
-  }
-  if (focus_fraction_ > 0.0) u = (u - focus_fraction_) / (1.0 - focus_fraction_);
+  if (u < guide_fraction_) return guide_->draw(u / guide_fraction_, heading);  // u / fraction: uniform in [0, 1)
+  if (guide_fraction_ > 0.0) u = (u - guide_fraction_) / (1.0 - guide_fraction_);
   if (cdf_.empty()) {
     const std::size_t k =
         std::min(members_.size() - 1, static_cast<std::size_t>(u * static_cast<double>(members_.size())));
@@ -68,7 +60,7 @@ SurfelStateSampler::SurfelStateSampler(const ElevationStateSpace* space, std::sh
 
 void SurfelStateSampler::sampleUniform(ob::State* state) {
   // The paper's SVSS: an elevated traversable surfel (eq. 7) with a random heading.
-  // A focus draw (a route's tube) heads along the route: OMPL's SE2 metric counts heading differences, so tree
+  // A guide draw (RouteGuide) heads along the route: OMPL's SE2 metric counts heading differences, so tree
   // states along a corridor then stay nearer one another than to states behind its walls.
   double heading = 0.0;
   const std::uint32_t i = dist_->draw(rng_.uniform01(), &heading);

@@ -79,6 +79,11 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
     }
     std::swap(prev, cur);
   }
+  if (ok && guide_)  // both ends: planners check a new edge either way round (from the tree or towards it)
+    for (const ob::State* end : {s1, s2}) {
+      const SurfacePoint at = trav_->occupant(end->as<ElevationStateSpace::StateType>()->position());
+      if (at) guide_->reached(at.surfel);
+    }
   if (!ok) {
     last_valid.second = static_cast<double>(k - 1) / n;
     if (last_valid.first) si_->copyState(last_valid.first, prev);

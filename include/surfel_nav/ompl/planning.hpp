@@ -37,10 +37,13 @@ struct PlannerOptions {
   /// Start and goal in different connected regions (Traversability::regions): answered at once, unplanned.
   bool refuse_unreachable = true;
   /// Fraction of the surfel samples drawn from a tube around the shortest route of surfels from the start to the
-  /// goal (Traversability::route), heading along it, for the single-tree planners RRT, RRTstar,
-  /// InformedRRTstar and TRRT: goals at dead ends, behind narrow openings, along strips (0: none).
+  /// goal (Traversability::route), heading along it, in a window just past the tree's progress (RouteGuide), for
+  /// the planners that grow one tree from the start (RRT, RRTstar, InformedRRTstar, TRRT, BITstar): goals at
+  /// dead ends, behind narrow openings, along strips, up spiral ramps (0: none).
   double guide_sampling_fraction = 0.3;
-  double guide_radius_m = 1.0;    ///< the tube's radius (3-D, around each surfel of the route)
+  double guide_radius_m = 1.0;  ///< the tube's radius (3-D, around each surfel of the route)
+  double guide_window_m = 4.0;  ///< how far past the tree's progress along the route the guide draws
+  double range_m = 0.0;
   double snap_tolerance_m = 1.0;  ///< start/goal must be within this of a traversable surface
   double goal_tolerance_m = 0.2;  ///< exact solution: goal gap under this (the paper's 0.2 m)
   /// ... and heading within +- this of the goal's [deg]; 180: any heading (the paper's goal).
@@ -129,6 +132,10 @@ public:
   /// (PlanResult::unreachable) is answered without planning, in milliseconds.
   /// @throws PlanningError for a start or goal that cannot be snapped.
   PlanResult plan(const Eigen::Vector4d& start, const Eigen::Vector4d& goal);
+
+  /// Applies the options' settings of the planner itself (PlannerOptions::range_m) to `planner`, allocated on
+  /// simpleSetup()'s space information (allocatePlanner), as plan() does before it solves.
+  void configurePlanner(ompl::base::Planner& planner) const;
 
   const std::shared_ptr<ompl::geometric::SimpleSetup>& simpleSetup() const { return ss_; }
   const std::shared_ptr<ElevationStateSpace>& space() const { return space_; }

@@ -20,6 +20,9 @@ public:
   explicit SurfelCostObjective(const ompl::base::SpaceInformationPtr& si);
   ompl::base::Cost stateCost(const ompl::base::State* s) const override;
   ompl::base::Cost motionCost(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  /// Rejection sampling from the problem's sampler (see problemInformedSampler).
+  ompl::base::InformedSamplerPtr allocInformedStateSampler(const ompl::base::ProblemDefinitionPtr& pdef,
+                                                           unsigned int max_calls) const override;
 
 private:
   const ElevationStateSpace* space_;
@@ -34,6 +37,13 @@ enum class ObjectiveKind : std::uint8_t {
 };
 SURFEL_NAV_OMPL_EXPORT std::string toString(ObjectiveKind k);
 SURFEL_NAV_OMPL_EXPORT ObjectiveKind parseObjective(const std::string& name);  ///< "length", "cost", "combined"
+
+/// @brief Informed sampling (BIT*, Informed RRT*) by rejection, drawing from the problem's sampler: the space's
+/// allocStateSampler(), which follows setStateSamplerAllocator (SurfelPlanner: uniform, a region, a route
+/// guide). OMPL 1.5's RejectionInfSampler draws from allocDefaultStateSampler() instead, so these planners would
+/// sample every traversable surfel whatever the problem chose. Every objective of makeObjective uses it.
+SURFEL_NAV_OMPL_EXPORT ompl::base::InformedSamplerPtr problemInformedSampler(
+    const ompl::base::ProblemDefinitionPtr& pdef, unsigned int max_calls);
 
 /// @brief Allocates the objective; `cost_weight` scales SCOO in the combined objective (per cost unit).
 SURFEL_NAV_OMPL_EXPORT ompl::base::OptimizationObjectivePtr makeObjective(const ompl::base::SpaceInformationPtr& si,

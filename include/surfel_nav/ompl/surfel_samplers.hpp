@@ -10,6 +10,7 @@
 
 #include "surfel_nav/ompl/elevation_state_space.hpp"
 #include "surfel_nav/ompl/export.hpp"
+#include "surfel_nav/ompl/route_guide.hpp"
 
 namespace surfel_nav {
 
@@ -19,16 +20,15 @@ namespace surfel_nav {
 class SURFEL_NAV_OMPL_EXPORT SurfelDistribution {
 public:
   SurfelDistribution(const Traversability& trav, bool cost_weighted, std::int32_t region);
-  /// This distribution with a fraction `fraction` of its draws made uniformly among `focus` (surfels it
-  /// allows, e.g. a tube around a route to a goal in a pocket), each with the heading `headings[k]` [rad] (the
-  /// route's direction; empty: random headings); no focus when `focus` is empty.
-  std::shared_ptr<const SurfelDistribution> withFocus(std::vector<std::uint32_t> focus, double fraction,
-                                                      std::vector<float> headings = {}) const;
-  /// Surfels drawn by the focus (empty when unfocused).
-  const std::vector<std::uint32_t>& focus() const { return focus_; }
+  /// This distribution with a fraction `fraction` of its draws made by `guide` (the window of a tube around a
+  /// route to the goal that follows the tree: RouteGuide), each heading along the route; unguided when `guide`
+  /// is null or empty.
+  std::shared_ptr<const SurfelDistribution> withGuide(std::shared_ptr<const RouteGuide> guide, double fraction) const;
+  /// The guide drawing a fraction of the samples (null when unguided).
+  const std::shared_ptr<const RouteGuide>& guide() const { return guide_; }
   bool empty() const { return members_.empty(); }
   std::size_t size() const { return members_.size(); }
-  /// Draws a surfel index from u in [0, 1); `heading` (optional) is set to the focus' heading of a focus draw,
+  /// Draws a surfel index from u in [0, 1); `heading` (optional) is set to the route's heading of a guide draw,
   /// NaN otherwise.
   std::uint32_t draw(double u, double* heading = nullptr) const;
   const std::vector<std::uint32_t>& members() const { return members_; }
@@ -41,9 +41,8 @@ private:
   std::int32_t region_;
   std::vector<std::uint32_t> members_;
   std::vector<double> cdf_;  // empty for the uniform distribution
-  std::vector<std::uint32_t> focus_;
-  std::vector<float> focus_heading_;
-  double focus_fraction_ = 0.0;
+  std::shared_ptr<const RouteGuide> guide_;
+  double guide_fraction_ = 0.0;
 };
 
 /// @brief StateSampler on the elevated traversable surfels with a uniform random heading (used by RRT*,

@@ -10,6 +10,7 @@
 
 #include "surfel_nav/ompl/elevation_state_space.hpp"
 #include "surfel_nav/ompl/export.hpp"
+#include "surfel_nav/ompl/route_guide.hpp"
 
 namespace surfel_nav {
 
@@ -48,10 +49,15 @@ public:
   unsigned int steps(const ompl::base::State* s1, const ompl::base::State* s2) const;
   /// Largest z change allowed between consecutive checked states.
   double maxStepBetweenChecks() const { return trav_->maxStepBetweenChecks(); }
+  /// Reports the end of every valid motion to `guide` (RouteGuide::reached; null: to none). Each valid motion
+  /// of a tree grown from the start ends in that tree, so the guide learns how far along its route the tree
+  /// is. Set between solves, not during one.
+  void reportProgressTo(std::shared_ptr<const RouteGuide> guide) { guide_ = std::move(guide); }
 
 private:
   const ElevationStateSpace* space_;
   const Traversability* trav_;
+  std::shared_ptr<const RouteGuide> guide_;
 };
 
 }  // namespace surfel_nav
