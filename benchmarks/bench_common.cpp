@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
 #include "bench_common.hpp"
+#include "terrain.hpp"
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/config.h>
@@ -68,8 +69,15 @@ void addMapOptions(CLI::App& app, MapOptions& opt, bool required) {
   auto* scene = app.add_option("--scene", opt.scene,
                                "Built-in synthetic scene (flat, ramp_gentle, ramp_steep, hills, "
                                "pit, bridge, pier, tunnel, rough_patch, rocks)");
+  auto* terrain = app.add_option("--terrain", opt.terrain_m,
+                                 "Synthetic terrain (the hills of bench_map_build) over SIDE x SIDE m [m]")
+                      ->check(CLI::PositiveNumber);
+  app.add_option("--terrain-spacing", opt.terrain_spacing_m, "Point spacing of --terrain [m]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cloud->excludes(scene);
   scene->excludes(cloud);
+  terrain->excludes(cloud)->excludes(scene);
   if (required) {
     // CLI11 2.1 has no "one of" group helper that reads well in --help; check in loadMap instead.
   }
@@ -150,9 +158,19 @@ nlohmann::json LoadedMap::describe() const {
 }
 
 LoadedMap loadMap(const MapOptions& opt) {
-  if (opt.cloud.empty() == opt.scene.empty()) throw ParameterError("give exactly one of --cloud FILE or --scene NAME");
+  if (static_cast<int>(!opt.cloud.empty()) + static_cast<int>(!opt.scene.empty()) +
+          static_cast<int>(opt.terrain_m > 0.0) !=
+      1)
+    throw ParameterError("give exactly one of --cloud FILE, --scene NAME or --terrain SIDE");
   LoadedMap m;
-  if (!opt.scene.empty()) {
+  if (opt.terrain_m > 0.0) {
+    std::ostringstream name, source;
+    name << "terrain_" << opt.terrain_m << "m";
+    source << "terrain:" << opt.terrain_m << ":" << opt.terrain_spacing_m;
+    m.name = name.str();
+    m.source = source.str();
+    m.points = makeTerrainSquare(opt.terrain_m, opt.terrain_spacing_m, opt.scene_seed);
+  } else if (!opt.scene.empty()) {
     Scene s = makeScene(opt.scene, opt.scene_seed);
     m.name = s.name;
     m.source = "scene:" + s.name;
@@ -220,6 +238,10 @@ nlohmann::json ProblemSet::toJson() const {
                              {"distance_m", p.distance_m},
                              {"verify_time_s", p.verify_time_s},
                              {"verify_length_m", p.verify_length_m}});
+  j["unreachable"] = nlohmann::json::array();
+  for (const Problem& p : unreachable)
+    j["unreachable"].push_back(
+        {{"name", p.name}, {"start", vec(p.start)}, {"goal", vec(p.goal)}, {"distance_m", p.distance_m}});
   return j;
 }
 
@@ -255,6 +277,14 @@ ProblemSet ProblemSet::fromJson(const nlohmann::json& j) {
     q.verify_time_s = p.value("verify_time_s", 0.0);
     q.verify_length_m = p.value("verify_length_m", 0.0);
     s.problems.push_back(q);
+  }
+  for (const auto& p : j.value("unreachable", nlohmann::json::array())) {
+    Problem q;
+    q.name = p.at("name");
+    q.start = vec4(p.at("start"));
+    q.goal = vec4(p.at("goal"));
+    q.distance_m = p.at("distance_m");
+    s.unreachable.push_back(q);
   }
   return s;
 }
@@ -427,6 +457,23 @@ ProblemSet generateProblems(const LoadedMap& m, const ProblemOptions& opt) {
     set.problems.push_back(p);
     std::fprintf(stderr, "  problem %zu/%zu: %.1f m, verified in %.2f s (path %.1f m)\n", set.problems.size(),
                  opt.count, p.distance_m, p.verify_time_s, p.verify_length_m);
+  }
+  // The set's unreachable queries: a start on the largest region, a goal on traversable ground of any other
+  // region (a wall's top, a closed yard, a fragment of a scan), as many as the problems, when there is such
+  // ground.
+  std::vector<std::uint32_t> in_largest, elsewhere;
+  for (std::uint32_t i : cand) (regions[i] == largest ? in_largest : elsewhere).push_back(i);
+  for (std::size_t k = 0; k < opt.count && !elsewhere.empty(); ++k) {
+    const std::uint32_t a = in_largest[std::uniform_int_distribution<std::size_t>(0, in_largest.size() - 1)(rng)];
+    const std::uint32_t b = elsewhere[std::uniform_int_distribution<std::size_t>(0, elsewhere.size() - 1)(rng)];
+    Problem u;
+    u.start << m.map->elevatedPosition(a), yaw(rng);
+    u.goal << m.map->elevatedPosition(b), yaw(rng);
+    u.distance_m = (u.goal.head<3>() - u.start.head<3>()).norm();
+    char name[40];
+    std::snprintf(name, sizeof(name), "unreachable_%03zu", k);
+    u.name = name;
+    set.unreachable.push_back(u);
   }
   set.generation_s = since(t0);
   if (set.problems.size() < opt.count)

@@ -34,16 +34,18 @@ namespace bench {
 
 /// Command-line choice of the map: a cloud file or a built-in scene, and the map parameters.
 struct MapOptions {
-  std::string cloud;             ///< --cloud FILE (PCD / PLY)
-  std::string scene;             ///< --scene NAME
-  double voxel_m = 0.0;          ///< --voxel: d_s; 0 = automatic from the cloud's density
-  double radius_m = 0.0;         ///< --radius: r_s; 0 = automatic
-  double robot_height_m = 0.0;   ///< --robot-height: > 0 sets the height and turns the body check on
-  int threads = 0;               ///< --threads: map build threads (0 = all cores)
-  std::uint64_t scene_seed = 1;  ///< seed of the scene's noise (not of the planners)
+  std::string cloud;               ///< --cloud FILE (PCD / PLY)
+  std::string scene;               ///< --scene NAME
+  double terrain_m = 0.0;          ///< --terrain SIDE: the synthetic terrain over SIDE x SIDE m (terrain.hpp)
+  double terrain_spacing_m = 0.5;  ///< --terrain-spacing
+  double voxel_m = 0.0;            ///< --voxel: d_s; 0 = automatic from the cloud's density
+  double radius_m = 0.0;           ///< --radius: r_s; 0 = automatic
+  double robot_height_m = 0.0;     ///< --robot-height: > 0 sets the height and turns the body check on
+  int threads = 0;                 ///< --threads: map build threads (0 = all cores)
+  std::uint64_t scene_seed = 1;    ///< seed of the scene's noise (not of the planners)
 };
 
-/// Adds --cloud / --scene (one of them required unless `required` is false), --voxel, --radius,
+/// Adds --cloud / --scene / --terrain (one of them required unless `required` is false), --voxel, --radius,
 /// --robot-height and --threads.
 void addMapOptions(CLI::App& app, MapOptions& opt, bool required = true);
 
@@ -129,6 +131,9 @@ struct ProblemSet {
   std::size_t rejected_verify = 0;  ///< no exact solution within the verification time
   double generation_s = 0.0;
   std::vector<Problem> problems;
+  /// Start on the largest connected region, goal on traversable ground of another (`count` of them when the
+  /// map has such ground): queries the planner must refuse at once (bench_planners times the refusals).
+  std::vector<Problem> unreachable;
 
   nlohmann::json toJson() const;
   static ProblemSet fromJson(const nlohmann::json& j);

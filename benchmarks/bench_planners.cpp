@@ -135,25 +135,6 @@ std::vector<std::string> splitList(const std::string& s) {
   return out;
 }
 
-/// The canonical spelling of `name`; throws ParameterError unless `name` is one of plannerNames() (same normalisation as the library).
-std::string checkPlannerName(const std::string& name) {
-  const auto norm = [](const std::string& s) {
-    std::string out;
-    for (char c : s) {
-      if (c == '*')
-        out += "star";
-      else if (c != '_' && c != '-' && c != ' ')
-        out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    }
-    return out;
-  };
-  for (const std::string& known : plannerNames())
-    if (norm(known) == norm(name)) return known;
-  std::string msg = "unknown planner '" + name + "'; known planners:";
-  for (const std::string& known : plannerNames()) msg += " " + known;
-  throw ParameterError(msg);
-}
-
 std::string fmtBudget(double b) {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%g", b);
@@ -438,6 +419,39 @@ std::vector<RunResult> runConfigInChildren(const Experiment& e, const Config& c,
   return runs;
 }
 
+/// The set's unreachable queries through SurfelPlanner::plan() with the query options (issue 11: answered in
+/// under 50 ms once the map is built). The planner's construction, which computes the regions once, is timed
+/// apart from the answers.
+nlohmann::json timeUnreachable(const LoadedMap& m, const PlannerOptions& options, const std::vector<Problem>& queries) {
+  nlohmann::json j;
+  j["queries"] = queries.size();
+  if (queries.empty()) return j;
+  const auto t0 = Clock::now();
+  SurfelPlanner planner(m.map, m.robot, options);
+  j["planner_construction_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::vector<double> answers;
+  std::size_t refused = 0, planned = 0, snap_refused = 0;
+  for (const Problem& q : queries) {
+    const auto t = Clock::now();
+    try {
+      const PlanResult r = planner.plan(q.start, q.goal);
+      (r.unreachable ? refused : planned) += 1;
+    } catch (const PlanningError&) {
+      ++snap_refused;  // a start or goal the planner cannot stand on: refused too, also without planning
+    }
+    answers.push_back(std::chrono::duration<double>(Clock::now() - t).count());
+  }
+  j["refused_unreachable"] = refused;
+  j["refused_snap"] = snap_refused;
+  j["planned"] = planned;
+  j["median_answer_s"] = median(answers);
+  j["max_answer_s"] = *std::max_element(answers.begin(), answers.end());
+  std::fprintf(stderr,
+               "unreachable: %zu queries, %zu refused as unreachable, %zu at the snap, %zu planned; max %.4f s\n",
+               queries.size(), refused, snap_refused, planned, j["max_answer_s"].get<double>());
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -459,7 +473,7 @@ int main(int argc, char** argv) {
   addMapOptions(app, map_opt);
   addProblemOptions(app, prob_opt, problems_file);
   app.add_option("--planners", planners_arg, "Comma-separated OMPL planners")->capture_default_str();
-  app.add_option("--samplers", samplers_arg, "surfel, uniform or both")->capture_default_str();
+  app.add_option("--samplers", samplers_arg, "surfel, uniform (comma-separated)")->capture_default_str();
   app.add_option("--models", models_arg, "se2, dubins, reeds_shepp (comma-separated)")->capture_default_str();
   app.add_option("--budgets", budgets_arg, "Comma-separated time budgets per problem [s]")->capture_default_str();
   app.add_option("--time", time_s, "One time budget per problem [s] (overrides --budgets)");
@@ -499,7 +513,7 @@ int main(int argc, char** argv) {
     }
     std::vector<MotionModel> models;
     for (const std::string& m : splitList(models_arg)) models.push_back(parseMotionModel(m));
-    for (std::string& p : planner_names) p = checkPlannerName(p);
+    for (std::string& p : planner_names) p = canonicalPlannerName(p);  // throws for an unknown name
     if (budgets.empty() || planner_names.empty() || samplers.empty() || models.empty())
       throw ParameterError("nothing to benchmark: empty --planners, --samplers, --models or --budgets");
     for (const double b : budgets)
@@ -513,6 +527,7 @@ int main(int argc, char** argv) {
         loadOrGenerateProblems(m, prob_opt, problems_file, out_dir + "/problems_" + slug(m.name) + ".json");
     if (generate_only) return 0;
     if (problems.problems.empty()) throw PlanningError("no problem to benchmark");
+    const nlohmann::json unreachable = timeUnreachable(m, query_options, problems.unreachable);
     const std::size_t n = problems.problems.size();
 
     std::vector<std::pair<Config, std::vector<RunResult>>> results;
@@ -596,6 +611,7 @@ int main(int argc, char** argv) {
     pj["median_distance_m"] = median(d);
     out["problems"] = pj;
     out["problem_class"] = problems.options.problem_class;
+    out["unreachable"] = unreachable;
     out["exact_gap_m"] = kExactGap;
     out["query_setup"] = {{"guide_sampling_fraction", query_options.guide_sampling_fraction},
                           {"guide_radius_m", query_options.guide_radius_m},

@@ -174,18 +174,34 @@ class Report:
         self.add()
         runs = [load(f) for f in sorted(glob.glob(os.path.join(self.results, "hard", "planners_*_hard_*.json")))]
         budgets = sorted({c["time_budget_s"] for j in runs for c in j.get("configurations", [])})
+        models = sorted({r.get("model", "se2") for r in summary})
         self.add("`scripts/bench-hard`: per class and map, problems generated and verified by RRTConnect (10 s, its "
-                 "first solution; candidates it cannot solve are dropped, so the set holds problems RRTConnect can solve), saved and reloaded; SE2, budget " + ", ".join("%g s" % b for b in budgets) +
+                 "first solution; candidates it cannot solve are dropped, so the set holds problems RRTConnect can "
+                 "solve), saved and reloaded; " + ", ".join(m.upper() if m == "se2" else m for m in models) +
+                 ", budget " + ", ".join("%g s" % b for b in budgets) +
                  "; exact: within 0.2 m of the goal. Every configuration sets its problems up as `SurfelPlanner::plan()` "
-                 "does (regions, the route guide for surfel sampling, `SurfelGoal`). Uniform sampling has no route "
-                 "guide. The `long` class has no map yet.")
+                 "does (regions, `SurfelGoal`, and for surfel sampling with RRT* and BIT* the route guide, whose "
+                 "window follows the tree along the route). Uniform sampling has no route guide; BIT*'s uniform rows "
+                 "are uniform since the informed sampler draws from the problem's sampler (before, they sampled the "
+                 "surfels too).")
         self.add()
         for j in runs:
             p = j.get("problems", {})
             confs = j.get("configurations", [])
-            self.add("- `%s` on `%s`: %d problems, median start-goal distance %s m" %
-                     (j.get("problem_class", "?"), confs[0]["map"] if confs else "?",
-                      confs[0]["problems"] if confs else 0, fmt(p.get("median_distance_m"), 1)))
+            line = "- `%s` on `%s`: %d problems, median start-goal distance %s m" % (
+                j.get("problem_class", "?"), confs[0]["map"] if confs else "?",
+                confs[0]["problems"] if confs else 0, fmt(p.get("median_distance_m"), 1))
+            u = j.get("unreachable")
+            if u and u.get("queries"):
+                line += ("; %d unreachable queries (start and goal in different regions): %d refused as unreachable, "
+                         "%d at the snap, %d planned, answered in at most %s ms (median %s ms) after a planner "
+                         "construction of %s s" % (
+                             u["queries"], u["refused_unreachable"], u["refused_snap"], u["planned"],
+                             fmt(1000 * u["max_answer_s"], 2), fmt(1000 * u["median_answer_s"], 2),
+                             fmt(u["planner_construction_s"], 2)))
+            elif u is not None:
+                line += "; no unreachable query (one region)"
+            self.add(line)
         for f in sorted(glob.glob(os.path.join(self.results, "hard", "problems_*.json"))):
             ps = load(f)
             if not ps.get("problems"):
@@ -199,15 +215,15 @@ class Report:
         self.add()
         rows = {}
         for r in summary:
-            rows[(r["class"], r["planner"], r["sampler"])] = r
+            rows[(r["class"], r.get("model", "se2"), r["planner"], r["sampler"])] = r
         out = []
-        for cls, planner in sorted({(r["class"], r["planner"]) for r in summary}):
-            s, u = rows.get((cls, planner, "surfel")), rows.get((cls, planner, "uniform"))
+        for cls, model, planner in sorted({(r["class"], r.get("model", "se2"), r["planner"]) for r in summary}):
+            s, u = rows.get((cls, model, planner, "surfel")), rows.get((cls, model, planner, "uniform"))
             f = lambda r: "%d/%d" % (r["exact"], r["problems"]) if r else "-"
             ratio = ("%.2f" % (s["exact"] / u["exact"]) if s and u and u["exact"] else
-                     ("no uniform success" if s and s["exact"] else "-"))
-            out.append([cls, planner, f(s), f(u), ratio])
-        self.add(table(["class", "planner", "surfel exact", "uniform exact", "surfel / uniform"], out))
+                     ("no uniform success" if s and s["exact"] and u else "-"))
+            out.append([cls, model, planner, f(s), f(u), ratio])
+        self.add(table(["class", "model", "planner", "surfel exact", "uniform exact", "surfel / uniform"], out))
         self.add()
 
     def commands(self):

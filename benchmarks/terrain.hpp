@@ -112,5 +112,23 @@ inline std::vector<Eigen::Vector3d> makeTerrain(std::size_t n_points, std::uint6
   return pts;
 }
 
+/// @brief The terrain over a square of side `side_m` from the origin, a point every `spacing_m`, at cell centres,
+/// with makeTerrain()'s noise: a map large enough for long problems (the hard set's `long` class, at least 400 m
+/// x 400 m) at a spacing such maps are kept at.
+inline std::vector<Eigen::Vector3d> makeTerrainSquare(double side_m, double spacing_m, std::uint64_t seed) {
+  const auto n = static_cast<std::size_t>(std::ceil(side_m / spacing_m));
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(n * n);
+  std::mt19937_64 rng(seed);
+  double noise[2] = {0.0, 0.0};
+  for (std::size_t i = 0; i < n * n; ++i) {
+    if (i % 2 == 0) detail::boxMuller(rng, &noise[0], &noise[1]);
+    const double x = (static_cast<double>(i % n) + 0.5) * spacing_m;
+    const double y = (static_cast<double>(i / n) + 0.5) * spacing_m;
+    pts.emplace_back(x, y, terrainHeight(x, y) + kTerrainNoiseSigma * noise[i % 2]);
+  }
+  return pts;
+}
+
 }  // namespace bench
 }  // namespace surfel_nav

@@ -24,14 +24,7 @@ const bool kSeeded = [] {
   return true;
 }();
 
-std::shared_ptr<const SurfelMap> sceneMap(const std::string& name) {
-  static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const SurfelMap>> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  auto& m = cache[name];
-  if (!m) m = std::make_shared<const SurfelMap>(SurfelMap::build(makeScene(name).points));
-  return m;
-}
+using test::sceneMap;
 
 const SceneQuery& query(const std::string& scene, const std::string& name) {
   static std::map<std::string, Scene> scenes;

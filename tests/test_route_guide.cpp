@@ -21,6 +21,7 @@
 #include "surfel_nav/ompl/surfel_cost_objective.hpp"
 #include "surfel_nav/ompl/surfel_validity.hpp"
 #include "surfel_nav/scenes/scenes.hpp"
+#include "test_util.hpp"
 
 namespace surfel_nav {
 namespace {
@@ -33,10 +34,7 @@ const bool kQuiet = [] {
   return true;
 }();
 
-std::shared_ptr<const SurfelMap> flatMap() {
-  static const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(makeScene("flat").points));
-  return map;
-}
+std::shared_ptr<const SurfelMap> flatMap() { return test::sceneMap("flat"); }
 
 /// The surfels of a straight route along y = 0 from x = -15 to x = 15 on the flat scene, one per 0.2 m.
 std::vector<std::uint32_t> straightRoute(const SurfelMap& map) {
@@ -135,10 +133,9 @@ TEST(RouteGuide, TheMotionValidatorReportsValidMotionsToTheQuerysGuide) {
 /// With the guide each seed arrives well inside the budget (measured 0.03-0.6 s on the hard set's spiral
 /// problems; 0/5 without it and with the earlier whole-tube guide).
 TEST(Spiral, RrtStarClimbsTheHelixWithTheRouteGuide) {
-  const Scene scene = makeScene("spiral");
-  const SceneQuery q = scene.queries.at(0);
+  const SceneQuery q = makeScene("spiral").queries.at(0);
   ASSERT_EQ(q.name, "ground_to_top_deck");
-  const auto map = std::make_shared<const SurfelMap>(SurfelMap::build(scene.points));
+  const auto map = test::sceneMap("spiral");
   int exact = 0;
   for (int run = 0; run < 3; ++run) {  // three runs of OMPL's random numbers, one after the other
     PlannerOptions opt;

@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <exception>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <random>
 #include <string>
 #include <type_traits>
@@ -21,8 +23,19 @@
 #include "surfel_nav/map/robot_model.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
 #include "surfel_nav/map/traversability.hpp"
+#include "surfel_nav/scenes/scenes.hpp"
 
 namespace surfel_nav::test {
+
+/// The map of built-in scene `name` (default parameters), built once per test process and shared.
+inline std::shared_ptr<const SurfelMap> sceneMap(const std::string& name) {
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const SurfelMap>> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& m = cache[name];
+  if (!m) m = std::make_shared<const SurfelMap>(SurfelMap::build(makeScene(name).points));
+  return m;
+}
 
 /// Gaussian noise from mt19937_64 via Box-Muller: identical on every standard library.
 class Noise {

@@ -100,25 +100,6 @@ unsigned int Traversability::motionSteps(double planar_m, double dz_m) const {
   return std::max(1u, static_cast<unsigned int>(std::ceil(len / robot_.motion_resolution_m)));
 }
 
-bool Traversability::straightMotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const {
-  const Eigen::Vector2d d = (b - a).head<2>();
-  const double yaw = d.norm() > 0.0 ? std::atan2(d.y(), d.x()) : 0.0;
-  const unsigned int n = motionSteps(d.norm(), b.z() - a.z());
-  // The ends as they are, the states between them as ElevationStateSpace::interpolate puts them.
-  if (!stateValidity(a, yaw)) return false;
-  double prev_z = a.z();
-  for (unsigned int k = 1; k <= n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    Eigen::Vector3d p = b;
-    if (k < n)
-      p = {a.x() + t * d.x(), a.y() + t * d.y(),
-           followSurface(a.x() + t * d.x(), a.y() + t * d.y(), a.z() + t * (b.z() - a.z()))};
-    if (std::abs(p.z() - prev_z) > max_step_between_checks_ || !stateValidity(p, yaw)) return false;
-    prev_z = p.z();
-  }
-  return true;
-}
-
 double Traversability::costAt(const Eigen::Vector3d& p) const {
   const SurfacePoint s = occupant(p);
   return s ? cost_[s.surfel] : robot_.critics.max_cost;

@@ -97,10 +97,6 @@ public:
   /// Number of checked states of a motion of planar length `planar_m` and height change `dz_m`:
   /// ceil(max(planar, |dz|) / motion_resolution), at least 1.
   unsigned int motionSteps(double planar_m, double dz_m) const;
-  /// Whether the straight drive from a to b (heading along the line, z following the surface) passes the rule
-  /// every motion is checked by: each of its motionSteps() states valid, consecutive ones at most
-  /// maxStepBetweenChecks() apart in z. What SurfelMotionValidator decides for that motion in any model.
-  bool straightMotionValid(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   /// @}
 
   /// Connected region of each traversable surfel (-1 for non-traversable ones), by the motion rule: surfels i
