@@ -46,6 +46,24 @@ if(SURFEL_NAV_BUILD_TESTS)
   add_test(NAME bench_planners_smoke
            COMMAND bench_planners --scene flat --problems 2 --min-distance 10 --max-distance 25 --verify-time 2
                    --time 0.2 --planners RRTConnect,PRMstar --models se2,dubins --out ${_smoke}/planners)
+  # One per class of the hard set (scripts/bench-hard): the generator must find problems of each class, and
+  # unreachable queries where the map has them (bench_planners exits 1 on an empty set).
+  add_test(NAME bench_planners_multilevel_smoke
+           COMMAND bench_planners --scene car_park --class multilevel --problems 2 --min-distance 10 --max-distance 80
+                   --verify-planner RRTConnect --verify-time 5 --time 0.2 --planners RRTstar,RRTConnect --models se2
+                   --out ${_smoke}/multilevel)
+  add_test(NAME bench_planners_pocket_smoke
+           COMMAND bench_planners --scene pockets --class pocket --problems 2 --min-distance 5 --max-distance 60
+                   --verify-planner RRTConnect --verify-time 5 --time 0.2 --planners RRTstar,RRTConnect --models se2
+                   --out ${_smoke}/pocket)
+  add_test(NAME bench_planners_scan_smoke
+           COMMAND bench_planners --scene lidar_scan --class scan --problems 2 --min-distance 5 --max-distance 30
+                   --verify-planner RRTConnect --verify-time 5 --time 0.2 --planners RRTstar,RRTConnect --models se2
+                   --out ${_smoke}/scan)
+  add_test(NAME bench_planners_long_smoke
+           COMMAND bench_planners --terrain 260 --class long --problems 2 --min-distance 150 --max-distance 200
+                   --verify-planner RRTConnect --verify-time 5 --time 0.2 --planners RRTstar,RRTConnect --models se2
+                   --out ${_smoke}/long)
   add_test(NAME bench_objectives_smoke
            COMMAND bench_objectives --scene rough_patch --problems 2 --min-distance 10 --max-distance 25
                    --verify-time 2 --time 0.2 --out ${_smoke}/objectives)
@@ -54,6 +72,7 @@ if(SURFEL_NAV_BUILD_TESTS)
                    --time 0.2 --out ${_smoke}/baselines)
   add_test(NAME bench_micro_smoke
            COMMAND bench_micro --points 20000 --repetitions 1 --min-time 0.01 --json ${_smoke}/micro.json)
-  set_tests_properties(bench_planners_smoke bench_objectives_smoke bench_baselines_smoke bench_micro_smoke
-                       PROPERTIES TIMEOUT 120 LABELS benchmark)
+  set_tests_properties(bench_planners_smoke bench_planners_multilevel_smoke bench_planners_pocket_smoke
+                       bench_planners_scan_smoke bench_planners_long_smoke bench_objectives_smoke
+                       bench_baselines_smoke bench_micro_smoke PROPERTIES TIMEOUT 120 LABELS benchmark)
 endif()

@@ -48,7 +48,8 @@ using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPt
 /// The planners the route guide is for: single trees grown from the start, which cannot reach into a pocket
 /// whose far side they reach first, nor climb a spiral ramp whose upper turns are nearest to the turns below.
 /// Measured (5 s, SE2): RRT* 5/5 pocket goals in 0.08 s with the guide against 1/5 without; 5/5 on the spiral in
-/// 0.6 s against 0/5. BIT* found its car-park solutions sooner with it (4/5 either way). SST lost successes
+/// 0.6 s against 0/5. BIT* found its car-park solutions sooner with it (4/5 either way), but it does not get BIT*
+/// up the spiral (0/5 either way: its tree stops on the first turn of the ramp). SST lost successes
 /// with an earlier guide (14/16 against 16/16 on the flat scene); the bidirectional and roadmap planners, and
 /// RRTConnect, whose goal tree would move the guide's progress, do not use it.
 bool usesRouteGuide(const std::string& planner) {
