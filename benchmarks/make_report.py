@@ -188,8 +188,10 @@ class Report:
         for j in runs:
             p = j.get("problems", {})
             confs = j.get("configurations", [])
-            line = "- `%s` on `%s`: %d problems, median start-goal distance %s m" % (
+            qs = j.get("query_setup", {})
+            line = "- `%s` on `%s` (%s, goal heading tolerance %s deg): %d problems, median start-goal distance %s m" % (
                 j.get("problem_class", "?"), confs[0]["map"] if confs else "?",
+                ", ".join(sorted({c["model"] for c in confs})), fmt(qs.get("goal_heading_tolerance_deg"), 0),
                 confs[0]["problems"] if confs else 0, fmt(p.get("median_distance_m"), 1))
             u = j.get("unreachable")
             if u and u.get("queries"):
@@ -248,7 +250,9 @@ class Report:
         for path in sorted(glob.glob(os.path.join(self.results, "*", "*.json"))):
             d = load(path)
             if isinstance(d, dict) and "command" in d and "benchmark" in d:
-                cmds.append(d["command"].replace(self.root + "/", ""))
+                # Paths relative to the repository: its own files, and ../shared beside it for the real clouds.
+                cmds.append(d["command"].replace(self.root + "/", "").replace(
+                    os.path.dirname(os.path.abspath(self.root)) + "/", "../"))
         if cmds:
             self.add("The exact invocations behind the numbers above (from the JSON files):")
             self.add()
