@@ -58,6 +58,9 @@ bool shareRegion(const Traversability& trav, const Eigen::Vector3d& a, const Eig
 
 class EveryScene : public ::testing::TestWithParam<std::string> {};
 
+/// RRT iterations per scene query in MotionsTheValidatorAcceptsStayInTheirRegion.
+constexpr std::size_t kTreeIterations = 1000;
+
 TEST_P(EveryScene, MotionsTheValidatorAcceptsStayInTheirRegion) {
   const std::string name = GetParam();
   const Scene scene = makeScene(name);
@@ -90,7 +93,12 @@ TEST_P(EveryScene, MotionsTheValidatorAcceptsStayInTheirRegion) {
     rrt->setRange(3.0);
     ss.setPlanner(rrt);
     ss.setup();
-    ss.solve(0.3);
+    // A fixed number of iterations, not a time budget: the tree is the same under a sanitizer or on a busy
+    // machine (a 0.3 s budget left 43 vertices on the tunnel under ASan). The timed bound only guards a hang.
+    std::size_t iterations = 0;
+    ss.solve(ob::plannerOrTerminationCondition(
+        ob::PlannerTerminationCondition([&iterations] { return ++iterations > kTreeIterations; }),
+        ob::timedPlannerTerminationCondition(120.0)));
     ob::PlannerData data(ss.getSpaceInformation());
     rrt->getPlannerData(data);
     for (unsigned int v = 0; v < data.numVertices(); ++v) {
@@ -105,6 +113,7 @@ TEST_P(EveryScene, MotionsTheValidatorAcceptsStayInTheirRegion) {
     }
   }
   EXPECT_GT(vertices, 50u) << name << ": the trees must have grown to test anything";
+  RecordProperty("tree_vertices", static_cast<int>(vertices));
 }
 
 TEST_P(EveryScene, SolvableQueriesShareARegion) {
