@@ -173,8 +173,8 @@ TEST(InformedSampling, DrawsFromTheProblemsSampler) {
     SurfelPlanner planner(flatMap(), RobotModel{}, opt);
     planner.prepare({-15.0, 0.0, 0.0, 0.0}, {15.0, 0.0, 0.0, 0.0});
     const auto& ss = planner.simpleSetup();
-    const ob::InformedSamplerPtr informed = ss->getOptimizationObjective()->allocInformedStateSampler(
-        ss->getProblemDefinition(), 100);
+    const ob::InformedSamplerPtr informed =
+        ss->getOptimizationObjective()->allocInformedStateSampler(ss->getProblemDefinition(), 100);
     ob::ScopedState<ElevationStateSpace> s(planner.space());
     const double layer = flatMap()->params().elevation_m;
     int on_layer = 0;
@@ -187,6 +187,38 @@ TEST(InformedSampling, DrawsFromTheProblemsSampler) {
     else
       EXPECT_LT(on_layer, 100) << "uniform over the bounds' height";
   }
+}
+
+// BIT* asks its informed sampler for states in [lower bound, max) each batch, the lower bound being the space's
+// distance from the start to the goal state. Our heuristic (distance from the start + the goal region's 3-D gap)
+// is below that bound between start and goal, where a goal heading opposite the start's makes the space's
+// distance 0.5 pi longer: applying the bound rejected every sample between them (the spiral's ramp under its
+// goal, where BIT* stopped). Samples between start and goal must come as often as without the bound.
+TEST(InformedSampling, BitStarsLowerBoundDoesNotEmptyTheRegionBetweenStartAndGoal) {
+  PlannerOptions opt;
+  opt.planner = "BITstar";
+  opt.guide_sampling_fraction = 0.0;  // plain surfel sampling: the count below is the area's share
+  SurfelPlanner planner(flatMap(), RobotModel{}, opt);
+  const PreparedQuery q = planner.prepare({-15.0, 0.0, 0.0, 0.0}, {15.0, 0.0, 0.0, M_PI});
+  const auto& ss = planner.simpleSetup();
+  const ob::InformedSamplerPtr informed =
+      ss->getOptimizationObjective()->allocInformedStateSampler(ss->getProblemDefinition(), 100);
+  ob::ScopedState<ElevationStateSpace> start(planner.space()), goal(planner.space()), s(planner.space());
+  start->setXYZYaw(q.start.pose[0], q.start.pose[1], q.start.pose[2], q.start.pose[3]);
+  goal->setXYZYaw(q.goal.pose[0], q.goal.pose[1], q.goal.pose[2], q.goal.pose[3]);
+  const ob::Cost bound(planner.space()->distance(start.get(), goal.get()));
+  const ob::Cost none(std::numeric_limits<double>::infinity());
+  const auto between = [&](bool with_bound) {
+    int n = 0;
+    for (int k = 0; k < 400; ++k) {
+      EXPECT_TRUE(with_bound ? informed->sampleUniform(s.get(), bound, none) : informed->sampleUniform(s.get(), none));
+      n += std::abs(s->getX()) < 14.0 && std::abs(s->getY()) < 2.0;
+    }
+    return n;
+  };
+  const int plain = between(false), bounded = between(true);
+  EXPECT_GT(plain, 10) << "the band is about 7 % of the flat scene";
+  EXPECT_GT(bounded, plain / 2) << "with BIT*'s lower bound: " << bounded << ", without: " << plain;
 }
 
 }  // namespace

@@ -17,27 +17,32 @@ namespace {
 
 /// Rejection sampling of states whose heuristic solution cost through them is under the bound, drawn from the
 /// problem's sampler (problemInformedSampler).
+///
+/// The lower bound of the (min, max) form is not applied. BIT* asks each batch for [its lower bound on any
+/// solution, max), that bound being the space's distance from the start to a goal state (xy + |dz| + heading
+/// term), while the heuristic here is OMPL's: the distance from the start plus the objective's cost to go, the
+/// goal region's 3-D gap. Between start and goal that sum falls below BIT*'s bound, so honouring it rejected
+/// exactly the samples BIT* needs: on the spiral every sample of the ramp under the goal (BIT* stopped at the
+/// first turn, 0 of 5 problems). Ignoring it only over-samples the inner part of the informed set when BIT*
+/// samples in slices (use_just_in_time_sampling).
 class ProblemRejectionSampler : public ob::InformedSampler {
 public:
   ProblemRejectionSampler(const ob::ProblemDefinitionPtr& pdef, unsigned int max_calls)
       : ob::InformedSampler(pdef, max_calls), base_(space_->allocStateSampler()) {}
-  bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override {
-    return sampleBetween(state, nullptr, max_cost);
-  }
-  bool sampleUniform(ob::State* state, const ob::Cost& min_cost, const ob::Cost& max_cost) override {
-    return sampleBetween(state, &min_cost, max_cost);
+  bool sampleUniform(ob::State* state, const ob::Cost& max_cost) override { return sampleUnder(state, max_cost); }
+  bool sampleUniform(ob::State* state, const ob::Cost& /*min_cost*/, const ob::Cost& max_cost) override {
+    return sampleUnder(state, max_cost);
   }
   bool hasInformedMeasure() const override { return false; }
   double getInformedMeasure(const ob::Cost&) const override { return space_->getMeasure(); }
   double getInformedMeasure(const ob::Cost&, const ob::Cost&) const override { return space_->getMeasure(); }
 
 private:
-  /// min_cost <= f(state) < max_cost, in at most numIters_ draws.
-  bool sampleBetween(ob::State* state, const ob::Cost* min_cost, const ob::Cost& max_cost) {
+  /// f(state) < max_cost, in at most numIters_ draws.
+  bool sampleUnder(ob::State* state, const ob::Cost& max_cost) {
     for (unsigned int k = 0; k < numIters_; ++k) {
       base_->sampleUniform(state);
-      const ob::Cost f = heuristicSolnCost(state);
-      if (opt_->isCostBetterThan(f, max_cost) && (!min_cost || !opt_->isCostBetterThan(f, *min_cost))) return true;
+      if (opt_->isCostBetterThan(heuristicSolnCost(state), max_cost)) return true;
     }
     return false;
   }
