@@ -82,7 +82,6 @@ class Report:
 
     def header(self):
         prov = {e: self.provenance(e) for e in ("planners", "objectives", "baselines", "micro", "map_build")}
-        any_prov = next((p for p in prov.values() if p), None)
         machine = None
         for path in sorted(glob.glob(os.path.join(self.results, "*", "*.json"))):
             d = load(path)
@@ -94,26 +93,45 @@ class Report:
                  f"({datetime.date.today().isoformat()}). Do not edit by hand: every number below is read from those "
                  "files, and the verdicts on the paper's claims are computed from them by the rules given with them.")
         self.add()
-        full = bool(any_prov and any_prov.get("full"))
-        self.add("## Configuration" + ("" if full else ": REDUCED, not the paper's"))
+        # Each experiment records its own configuration (scripts/bench-env): the planner experiment may have run the
+        # paper's full configuration while the others ran the reduced one.
+        def first(exp):
+            ps = self.provenances(exp)
+            return ps[0] if ps else None
+        pp, po, pb = first("planners"), first("objectives"), first("baselines")
+        fulls = {e: bool(p and p.get("full")) for e, p in (("planners", pp), ("objectives", po), ("baselines", pb)) if p}
+        if fulls and all(fulls.values()):
+            self.add("## Configuration: the paper's (full)")
+        elif fulls.get("planners"):
+            self.add("## Configuration: the paper's (full) for the planner experiment, REDUCED for the others")
+        else:
+            self.add("## Configuration: REDUCED, not the paper's")
         self.add()
-        if any_prov:
-            p = any_prov
-            if not full:
+        if pp or po or pb:
+            if not any(fulls.values()):
                 self.add(f"This run is a **reduced** configuration, chosen to fit about half an hour of CPU on a shared "
                          f"2-core machine; the paper's experiment (and `BENCH_FULL=1 scripts/bench-all`) is much larger:")
                 self.add()
+            elif fulls.get("planners") and not all(fulls.values()):
+                self.add("Section 1 is the paper's **full configuration** (`BENCH_FULL=1 scripts/bench-planners`, with "
+                         "the overrides the rows name); sections 2 and 3 are the **reduced** one, on the 10-problem sets "
+                         "of `benchmarks/results/problems/problems_NAME.json` (the full sets are `problems_NAME_full.json`).")
+                self.add()
+            na = lambda p, f: f(p) if p else "–"
+            label = lambda p: " (full)" if p and p.get("full") else " (reduced)" if p else ""
             rows = [
-                ["random problems per map", p["problems"], f"{PAPER['problems']}"],
-                ["verification run (PRM*, surfel sampling, stops at its first exact solution)", f"{p['verify_time_s']} s",
-                 f"{PAPER['verify_s']} s (5 min; our full default 60 s)"],
-                ["time budgets per problem", p["budgets"].replace(",", " s, ") + " s", "1 s, 5 s"],
-                ["motion models of RRT*, PRM*", p["models"], "not stated"],
-                ["RRTConnect, BIT*, LazyPRM* (beyond the paper)", f"models {p['extra_models']}, budgets {p['extra_budgets']} s", "–"],
-                ["objective comparison: time per plan", f"{p['objective_time_s']} s", "not stated"],
-                ["baselines: time per plan; random problems on the scenes without their own problem set",
-                 f"{p['baseline_time_s']} s; {p['baseline_problems']}", "–"],
-                ["seed", p["seed"], "–"],
+                ["random problems per map" + label(pp), na(pp, lambda p: p["problems"]), f"{PAPER['problems']}"],
+                ["verification run (PRM*, surfel sampling, stops at its first exact solution)",
+                 na(pp, lambda p: f"{p['verify_time_s']} s"), f"{PAPER['verify_s']} s (5 min; our full default 60 s)"],
+                ["time budgets per problem", na(pp, lambda p: p["budgets"].replace(",", " s, ") + " s"), "1 s, 5 s"],
+                ["motion models of RRT*, PRM*", na(pp, lambda p: p["models"]), "not stated"],
+                ["RRTConnect, BIT*, LazyPRM* (beyond the paper)",
+                 na(pp, lambda p: f"models {p['extra_models']}, budgets {p['extra_budgets']} s"), "–"],
+                ["objective comparison" + label(po) + ": time per plan", na(po, lambda p: f"{p['objective_time_s']} s"),
+                 "not stated"],
+                ["baselines" + label(pb) + ": time per plan; random problems on the scenes without their own problem set",
+                 na(pb, lambda p: f"{p['baseline_time_s']} s; {p['baseline_problems']}"), "–"],
+                ["seed", (pp or po or pb)["seed"], "–"],
             ]
             self.add(table(["", "this run", "paper"], rows))
             self.add()
@@ -617,7 +635,8 @@ class Report:
         if cells:
             n = next(iter(pd.values()))[0]["problems"]["count"]
             rows.append([f"PRM* guided by SVSS solves all {PAPER['problems']} random problems",
-                         "; ".join(cells) + f" (SE2, largest budget; {n} problems per map, not 100)",
+                         "; ".join(cells) + f" (SE2, largest budget; {n} problems per map" +
+                         (", as in the paper)" if n == PAPER["problems"] else ", not 100)"),
                          ("reproduced on these problems" if all_ok else "not reproduced") +
                          " (rule: every problem solved exactly)"])
         # 3. SCOO keeps length with lower cost.
@@ -694,12 +713,18 @@ class Report:
         if rows:
             self.add("Notes on reading these verdicts:")
             self.add()
-            self.add("- The problem sets are small (see the configuration) and, on these maps, easy: every SE2 configuration "
-                     "of either sampler solves (nearly) all of them, which leaves no room for a 5× gain. A likely reason, "
-                     "not tested separately: this library's interpolation puts every intermediate state on the surface "
-                     "under it, so a tree extended towards a uniform sample floating above the terrain still grows along "
-                     "the surface, and uniform sampling loses less than in the paper's implementation (whose z is not "
-                     "terrain-following).")
+            se2 = [c for runs in getattr(self, "planner_data", {}).values() for d in runs for c in d["configurations"]
+                   if c["model"] == "se2" and c["problems"]]
+            if se2:
+                worst = min(c["exact"] / c["problems"] for c in se2)
+                sizes = sorted({c["problems"] for c in se2})
+                self.add(f"- The random problems ({'/'.join(str(n) for n in sizes)} per map) are easy on these maps: "
+                         f"every SE2 configuration of either sampler solves at least {100 * worst:.0f} % of them, which "
+                         "leaves little room for a 5× gain; section 6 has the hard set, where the samplers differ. A "
+                         "likely reason, not tested separately: this library's interpolation puts every intermediate state "
+                         "on the surface under it, so a tree extended towards a uniform sample floating above the terrain "
+                         "still grows along the surface, and uniform sampling loses less than in the paper's "
+                         "implementation (whose z is not terrain-following).")
             self.add("- Dubins: *exact* needs the path's end within 0.2 m of the goal in the space's distance, which for "
                      "Dubins includes turning to the goal's heading; that is why exact rates are low and approximate ones "
                      "(3-D gap < 10 m) higher. Crashed runs (a benchmark child process that died; listed under each table) count as failures.")

@@ -6,9 +6,11 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <string>
 
 #include "surfel_nav/ompl/planning.hpp"
 #include "surfel_nav/scenes/scenes.hpp"
@@ -226,6 +228,33 @@ TEST(Planning, AwkwardQueriesGiveClearResults) {
   RobotModel other;
   other.elevation_m = 0.5;
   EXPECT_THROW(SurfelPlanner(map, other, PlannerOptions{}), ParameterError);
+}
+
+// range_m = 0: the RRT family extends at most 20 d_s at once (OMPL's fifth of the extent where shorter), the
+// other planners keep OMPL's choice; a range given is applied to every planner with a range.
+TEST(Planning, TreePlannersExtendAtMostTwentyVoxelsByDefault) {
+  const auto map = sceneMap("flat");
+  const auto rangeOf = [&](const std::string& name, double range_m) {
+    PlannerOptions opt;
+    opt.planner = name;
+    opt.range_m = range_m;
+    SurfelPlanner planner(map, RobotModel{}, opt);
+    const ompl::base::PlannerPtr p = allocatePlanner(planner.simpleSetup()->getSpaceInformation(), name);
+    planner.configurePlanner(*p);
+    std::string value;
+    return p->params().getParam("range", value) ? std::stod(value) : -1.0;
+  };
+  const double voxel = map->params().sampling_voxel_m;
+  const auto si = SurfelPlanner(map, RobotModel{}, PlannerOptions{}).simpleSetup()->getSpaceInformation();
+  const double automatic = std::min(20.0 * voxel, 0.2 * si->getMaximumExtent());
+  ASSERT_LT(20.0 * voxel, 0.2 * si->getMaximumExtent()) << "the flat scene is larger than 20 m across";
+  for (const char* rrt : {"RRTConnect", "RRTstar", "RRT", "InformedRRTstar"}) {
+    EXPECT_NEAR(rangeOf(rrt, 0.0), automatic, 1e-6) << rrt;
+    EXPECT_NEAR(rangeOf(rrt, 7.0), 7.0, 1e-6) << rrt;
+  }
+  EXPECT_NEAR(rangeOf("KPIECE1", 0.0), 0.0, 1e-9) << "not the RRT family: OMPL sets it up itself";
+  EXPECT_NEAR(rangeOf("KPIECE1", 7.0), 7.0, 1e-6);
+  EXPECT_LT(rangeOf("PRMstar", 0.0), 0.0) << "PRM* has no range";
 }
 
 TEST(Planning, ThreadedPlannersRunOnTheSameMap) {

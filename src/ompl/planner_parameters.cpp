@@ -69,7 +69,8 @@ const std::vector<ParameterInfo>& plannerParameterTable() {
                       "how far past the tree's furthest point along the chain the tube's samples reach"));
     t.push_back(entry("planner.range_m", K::Real, "m", 0.0, false,
                       "longest motion a tree planner adds at once (OMPL's `range`, for RRT, RRTConnect, RRTstar, "
-                      "...); 0: OMPL's own choice, a fifth of the map's extent"));
+                      "...); 0: automatic, for the RRT family 20 d_s (or a fifth of the map's extent, OMPL's choice, "
+                      "where shorter), for the others OMPL's choice"));
     t.push_back(entry("planner.snap_tolerance_m", K::Real, "m", 0.0, true,
                       "how far the start and goal may be from traversable ground"));
     t.push_back(entry("planner.goal_tolerance_m", K::Real, "m", 0.0, true,

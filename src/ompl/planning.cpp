@@ -43,6 +43,9 @@ namespace og = ompl::geometric;
 namespace surfel_nav {
 namespace {
 
+/// PlannerOptions::range_m = 0 for the RRT family: the longest motion added at once, in map voxels (d_s).
+constexpr double kAutoRangeVoxels = 20.0;
+
 using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
 
 /// The planners the route guide is for: single trees grown from the start, which cannot reach into a pocket
@@ -255,8 +258,18 @@ void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint
 }
 
 void SurfelPlanner::configurePlanner(ob::Planner& planner) const {
-  if (options_.range_m > 0.0 && planner.params().hasParam("range"))
-    planner.params().setParam("range", std::to_string(options_.range_m));
+  if (!planner.params().hasParam("range")) return;
+  double range = options_.range_m;
+  if (!(range > 0.0)) {
+    // Automatic: the RRT family extends at most kAutoRangeVoxels d_s at once, or OMPL's fifth of the space's
+    // extent where that is shorter. A terrain-following motion of OMPL's 14.5 m on the spiral rarely stays on
+    // the ramp, and RRTConnect's extensions are all-or-nothing: it solved 2 of 5 hard spiral problems in 5 s,
+    // 5 of 5 with 4 m (and as often or faster on the other hard sets); guided RRT* did not change.
+    if (planner.getName().find("RRT") == std::string::npos) return;  // the other planners: OMPL's choice
+    range = std::min(0.2 * planner.getSpaceInformation()->getMaximumExtent(),
+                     kAutoRangeVoxels * trav_->map().params().sampling_voxel_m);
+  }
+  planner.params().setParam("range", std::to_string(range));
 }
 
 SnappedPose SurfelPlanner::snap(const Eigen::Vector4d& pose, const char* what) const {

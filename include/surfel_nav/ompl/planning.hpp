@@ -43,6 +43,9 @@ struct PlannerOptions {
   double guide_sampling_fraction = 0.3;
   double guide_radius_m = 1.0;  ///< the tube's radius (3-D, around each surfel of the route)
   double guide_window_m = 4.0;  ///< how far past the tree's progress along the route the guide draws
+  /// Longest motion a tree planner adds at once (OMPL's `range`) [m]. 0: automatic, for the RRT family (RRT,
+  /// RRTConnect, RRTstar, InformedRRTstar, TRRT, ...) 20 d_s (4 m at the published 0.2 m) or OMPL's fifth of
+  /// the space's extent where that is shorter; the other planners keep OMPL's choice.
   double range_m = 0.0;
   double snap_tolerance_m = 1.0;  ///< start/goal must be within this of a traversable surface
   double goal_tolerance_m = 0.2;  ///< exact solution: goal gap under this (the paper's 0.2 m)
