@@ -152,7 +152,8 @@ class Report:
             for exp in prov:
                 for p in self.provenances(exp):
                     rows.append([f"{p['experiment']}: run at", f"{p['date']}, commit {p['commit']} with "
-                                 f"{p['uncommitted_files']} uncommitted files in the tree, load average {p['load_average']}"])
+                                 f"{p['uncommitted_files']} uncommitted files in the tree, load average {p['load_average']}" +
+                                 (f" ({p['note']})" if p.get("note") else "")])
             total_cpu, parts = 0.0, []
             for exp in prov:
                 t = self.timing(exp)
@@ -364,6 +365,12 @@ class Report:
                 if len(crashes) > 12:
                     self.add(f"- … and {len(crashes) - 12} more (all in the JSON files)")
                 self.add()
+                if any("BITstar" in c for c in crashes):
+                    self.add("BIT*'s segmentation faults (reproduced outside the Benchmark, on the same problem, now "
+                             "and then) are in OMPL 1.5.2's `BITstar::bestPathFromGoalToStart`, called from "
+                             "`publishSolution`: the trace of OMPL issue #1317 (BIT*, open in 1.7.0) and of #949 (ABIT*: "
+                             "pruning removed the start and goal of a direct solution; PR #1070).")
+                    self.add()
                 self.add("Where the message names `DubinsStateSpace.cpp`, it is OMPL 1.5.2's own assertion: its `mod2pi` "
                          "snaps an angle within 0.5e-6 rad of 2 pi to 0, which moves the end of a long word by more than "
                          "the 2e-6 its closure assertions allow; Debian builds libompl with assertions on, so the process "
@@ -408,8 +415,12 @@ class Report:
             self.obj_data[name] = d
             self.add(f"### {name}")
             self.add()
+            sec1 = getattr(self, "planner_data", {}).get(name)
+            same = sec1 and sec1[0]["problems"]["count"] == d["problems"]["count"]
+            where = ("section 1" if same else
+                     f"the reduced set (`benchmarks/results/problems/problems_{name}.json`; section 1 has its own)")
             self.add(f"{d['planner']} for {d['time_budget_s']:g} s per problem on the {d['problems']['count']} problems of "
-                     f"section 1, with the length objective, SCOO (the integrated surfel cost, `ObjectiveKind::Cost`) and "
+                     f"{where}, with the length objective, SCOO (the integrated surfel cost, `ObjectiveKind::Cost`) and "
                      f"the combined objective (length + {fmt(d['cost_weight'], 4)} × SCOO). *Planner*: the solution the "
                      "planner returned; *simplified*: the same solution after OMPL's `PathSimplifier` as "
                      "`SurfelPlanner::plan()` applies it by default. Ratios: per problem, against the length objective's "
@@ -713,18 +724,19 @@ class Report:
         if rows:
             self.add("Notes on reading these verdicts:")
             self.add()
-            se2 = [c for runs in getattr(self, "planner_data", {}).values() for d in runs for c in d["configurations"]
-                   if c["model"] == "se2" and c["problems"]]
-            if se2:
-                worst = min(c["exact"] / c["problems"] for c in se2)
-                sizes = sorted({c["problems"] for c in se2})
-                self.add(f"- The random problems ({'/'.join(str(n) for n in sizes)} per map) are easy on these maps: "
-                         f"every SE2 configuration of either sampler solves at least {100 * worst:.0f} % of them, which "
-                         "leaves little room for a 5× gain; section 6 has the hard set, where the samplers differ. A "
-                         "likely reason, not tested separately: this library's interpolation puts every intermediate state "
-                         "on the surface under it, so a tree extended towards a uniform sample floating above the terrain "
-                         "still grows along the surface, and uniform sampling loses less than in the paper's "
-                         "implementation (whose z is not terrain-following).")
+            uni = [c for runs in getattr(self, "planner_data", {}).values() for d in runs for c in d["configurations"]
+                   if c["model"] == "se2" and c["sampler"] == "uniform" and c["problems"]]
+            if uni:
+                worst = min(c["exact"] / c["problems"] for c in uni)
+                sizes = sorted({c["problems"] for c in uni})
+                bound = f"{1.0 / worst:.2f}" if worst > 0 else "∞"
+                self.add(f"- Uniform sampling solves at least {100 * worst:.0f} % of the random problems "
+                         f"({'/'.join(str(n) for n in sizes)} per map) in every SE2 configuration, so surfel / uniform "
+                         f"cannot exceed {bound} on them: the random class cannot show a 5× gain; section 6 has the hard "
+                         "set, built for it. A likely reason, not tested separately: this library's interpolation puts "
+                         "every intermediate state on the surface under it, so a tree extended towards a uniform sample "
+                         "floating above the terrain still grows along the surface, and uniform sampling loses less than "
+                         "in the paper's implementation (whose z is not terrain-following).")
             self.add("- Dubins: *exact* needs the path's end within 0.2 m of the goal in the space's distance, which for "
                      "Dubins includes turning to the goal's heading; that is why exact rates are low and approximate ones "
                      "(3-D gap < 10 m) higher. Crashed runs (a benchmark child process that died; listed under each table) count as failures.")
