@@ -210,14 +210,14 @@ TEST(InformedSampling, BitStarsLowerBoundDoesNotEmptyTheRegionBetweenStartAndGoa
   const ob::Cost none(std::numeric_limits<double>::infinity());
   const auto between = [&](bool with_bound) {
     int n = 0;
-    for (int k = 0; k < 400; ++k) {
+    for (int k = 0; k < 2000; ++k) {  // about 140 in the band: a failure by chance is below 1e-9
       EXPECT_TRUE(with_bound ? informed->sampleUniform(s.get(), bound, none) : informed->sampleUniform(s.get(), none));
       n += std::abs(s->getX()) < 14.0 && std::abs(s->getY()) < 2.0;
     }
     return n;
   };
   const int plain = between(false), bounded = between(true);
-  EXPECT_GT(plain, 10) << "the band is about 7 % of the flat scene";
+  EXPECT_GT(plain, 70) << "the band is about 7 % of the flat scene";
   EXPECT_GT(bounded, plain / 2) << "with BIT*'s lower bound: " << bounded << ", without: " << plain;
 }
 
