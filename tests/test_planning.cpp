@@ -257,6 +257,21 @@ TEST(Planning, TreePlannersExtendAtMostTwentyVoxelsByDefault) {
   EXPECT_LT(rangeOf("PRMstar", 0.0), 0.0) << "PRM* has no range";
 }
 
+// OMPL 1.5.2's BIT* segfaults now and then after pruning a vertex of its solution (OMPL #1317, #949): the
+// planner is configured without graph pruning.
+TEST(Planning, BitStarRunsWithoutGraphPruning) {
+  PlannerOptions opt;
+  opt.planner = "BITstar";
+  SurfelPlanner planner(sceneMap("flat"), RobotModel{}, opt);
+  const ompl::base::PlannerPtr p = allocatePlanner(planner.simpleSetup()->getSpaceInformation(), "BITstar");
+  std::string value;
+  ASSERT_TRUE(p->params().getParam("use_graph_pruning", value));
+  EXPECT_EQ(value, "1") << "OMPL's default";
+  planner.configurePlanner(*p);
+  ASSERT_TRUE(p->params().getParam("use_graph_pruning", value));
+  EXPECT_EQ(value, "0");
+}
+
 TEST(Planning, ThreadedPlannersRunOnTheSameMap) {
   // PRM* grows its roadmap in a second thread; AnytimePathShortening runs planners in parallel threads.
   const SceneQuery& q = query("hills", "southwest_to_northeast");

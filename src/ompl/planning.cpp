@@ -258,6 +258,11 @@ void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint
 }
 
 void SurfelPlanner::configurePlanner(ob::Planner& planner) const {
+  // OMPL 1.5.2's BIT* (and ABIT*) can prune a vertex of its own solution and then segfault in
+  // bestPathFromGoalToStart (OMPL issues #1317, #949): 7 of 40 runs of a lone_star_tls problem at 1 s, none of
+  // 40 with pruning off. Pruning only starts once a solution exists, so this costs no success, only some speed
+  // of the later improvement.
+  if (planner.params().hasParam("use_graph_pruning")) planner.params().setParam("use_graph_pruning", "0");
   if (!planner.params().hasParam("range")) return;
   double range = options_.range_m;
   if (!(range > 0.0)) {

@@ -137,7 +137,8 @@ public:
   PlanResult plan(const Eigen::Vector4d& start, const Eigen::Vector4d& goal);
 
   /// Applies the options' settings of the planner itself (PlannerOptions::range_m) to `planner`, allocated on
-  /// simpleSetup()'s space information (allocatePlanner), as plan() does before it solves.
+  /// simpleSetup()'s space information (allocatePlanner), as plan() does before it solves. It also turns BIT*'s
+  /// graph pruning off (OMPL 1.5.2's BIT* can segfault after pruning a vertex of its solution).
   void configurePlanner(ompl::base::Planner& planner) const;
 
   const std::shared_ptr<ompl::geometric::SimpleSetup>& simpleSetup() const { return ss_; }
