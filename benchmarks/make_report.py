@@ -369,7 +369,8 @@ class Report:
                     self.add("BIT*'s segmentation faults (reproduced outside the Benchmark, on the same problem, now "
                              "and then) are in OMPL 1.5.2's `BITstar::bestPathFromGoalToStart`, called from "
                              "`publishSolution`: the trace of OMPL issue #1317 (BIT*, open in 1.7.0) and of #949 (ABIT*: "
-                             "pruning removed the start and goal of a direct solution; PR #1070).")
+                             "pruning removed the start and goal of a direct solution; PR #1070). `SurfelPlanner::configurePlanner` "
+                             "turns BIT*'s graph pruning off since commit 81f2353, after these runs.")
                     self.add()
                 self.add("Where the message names `DubinsStateSpace.cpp`, it is OMPL 1.5.2's own assertion: its `mod2pi` "
                          "snaps an angle within 0.5e-6 rad of 2 pi to 0, which moves the end of a long word by more than "
