@@ -3,6 +3,7 @@
 // Planning on the synthetic scenes: solved or refused as physics says, paths on the surface, overlaps both
 // ways, SCOO against length, Dubins curvature, every planner, and the awkward queries.
 #include <gtest/gtest.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -12,6 +13,8 @@
 #include <mutex>
 #include <string>
 
+#include "surfel_nav/map/traversability.hpp"
+#include "surfel_nav/ompl/elevation_state_space.hpp"
 #include "surfel_nav/ompl/planning.hpp"
 #include "surfel_nav/scenes/scenes.hpp"
 #include "test_util.hpp"
@@ -245,9 +248,9 @@ TEST(Planning, TreePlannersExtendAtMostTwentyVoxelsByDefault) {
     return p->params().getParam("range", value) ? std::stod(value) : -1.0;
   };
   const double voxel = map->params().sampling_voxel_m;
-  const auto si = SurfelPlanner(map, RobotModel{}, PlannerOptions{}).simpleSetup()->getSpaceInformation();
-  const double automatic = std::min(20.0 * voxel, 0.2 * si->getMaximumExtent());
-  ASSERT_LT(20.0 * voxel, 0.2 * si->getMaximumExtent()) << "the flat scene is larger than 20 m across";
+  const double extent = ElevationStateSpace(std::make_shared<Traversability>(map, RobotModel{})).getMaximumExtent();
+  const double automatic = std::min(20.0 * voxel, 0.2 * extent);
+  ASSERT_LT(20.0 * voxel, 0.2 * extent) << "the flat scene is larger than 20 m across";
   for (const char* rrt : {"RRTConnect", "RRTstar", "RRT", "InformedRRTstar"}) {
     EXPECT_NEAR(rangeOf(rrt, 0.0), automatic, 1e-6) << rrt;
     EXPECT_NEAR(rangeOf(rrt, 7.0), 7.0, 1e-6) << rrt;
@@ -258,16 +261,16 @@ TEST(Planning, TreePlannersExtendAtMostTwentyVoxelsByDefault) {
 }
 
 // OMPL 1.5.2's BIT* segfaults now and then after pruning a vertex of its solution (OMPL #1317, #949): the
-// planner is configured without graph pruning.
+// planner is allocated without graph pruning.
 TEST(Planning, BitStarRunsWithoutGraphPruning) {
   PlannerOptions opt;
   opt.planner = "BITstar";
   SurfelPlanner planner(sceneMap("flat"), RobotModel{}, opt);
-  const ompl::base::PlannerPtr p = allocatePlanner(planner.simpleSetup()->getSpaceInformation(), "BITstar");
+  const ompl::base::SpaceInformationPtr& si = planner.simpleSetup()->getSpaceInformation();
   std::string value;
-  ASSERT_TRUE(p->params().getParam("use_graph_pruning", value));
+  ASSERT_TRUE(ompl::geometric::BITstar(si).params().getParam("use_graph_pruning", value));
   EXPECT_EQ(value, "1") << "OMPL's default";
-  planner.configurePlanner(*p);
+  const ompl::base::PlannerPtr p = allocatePlanner(si, "BITstar");
   ASSERT_TRUE(p->params().getParam("use_graph_pruning", value));
   EXPECT_EQ(value, "0");
 }

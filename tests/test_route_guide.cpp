@@ -129,6 +129,47 @@ TEST(RouteGuide, TheMotionValidatorReportsValidMotionsToTheQuerysGuide) {
   EXPECT_LT(nearStart(), 60) << "the window moved to x = 0";
 }
 
+/// Roadmap planners (PRM, PRM*) grow everywhere at once: their guide draws from the whole tube, and valid motions
+/// do not move it.
+TEST(RouteGuide, RoadmapPlannersDrawFromTheWholeTube) {
+  for (const char* name : {"PRMstar", "RRTstar"}) {
+    PlannerOptions opt;
+    opt.planner = name;
+    SurfelPlanner planner(flatMap(), RobotModel{}, opt);
+    const PreparedQuery q = planner.prepare({-15.0, 0.0, 0.0, 0.0}, {15.0, 0.0, 0.0, 0.0});
+    ASSERT_TRUE(q.reachable);
+    EXPECT_NEAR(q.guide_m, 30.0, 1.0) << name;
+    const ob::SpaceInformationPtr& si = planner.simpleSetup()->getSpaceInformation();
+    const ob::StateSamplerPtr sampler = si->allocStateSampler();
+    ob::ScopedState<ElevationStateSpace> s(planner.space());
+    // Draws in the tube's last 5 m (x in [10, 15], |y| <= 1.3): 5 m of the 30 m tube get a sixth of the guide's
+    // 0.3 x 1200 draws from the whole tube, none from a window at the start; the rest land there in proportion
+    // to the area (about 13 m^2 of the flat scene's).
+    const auto nearGoal = [&] {
+      int n = 0;
+      for (int k = 0; k < 1200; ++k) {
+        sampler->sampleUniform(s.get());
+        n += s->getX() > 10.0 && s->getX() < 15.0 + opt.guide_radius_m + 0.3 && std::abs(s->getY()) <= 1.3;
+      }
+      return n;
+    };
+    const int before = nearGoal();
+    ob::ScopedState<ElevationStateSpace> a(planner.space()), b(planner.space());
+    a->setXYZYaw(-15.0, 0.0, q.start.pose.z(), 0.0);
+    b->setXYZYaw(8.0, 0.0, q.start.pose.z(), 0.0);
+    ASSERT_TRUE(si->checkMotion(a.get(), b.get()));
+    const int after = nearGoal();
+    if (std::string(name) == "PRMstar") {
+      EXPECT_GT(before, 45) << "about 60 guide draws in the last 5 m, plus the uniform ones";
+      EXPECT_GT(after, 45) << "a valid motion does not move the whole tube";
+      EXPECT_LT(after, 120) << "nor does it narrow it to a window";
+    } else {
+      EXPECT_LT(before, 30) << "RRT*'s window is at the start";
+      EXPECT_GT(after, before + 60) << "the window moved to [7, 12]: 2 m of its 5 m in the last 5 m of the tube";
+    }
+  }
+}
+
 /// RRT* from the ground to the top deck of the spiral: 2.5 turns of a ramp, each turn nearest to the one below.
 /// With the guide each seed arrives well inside the budget (measured 0.03-0.6 s on the hard set's spiral
 /// problems; 0/5 without it and with the earlier whole-tube guide).

@@ -58,9 +58,10 @@ const std::vector<ParameterInfo>& plannerParameterTable() {
 
     t.push_back(entry("planner.guide_sampling_fraction", K::Real, "", 0.0, false,
                       "fraction of the surfel samples drawn from a tube around the shortest chain of surfels from "
-                      "the start to the goal, with its heading, just past how far the tree has got along it, for "
+                      "the start to the goal, with its heading: just past how far the tree has got along it for "
                       "the planners that grow one tree from the start (RRT, RRTstar, InformedRRTstar, TRRT, "
-                      "BITstar): reaches goals at dead ends, behind narrow openings, along strips, up spiral ramps"));
+                      "BITstar), the whole tube for the roadmaps (PRM, PRMstar): reaches goals at dead ends, behind "
+                      "narrow openings, along strips, up spiral ramps and between levels"));
     t.back().max = 1.0;
     t.back().max_open = true;
     t.push_back(entry("planner.guide_radius_m", K::Real, "m", 0.0, true,

@@ -48,16 +48,35 @@ constexpr double kAutoRangeVoxels = 20.0;
 
 using PlannerFactory = std::function<ob::PlannerPtr(const ob::SpaceInformationPtr&)>;
 
-/// The planners the route guide is for: single trees grown from the start, which cannot reach into a pocket
-/// whose far side they reach first, nor climb a spiral ramp whose upper turns are nearest to the turns below.
-/// Measured (5 s, SE2): RRT* 5/5 pocket goals in 0.08 s with the guide against 1/5 without; 5/5 on the spiral in
-/// 0.6 s against 0/5. BIT* found its car-park solutions sooner with it (4/5 either way), but it does not get BIT*
-/// up the spiral (0/5 either way: its tree stops on the first turn of the ramp). SST lost successes
-/// with an earlier guide (14/16 against 16/16 on the flat scene); the bidirectional and roadmap planners, and
-/// RRTConnect, whose goal tree would move the guide's progress, do not use it.
-bool usesRouteGuide(const std::string& planner) {
-  return planner == "RRT" || planner == "RRTstar" || planner == "InformedRRTstar" || planner == "TRRT" ||
-         planner == "BITstar";
+/// How a planner uses the route guide (RouteGuide), a tube around the A* chain of surfels from start to goal.
+enum class GuideUse {
+  none,
+  /// Draws just past the tree's progress along the route (SurfelMotionValidator::reportProgressTo). For single
+  /// trees grown from the start, which cannot reach into a pocket whose far side they reach first, nor climb a
+  /// spiral ramp whose upper turns are nearest to the turns below. Measured (5 s, SE2): RRT* 5/5 pocket goals in
+  /// 0.08 s with the guide against 1/5 without; 5/5 on the spiral in 0.6 s against 0/5 (and 0/5 with the whole
+  /// tube). SST lost successes with an earlier guide (14/16 against 16/16 on the flat scene); RRTConnect,
+  /// whose goal tree would move the guide's progress, does not use it.
+  window,
+  /// Draws from the whole tube, there being no tree whose progress could move a window: roadmaps grow
+  /// everywhere at once. Measured on the hard set's multilevel problems (5 each, time to the first solution,
+  /// median): PRM* 0.70 s against 1.80 s on the car park, 1.92 against 3.39 s on the spiral, 0.70 against 3.08 s
+  /// on the gallery; unchanged on the scans and pockets.
+  whole,
+};
+
+GuideUse routeGuideUse(const std::string& planner) {
+  if (planner == "RRT" || planner == "RRTstar" || planner == "InformedRRTstar" || planner == "TRRT" ||
+      planner == "BITstar")
+    return GuideUse::window;
+  if (planner == "PRM" || planner == "PRMstar") return GuideUse::whole;
+  return GuideUse::none;
+}
+
+/// The planners whose automatic range is kAutoRangeVoxels (OMPL's getName()).
+bool isRrtFamily(const std::string& planner) {
+  return planner == "RRT" || planner == "RRTConnect" || planner == "RRTstar" || planner == "InformedRRTstar" ||
+         planner == "TRRT";
 }
 
 template <class P>
@@ -197,7 +216,13 @@ std::string canonicalPlannerName(const std::string& name) {
 ob::PlannerPtr allocatePlanner(const ob::SpaceInformationPtr& si, const std::string& name) {
   const PlannerFactory* f = findPlanner(name);
   if (!f) throw ParameterError(unknownPlanner(name));
-  return (*f)(si);
+  ob::PlannerPtr planner = (*f)(si);
+  // OMPL 1.5.2's BIT* (and ABIT*) can prune a vertex of its own solution and then segfault in
+  // bestPathFromGoalToStart (OMPL issues #1317, #949): 7 of 40 runs of a lone_star_tls problem at 1 s, none of
+  // 40 with pruning off. Pruning only starts once a solution exists, so this costs no success, only some speed
+  // of the later improvement.
+  if (planner->params().hasParam("use_graph_pruning")) planner->params().setParam("use_graph_pruning", "0");
+  return planner;
 }
 
 SurfelPlanner::SurfelPlanner(std::shared_ptr<const SurfelMap> map, const RobotModel& robot,
@@ -246,23 +271,20 @@ void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint
       region < 0 ? unrestricted_
                  : std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
   std::shared_ptr<const RouteGuide> route_guide;
-  if (!guide.empty() && options_.guide_sampling_fraction > 0.0) {
-    route_guide =
-        std::make_shared<const RouteGuide>(trav_->map(), guide, options_.guide_radius_m, options_.guide_window_m,
-                                           [&](std::uint32_t i) { return dist->allows(i); });
+  const GuideUse use = routeGuideUse(options_.planner);
+  if (!guide.empty() && options_.guide_sampling_fraction > 0.0 && use != GuideUse::none) {
+    const double window = use == GuideUse::window ? options_.guide_window_m : std::numeric_limits<double>::infinity();
+    route_guide = std::make_shared<const RouteGuide>(trav_->map(), guide, options_.guide_radius_m, window,
+                                                     [&](std::uint32_t i) { return dist->allows(i); });
     dist = dist->withGuide(route_guide, options_.guide_sampling_fraction);
   }
-  if (motions) motions->reportProgressTo(route_guide);  // the guide's window follows the tree
+  // The guide's window follows the tree; the whole tube stays where it is.
+  if (motions) motions->reportProgressTo(use == GuideUse::window ? route_guide : nullptr);
   space_->setStateSamplerAllocator(surfelStateSamplerAllocator(dist));
   si->setValidStateSamplerAllocator(surfelValidStateSamplerAllocator(dist));
 }
 
 void SurfelPlanner::configurePlanner(ob::Planner& planner) const {
-  // OMPL 1.5.2's BIT* (and ABIT*) can prune a vertex of its own solution and then segfault in
-  // bestPathFromGoalToStart (OMPL issues #1317, #949): 7 of 40 runs of a lone_star_tls problem at 1 s, none of
-  // 40 with pruning off. Pruning only starts once a solution exists, so this costs no success, only some speed
-  // of the later improvement.
-  if (planner.params().hasParam("use_graph_pruning")) planner.params().setParam("use_graph_pruning", "0");
   if (!planner.params().hasParam("range")) return;
   double range = options_.range_m;
   if (!(range > 0.0)) {
@@ -270,7 +292,7 @@ void SurfelPlanner::configurePlanner(ob::Planner& planner) const {
     // extent where that is shorter. A terrain-following motion of OMPL's 14.5 m on the spiral rarely stays on
     // the ramp, and RRTConnect's extensions are all-or-nothing: it solved 2 of 5 hard spiral problems in 5 s,
     // 5 of 5 with 4 m (and as often or faster on the other hard sets); guided RRT* did not change.
-    if (planner.getName().find("RRT") == std::string::npos) return;  // the other planners: OMPL's choice
+    if (!isRrtFamily(planner.getName())) return;  // the other planners: OMPL's choice
     range = std::min(0.2 * planner.getSpaceInformation()->getMaximumExtent(),
                      kAutoRangeVoxels * trav_->map().params().sampling_voxel_m);
   }
@@ -420,7 +442,8 @@ PreparedQuery SurfelPlanner::prepare(const Eigen::Vector4d& start, const Eigen::
     if (!shared.empty() && options_.restrict_to_start_region) q.region = shared.front();
   }
   std::vector<std::uint32_t> guide;
-  if (options_.surfel_sampling && options_.guide_sampling_fraction > 0.0 && usesRouteGuide(options_.planner)) {
+  if (options_.surfel_sampling && options_.guide_sampling_fraction > 0.0 &&
+      routeGuideUse(options_.planner) != GuideUse::none) {
     const SurfacePoint a = trav_->occupant(q.start.pose.head<3>()), b = trav_->occupant(q.goal.pose.head<3>());
     if (a && b) guide = trav_->route(a.surfel, b.surfel);
     if (!guide.empty()) {

@@ -29,7 +29,8 @@ class SURFEL_NAV_OMPL_EXPORT RouteGuide {
 public:
   /// @param route   surfel indices from the start's to the goal's (non-empty).
   /// @param radius_m the tube's radius (3-D, around each surfel of the route).
-  /// @param window_m how far past the progress the draws reach along the route.
+  /// @param window_m how far past the progress the draws reach along the route; infinity: the whole tube (for
+  ///        roadmap planners, whose progress nobody reports).
   /// @param allows  which surfels the tube may hold (the sampled region).
   RouteGuide(const SurfelMap& map, const std::vector<std::uint32_t>& route, double radius_m, double window_m,
              const std::function<bool(std::uint32_t)>& allows);
