@@ -37,8 +37,22 @@ surfel_nav_bench(bench_objectives bench_objectives.cpp)
 surfel_nav_bench(bench_baselines bench_baselines.cpp)
 
 find_package(benchmark REQUIRED)
-surfel_nav_bench(bench_micro bench_micro.cpp terrain.hpp)
-target_link_libraries(bench_micro PRIVATE benchmark::benchmark)
+surfel_nav_bench(bench_micro bench_micro.cpp micro_reference.cpp micro_reference.hpp terrain.hpp)
+target_include_directories(bench_micro PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(bench_micro PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(bench_micro PRIVATE benchmark::benchmark ${PCL_LIBRARIES})
+# The published approach's validity check (FCL against an OctoMap): benchmark-only dependencies (Debian
+# libfcl-dev, liboctomap-dev; scripts/install-deps installs them). Without them bench_micro leaves it out.
+find_package(fcl QUIET)
+find_package(octomap QUIET)
+if(fcl_FOUND AND octomap_FOUND)
+  target_include_directories(bench_micro PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(bench_micro PRIVATE fcl ${OCTOMAP_LIBRARIES})
+  target_compile_definitions(bench_micro PRIVATE SURFEL_NAV_HAVE_FCL_OCTOMAP=1)
+else()
+  target_compile_definitions(bench_micro PRIVATE SURFEL_NAV_HAVE_FCL_OCTOMAP=0)
+  message(STATUS "bench_micro: FCL or OctoMap not found, its reference_fcl_octomap benchmark is left out")
+endif()
 
 if(SURFEL_NAV_BUILD_TESTS)
   # Each planning benchmark on a tiny problem: a small scene, 2 problems, 0.2 s per plan, a short verification.

@@ -3,9 +3,13 @@
 
 // bench_micro: Google Benchmark micro-benchmarks of the planning primitives on a 1 M-point terrain map
 // (benchmarks/terrain.hpp, d_s 0.2 m, r_s 0.6 m): state validity check, motion check (per metre), surfel
-// sampling and the nearest-surface query. Targets: a validity check under 1 us median, a sample under
-// 0.5 us. Our own options are translated into Google Benchmark's; any --benchmark_* option passes through.
-// --json FILE writes Google Benchmark's JSON plus the medians and the targets' verdicts.
+// sampling and the nearest-surface query, and in the same run the published approach's queries
+// (micro_reference.hpp): the robot box against an OctoMap of the same cloud with FCL
+// (ValidityCheck/reference_fcl_octomap) and PCL's KdTreeFLANN::radiusSearch over the surfels
+// (SurfelMap/reference_kdtree_radius). Targets (issue 13): validity <= 300 ns, uniform-state validity <= 150 ns,
+// surfaceNear <= 250 ns, motion check <= 3 us per metre, validity >= 50x the FCL/OctoMap reference. Our own
+// options are translated into Google Benchmark's; any --benchmark_* option passes through. --json FILE writes
+// Google Benchmark's JSON plus the medians, the ratios to the references and the targets' verdicts.
 
 #include <benchmark/benchmark.h>
 #include <ompl/base/ScopedState.h>
@@ -21,6 +25,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "micro_reference.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
 #include "surfel_nav/ompl/surfel_validity.hpp"
 #include "terrain.hpp"
@@ -37,8 +42,18 @@ constexpr std::size_t kStates = 4096;
 struct Fixture {
   std::shared_ptr<const SurfelMap> map;
   std::unique_ptr<SurfelPlanner> planner;
-  std::vector<ob::State*> valid_states;                    // on traversable surfels (sampled)
-  std::vector<ob::State*> random_states;                   // uniform in the space's bounds (mostly invalid)
+  std::unique_ptr<SurfelPlanner> body_planner;  // RobotModel::check_body: the box the reference tests
+  std::unique_ptr<OctomapBoxChecker> octomap;   // null without FCL and OctoMap
+  std::unique_ptr<KdTreeSurfaceQuery> kdtree;
+  double octomap_resolution_m = 0.0;
+  struct BoxPose {
+    Eigen::Vector3d ground, normal;
+    double yaw;
+  };
+  std::vector<BoxPose> box_poses;         // per valid state: the ground under it and its normal, given to the reference
+  double kdtree_agreement = 0.0;          // fraction of surface_queries where the reference picks surfaceNear's surfel
+  std::vector<ob::State*> valid_states;   // on traversable surfels (sampled)
+  std::vector<ob::State*> random_states;  // uniform in the space's bounds (mostly invalid)
   std::vector<std::pair<ob::State*, ob::State*>> motions;  // valid states 1-5 m apart
   double motion_metres = 0.0;                              // total SE2 length of `motions`
   std::vector<Eigen::Vector3d> surface_queries;            // x, y on the map, z within +-0.3 m of the elevated layer
@@ -49,7 +64,7 @@ Fixture* g_fixture = nullptr;
 
 Fixture& fixture() { return *g_fixture; }
 
-void makeFixture(std::size_t points, std::uint64_t seed) {
+void makeFixture(std::size_t points, std::uint64_t seed, double octomap_resolution_m) {
   auto* f = new Fixture;
   const std::vector<Eigen::Vector3d> cloud = makeTerrain(points, seed);
   SurfelMapParams p;
@@ -59,6 +74,13 @@ void makeFixture(std::size_t points, std::uint64_t seed) {
   f->map = std::make_shared<const SurfelMap>(SurfelMap::build(cloud, p));
   f->build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   f->planner = std::make_unique<SurfelPlanner>(f->map, RobotModel{}, PlannerOptions{});
+  RobotModel body;
+  body.check_body = true;
+  f->body_planner = std::make_unique<SurfelPlanner>(f->map, body, PlannerOptions{});
+  f->body_planner->simpleSetup()->getSpaceInformation()->setup();
+  f->octomap_resolution_m = octomap_resolution_m;
+  if (haveOctomapReference()) f->octomap = std::make_unique<OctomapBoxChecker>(cloud, octomap_resolution_m, body);
+  f->kdtree = std::make_unique<KdTreeSurfaceQuery>(f->map);
   const ob::SpaceInformationPtr& si = f->planner->simpleSetup()->getSpaceInformation();
   si->setup();
   const auto& space = f->planner->space();
@@ -86,6 +108,19 @@ void makeFixture(std::size_t points, std::uint64_t seed) {
     const auto* e = f->valid_states[i]->as<ElevationStateSpace::StateType>();
     f->surface_queries.emplace_back(e->getX() + 0.05 * dz(rng), e->getY() + 0.05 * dz(rng), e->getZ() + dz(rng));
   }
+  // The reference is given the ground and its normal under each state (not timed): it only tests the box.
+  const double elevation = f->map->params().elevation_m;
+  for (ob::State* st : f->valid_states) {
+    const auto* e = st->as<ElevationStateSpace::StateType>();
+    const SurfacePoint o = f->map->occupant(e->position());
+    const Eigen::Vector3d n =
+        o ? Eigen::Vector3d(f->map->surfel(o.surfel).normal.cast<double>()) : Eigen::Vector3d(Eigen::Vector3d::UnitZ());
+    f->box_poses.push_back({e->position() - elevation * n, n, e->getYaw()});
+  }
+  std::size_t agree = 0;
+  for (const Eigen::Vector3d& q : f->surface_queries)
+    agree += f->kdtree->near(q, 0.5) == f->map->surfaceNear(q, 0.5).surfel;
+  f->kdtree_agreement = static_cast<double>(agree) / static_cast<double>(f->surface_queries.size());
   g_fixture = f;
 }
 
@@ -96,6 +131,36 @@ void BM_ValidityCheck_Valid(benchmark::State& state) {
   std::size_t i = 0, ok = 0;
   for (auto _ : state) {
     ok += checker.isValid(f.valid_states[i]);
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(ok);
+  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+}
+
+/// The same states with the body box checked against the cloud's points (RobotModel::check_body): the work the
+/// FCL/OctoMap reference does.
+void BM_ValidityCheck_ValidBody(benchmark::State& state) {
+  Fixture& f = fixture();
+  const ob::StateValidityChecker& checker =
+      *f.body_planner->simpleSetup()->getSpaceInformation()->getStateValidityChecker();
+  std::size_t i = 0, ok = 0;
+  for (auto _ : state) {
+    ok += checker.isValid(f.valid_states[i]);
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(ok);
+  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+}
+
+/// The published approach: the robot box (footprint x [clearance, height] over the ground under the state,
+/// turned to its heading) against an OctoMap of the cloud with fcl::collide.
+void BM_ValidityCheck_ReferenceFclOctomap(benchmark::State& state) {
+  Fixture& f = fixture();
+  using BoxPose = Fixture::BoxPose;
+  std::size_t i = 0, ok = 0;
+  for (auto _ : state) {
+    const BoxPose& b = f.box_poses[i];
+    ok += f.octomap->free(b.ground, b.normal, b.yaw);
     i = (i + 1) % kStates;
   }
   benchmark::DoNotOptimize(ok);
@@ -132,6 +197,32 @@ void BM_MotionCheck(benchmark::State& state) {
   state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
 }
 
+/// The planners' nearest-neighbour searches call the space's distance most of all.
+void BM_Distance(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto& space = f.planner->space();
+  std::size_t i = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    sum += space->distance(f.valid_states[i], f.random_states[i]);
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(sum);
+}
+
+/// The same through OMPL's CompoundStateSpace::distance (what ElevationStateSpace inherited before).
+void BM_DistanceReferenceCompound(benchmark::State& state) {
+  Fixture& f = fixture();
+  const auto& space = f.planner->space();
+  std::size_t i = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    sum += space->ob::CompoundStateSpace::distance(f.valid_states[i], f.random_states[i]);
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(sum);
+}
+
 void BM_SurfelSample(benchmark::State& state) {
   Fixture& f = fixture();
   const auto& space = f.planner->space();
@@ -155,6 +246,19 @@ void BM_SurfaceNear(benchmark::State& state) {
   state.counters["hit_fraction"] = static_cast<double>(hit) / static_cast<double>(state.iterations());
 }
 
+/// The published approach's surface query: PCL's KdTreeFLANN::radiusSearch over the elevated surfel centres,
+/// then surfaceNear()'s rule on the candidates (micro_reference.hpp).
+void BM_SurfaceNearReferenceKdTree(benchmark::State& state) {
+  Fixture& f = fixture();
+  std::size_t i = 0, hit = 0;
+  for (auto _ : state) {
+    hit += f.kdtree->near(f.surface_queries[i], 0.5) != SurfacePoint::kNone;
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(hit);
+  state.counters["hit_fraction"] = static_cast<double>(hit) / static_cast<double>(state.iterations());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,6 +267,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 20260101;
   int repetitions = 5;
   double min_time = 0.2;
+  double octomap_resolution = 0.2;  // d_s of the surfel map
   CLI::App app{
       "Google Benchmark micro-benchmarks on a synthetic terrain map (default 1 M points, d_s 0.2 m, r_s 0.6 m): "
       "validity check, motion check per metre, surfel sampling, nearest-surface query. Targets: validity < 1 us "
@@ -173,6 +278,10 @@ int main(int argc, char** argv) {
   app.add_option("--repetitions", repetitions, "Repetitions of each benchmark (the median is reported)")
       ->capture_default_str();
   app.add_option("--min-time", min_time, "Minimum time per repetition [s]")->capture_default_str();
+  app.add_option("--octomap-resolution", octomap_resolution,
+                 "Leaf size of the reference OctoMap [m] (the cloud's points are its occupied leaves)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.allow_extras();
   CLI11_PARSE(app, argc, argv);
 
@@ -199,14 +308,26 @@ int main(int argc, char** argv) {
   quietOmpl();
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
   std::fprintf(stderr, "bench_micro: building the %zu-point terrain map ...\n", points);
-  makeFixture(points, seed);
-  std::fprintf(stderr, "bench_micro: %zu surfels, built in %.2f s\n", fixture().map->size(), fixture().build_s);
+  makeFixture(points, seed, octomap_resolution);
+  std::fprintf(stderr, "bench_micro: %zu surfels, built in %.2f s; reference OctoMap: %s\n", fixture().map->size(),
+               fixture().build_s,
+               fixture().octomap
+                   ? (std::to_string(fixture().octomap->leaves()) + " leaves of " + std::to_string(octomap_resolution) +
+                      " m, built in " + std::to_string(fixture().octomap->buildSeconds()) + " s")
+                         .c_str()
+                   : "none (built without FCL and OctoMap)");
 
   benchmark::RegisterBenchmark("ValidityCheck/valid_state", BM_ValidityCheck_Valid);
+  benchmark::RegisterBenchmark("ValidityCheck/valid_state_body", BM_ValidityCheck_ValidBody);
+  if (fixture().octomap)
+    benchmark::RegisterBenchmark("ValidityCheck/reference_fcl_octomap", BM_ValidityCheck_ReferenceFclOctomap);
   benchmark::RegisterBenchmark("ValidityCheck/uniform_state", BM_ValidityCheck_UniformState);
   benchmark::RegisterBenchmark("MotionCheck/1-5m", BM_MotionCheck);
   benchmark::RegisterBenchmark("SurfelSampler/sampleUniform", BM_SurfelSample);
+  benchmark::RegisterBenchmark("StateSpace/distance", BM_Distance);
+  benchmark::RegisterBenchmark("StateSpace/reference_compound_distance", BM_DistanceReferenceCompound);
   benchmark::RegisterBenchmark("SurfelMap/surfaceNear", BM_SurfaceNear);
+  benchmark::RegisterBenchmark("SurfelMap/reference_kdtree_radius", BM_SurfaceNearReferenceKdTree);
   benchmark::Initialize(&gargc, gargv.data());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
@@ -245,6 +366,11 @@ int main(int argc, char** argv) {
   out["machine"] = machineJson();
   out["map"] = {{"points", points}, {"surfels", fixture().map->size()}, {"voxel_m", 0.2},
                 {"radius_m", 0.6},  {"build_s", fixture().build_s},     {"seed", seed}};
+  out["references"] = {{"octomap", fixture().octomap ? nlohmann::json{{"resolution_m", octomap_resolution},
+                                                                      {"leaves", fixture().octomap->leaves()},
+                                                                      {"build_s", fixture().octomap->buildSeconds()}}
+                                                     : nlohmann::json(nullptr)},
+                       {"kdtree_agreement", fixture().kdtree_agreement}};
   out["repetitions"] = repetitions;
   out["results"] = medians;
   const auto target = [&](const std::string& name, double limit_ns) {
@@ -266,8 +392,36 @@ int main(int argc, char** argv) {
     }
     return t;
   };
-  out["targets"] = {{"validity_check", target("ValidityCheck/valid_state", 1000.0)},
-                    {"sample", target("SurfelSampler/sampleUniform", 500.0)}};
+  // Reference time / surfel_nav's time, both medians of this run.
+  const auto ratio = [&](const std::string& reference, const std::string& ours) -> nlohmann::json {
+    if (!medians.count(reference) || !medians.count(ours)) return nullptr;
+    return medians[reference]["median_ns"].get<double>() / medians[ours]["median_ns"].get<double>();
+  };
+  out["ratios"] = {
+      {"validity_vs_reference_fcl_octomap", ratio("ValidityCheck/reference_fcl_octomap", "ValidityCheck/valid_state")},
+      {"validity_body_vs_reference_fcl_octomap",
+       ratio("ValidityCheck/reference_fcl_octomap", "ValidityCheck/valid_state_body")},
+      {"surface_near_vs_reference_kdtree", ratio("SurfelMap/reference_kdtree_radius", "SurfelMap/surfaceNear")},
+      {"distance_vs_reference_compound", ratio("StateSpace/reference_compound_distance", "StateSpace/distance")}};
+  const auto perMetre = [&](const std::string& name, double limit_ns) {
+    nlohmann::json t;
+    t["benchmark"] = name;
+    t["target_ns_per_metre"] = limit_ns;
+    const bool have = medians.count(name) && medians[name].contains("median_ns_per_metre");
+    t["median_ns_per_metre"] = have ? medians[name]["median_ns_per_metre"] : nlohmann::json(nullptr);
+    t["met"] = have && medians[name]["median_ns_per_metre"].get<double>() <= limit_ns;
+    return t;
+  };
+  const auto atLeast = [&](const char* key, double limit) {
+    const nlohmann::json& r = out["ratios"][key];
+    return nlohmann::json{{"ratio", r}, {"target", limit}, {"met", r.is_number() && r.get<double>() >= limit}};
+  };
+  out["targets"] = {{"validity_check", target("ValidityCheck/valid_state", 300.0)},
+                    {"validity_check_uniform", target("ValidityCheck/uniform_state", 150.0)},
+                    {"surface_near", target("SurfelMap/surfaceNear", 250.0)},
+                    {"motion_check", perMetre("MotionCheck/1-5m", 3000.0)},
+                    {"sample", target("SurfelSampler/sampleUniform", 500.0)},
+                    {"validity_vs_reference", atLeast("validity_vs_reference_fcl_octomap", 50.0)}};
   out["google_benchmark"] = g;
   writeJson(json_path, out);
   std::remove(gbench_json.c_str());

@@ -592,12 +592,42 @@ class Report:
             self.add()
             self.add(table(["benchmark", f"{m['points']:,} points", f"{small['map']['points']:,} points"], rows))
             self.add()
+        refs = d.get("references")
+        ratios = d.get("ratios")
+        if refs is not None and ratios is not None:
+            octo = refs.get("octomap")
+            self.add("The published approach in the same run (`reference_*`): the robot box (footprint × [clearance, "
+                     "height] over the ground under the state, turned to its heading) tested with FCL against an OctoMap "
+                     "of the same cloud, every point an occupied leaf"
+                     + (f" ({octo['leaves']:,} leaves of {octo['resolution_m']} m, built in {fmt(octo['build_s'], 2)} s)"
+                        if octo else " (not built: FCL or OctoMap missing)")
+                     + "; PCL's `KdTreeFLANN::radiusSearch` over the elevated surfel centres, then `surfaceNear`'s rule "
+                     f"on the candidates (it picks `surfaceNear`'s surfel for {fmt(100 * refs['kdtree_agreement'], 1)} % "
+                     "of the queries); OMPL's `CompoundStateSpace::distance` for the space's distance. "
+                     "`valid_state_body` checks the same box against the cloud's points (`RobotModel::check_body`). "
+                     "Ratios: reference time / surfel_nav's time, medians of this run:")
+            self.add()
+            names = {"validity_vs_reference_fcl_octomap": "validity check (`valid_state`) vs FCL + OctoMap",
+                     "validity_body_vs_reference_fcl_octomap": "validity check with the body box (`valid_state_body`) vs FCL + OctoMap",
+                     "surface_near_vs_reference_kdtree": "`surfaceNear` vs KdTreeFLANN radiusSearch",
+                     "distance_vs_reference_compound": "`distance` vs OMPL's compound distance"}
+            self.add(table(["comparison", "ratio"], [[names.get(k, k), fmt(v, 1, "×") if v is not None else "–"]
+                                                    for k, v in ratios.items()]))
+            self.add()
         rows = []
         self.micro_targets = d["targets"]
         for key, t in d["targets"].items():
-            rows.append([key.replace("_", " "), t["benchmark"], fmt(t["target_ns"], 0, " ns"), fmt(t["median_ns"], 0, " ns"),
-                         fmt(t.get("median_cpu_ns"), 0, " ns"), "met" if t["met"] else "**not met**",
-                         ("met" if t.get("met_cpu") else "**not met**") if "met_cpu" in t else "–"])
+            if "ratio" in t:  # a ratio to a reference
+                rows.append([key.replace("_", " "), "ratio", f"≥ {fmt(t['target'], 0)}×", fmt(t["ratio"], 1, "×"), "–",
+                             "met" if t["met"] else "**not met**", "–"])
+            elif "target_ns_per_metre" in t:
+                rows.append([key.replace("_", " "), t["benchmark"], fmt(t["target_ns_per_metre"] / 1000.0, 1, " µs/m"),
+                             fmt((t["median_ns_per_metre"] or 0) / 1000.0, 2, " µs/m") if t["median_ns_per_metre"] else "–",
+                             "–", "met" if t["met"] else "**not met**", "–"])
+            else:
+                rows.append([key.replace("_", " "), t["benchmark"], fmt(t["target_ns"], 0, " ns"), fmt(t["median_ns"], 0, " ns"),
+                             fmt(t.get("median_cpu_ns"), 0, " ns"), "met" if t["met"] else "**not met**",
+                             ("met" if t.get("met_cpu") else "**not met**") if "met_cpu" in t else "–"])
         self.add(table(["target", "benchmark", "target", "median, real", "median, CPU", "real", "CPU"], rows))
         self.add()
 

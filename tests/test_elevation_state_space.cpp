@@ -242,6 +242,28 @@ TEST(ElevationStateSpace, DistanceAccountsForZ) {
   EXPECT_NEAR(f.si->distance(a.get(), c.get()), 5.0, 1e-9);  // SE2 3-4-5, same heading, same z
 }
 
+/// The SE2 distance is computed directly (ElevationStateSpace::distance) and must be OMPL's compound distance bit
+/// for bit, headings across the +-pi seam included: planners' results stay identical.
+TEST_P(EveryModel, DistanceIsOmplsCompoundDistanceBitForBit) {
+  RobotModel robot;
+  robot.motion_model = GetParam();
+  Fixture f(hillMap(), robot);
+  const auto& space = f.planner.space();
+  ob::StateSamplerPtr uniform = space->allocUniformStateSampler();
+  ob::ScopedState<ElevationStateSpace> a(space), b(space);
+  int seam = 0;
+  for (int k = 0; k < 20000; ++k) {
+    uniform->sampleUniform(a.get());
+    uniform->sampleUniform(b.get());
+    if (k % 4 == 0) b->setXYZYaw(b->getX(), b->getY(), b->getZ(), -a->getYaw());  // across the seam, often
+    seam += std::abs(a->getYaw() - b->getYaw()) > M_PI;
+    const double ours = space->distance(a.get(), b.get());
+    const double ompl = space->ompl::base::CompoundStateSpace::distance(a.get(), b.get());
+    ASSERT_EQ(ours, ompl) << "state pair " << k;
+  }
+  EXPECT_GT(seam, 1000) << "pairs whose headings are nearer across +-pi";
+}
+
 TEST(SurfelSampling, DrawsTraversableSurfelsWithRandomHeadings) {
   Fixture f(deckMap());
   auto sampler = f.planner.space()->allocStateSampler();

@@ -90,6 +90,29 @@ ElevationStateSpace::ElevationStateSpace(std::shared_ptr<const Traversability> t
   addSubspace(se2, 1.0);
   addSubspace(z, 1.0);
   lock();
+  w_se2_ = getSubspaceWeight(0);
+  w_z_ = getSubspaceWeight(1);
+  w_xy_ = se2->getSubspaceWeight(0);
+  w_yaw_ = se2->getSubspaceWeight(1);
+}
+
+double ElevationStateSpace::distance(const ob::State* a, const ob::State* b) const {
+  if (model_ != MotionModel::SE2) return CompoundStateSpace::distance(a, b);
+  // The same operations in the same order as CompoundStateSpace, SE2StateSpace, RealVectorStateSpace and
+  // SO2StateSpace::distance: the same double, so planners stay deterministic with or without this.
+  const auto* sa = a->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
+  const auto* sb = b->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
+  const double dx = sa->getX() - sb->getX(), dy = sa->getY() - sb->getY();
+  double dyaw = std::fabs(sa->getYaw() - sb->getYaw());
+  if (dyaw > M_PI) dyaw = 2.0 * M_PI - dyaw;
+  double se2 = 0.0;
+  se2 += w_xy_ * std::sqrt(dx * dx + dy * dy);
+  se2 += w_yaw_ * dyaw;
+  const double dz = a->as<StateType>()->getZ() - b->as<StateType>()->getZ();
+  double d = 0.0;
+  d += w_se2_ * se2;
+  d += w_z_ * std::sqrt(dz * dz);
+  return d;
 }
 
 ob::State* ElevationStateSpace::allocState() const {

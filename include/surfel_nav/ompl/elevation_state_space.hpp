@@ -56,6 +56,11 @@ public:
   /// Length of the SE2 part of the motion (Dubins / Reeds-Shepp curve length, or straight line) [m].
   double se2Distance(const ompl::base::State* a, const ompl::base::State* b) const;
 
+  /// OMPL's compound distance, w_se2 (w_xy |dxy| + w_yaw |dyaw|) + w_z |dz|, bit for bit; for the SE2 model
+  /// computed directly from the state's components instead of through three levels of virtual calls (the
+  /// planners' nearest-neighbour searches spend most of their time here). Dubins and Reeds-Shepp: OMPL's.
+  double distance(const ompl::base::State* a, const ompl::base::State* b) const override;
+
   /// As the SE2 model's: Dubins is neither a metric nor symmetric (OMPL then avoids GNAT, which can loop
   /// forever on a non-metric distance).
   bool isMetricSpace() const override { return components_[0]->isMetricSpace(); }
@@ -91,6 +96,8 @@ private:
   std::shared_ptr<const Traversability> trav_;
   MotionModel model_;
   std::shared_ptr<const SurfelDistribution> dist_;
+  // Subspace weights of the compound distance, read once (the space is locked): se2, z; the SE2 part's xy, yaw.
+  double w_se2_ = 1.0, w_z_ = 1.0, w_xy_ = 1.0, w_yaw_ = 0.5;
 };
 
 }  // namespace surfel_nav
