@@ -17,6 +17,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
@@ -37,6 +39,26 @@ namespace surfel_nav {
 namespace bench {
 
 namespace {
+/// The repository's root: $SURFEL_NAV_REPO (scripts/bench-env exports it), else the working directory.
+std::filesystem::path repoRoot() {
+  const char* env = std::getenv("SURFEL_NAV_REPO");
+  std::error_code ec;
+  return env && *env ? std::filesystem::path(env) : std::filesystem::current_path(ec);
+}
+
+/// Whether a problems file's map source (a scene, a terrain, or a cloud path relative to the repository, as
+/// writeJson saves it) names the map loaded from `source` (a path as given, relative to the working directory).
+bool sameSource(const std::string& saved, const std::string& source) {
+  if (saved == source) return true;
+  if (saved.find(':') != std::string::npos || source.find(':') != std::string::npos) return false;  // scene:, terrain:
+  std::error_code ec;
+  const std::filesystem::path a =
+      std::filesystem::path(saved).is_absolute() ? std::filesystem::path(saved) : repoRoot() / saved;
+  const std::filesystem::path b = std::filesystem::absolute(source, ec);
+  const std::filesystem::path ca = std::filesystem::weakly_canonical(a, ec),
+                              cb = std::filesystem::weakly_canonical(b, ec);
+  return !ca.empty() && ca == cb;
+}
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDefaultRadius = 0.6;   // r_s of the published configuration
 constexpr double kDefaultVoxel = 0.2;    // d_s of the published configuration
@@ -494,7 +516,8 @@ ProblemSet loadOrGenerateProblems(const LoadedMap& m, const ProblemOptions& opt,
     }
     ProblemSet s = ProblemSet::fromJson(j);
     const double voxel = m.map->params().sampling_voxel_m, radius = m.map->params().neighbor_radius_m;
-    if (s.map_source != m.source || std::abs(s.voxel_m - voxel) > 1e-9 || std::abs(s.radius_m - radius) > 1e-9)
+    if (!sameSource(s.map_source, m.source) || std::abs(s.voxel_m - voxel) > 1e-9 ||
+        std::abs(s.radius_m - radius) > 1e-9)
       throw ParameterError("problems file " + file + " was made for " + s.map_source + " (d_s " +
                            std::to_string(s.voxel_m) + ", r_s " + std::to_string(s.radius_m) + "), not for " +
                            m.source);
@@ -680,7 +703,56 @@ void writeText(const std::string& path, const std::string& text) {
   if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot rename " + tmp + " to " + path);
 }
 
-void writeJson(const std::string& path, const nlohmann::json& j) { writeText(path, j.dump(2) + "\n"); }
+namespace {
+
+/// Each word of `s` that is an absolute path, relative to `root` (results name files relative to the
+/// repository, never by a machine's absolute path: ../shared/data/real/x.pcd, benchmarks/results/...).
+std::string relativeWords(const std::string& s, const std::filesystem::path& root) {
+  std::string out;
+  bool first = true;
+  // An absolute path: "/" and a first component that exists here (not the "/" of "surfel / uniform").
+  const auto isPath = [](const std::string& w) {
+    if (w.size() < 2 || w[0] != '/') return false;
+    std::error_code ec;
+    return std::filesystem::exists(w.substr(0, w.find('/', 1)), ec);
+  };
+  const auto emit = [&](const std::string& w) {
+    std::string r = w;
+    if (isPath(w) && !root.empty()) {
+      const std::string rel = std::filesystem::path(w).lexically_relative(root).generic_string();
+      if (!rel.empty()) r = rel;
+    }
+    if (!first) out += ' ';
+    out += r;
+    first = false;
+  };
+  // Words split on single spaces, so a string keeps its spacing (and a path without spaces is one word).
+  std::size_t b = 0;
+  while (b <= s.size()) {
+    const std::size_t e = std::min(s.find(' ', b), s.size());
+    emit(s.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
+nlohmann::json relativePaths(const nlohmann::json& j, const std::filesystem::path& root) {
+  if (j.is_string()) {
+    const std::string& s = j.get_ref<const std::string&>();
+    return s.find('/') == std::string::npos ? j : nlohmann::json(relativeWords(s, root));
+  }
+  if (j.is_object() || j.is_array()) {
+    nlohmann::json out = j;
+    for (auto it = out.begin(); it != out.end(); ++it) *it = relativePaths(*it, root);
+    return out;
+  }
+  return j;
+}
+}  // namespace
+
+void writeJson(const std::string& path, const nlohmann::json& j) {
+  writeText(path, relativePaths(j, repoRoot()).dump(2) + "\n");
+}
 
 void makeDirs(const std::string& dir) {
   if (dir.empty()) return;

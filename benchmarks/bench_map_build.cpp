@@ -607,10 +607,10 @@ int main(int argc, char** argv) {
     out["machine"] = machine;
     out["results"] = nlohmann::json::array();
     for (const Row& r : rows) out["results"].push_back(rowJson(r));
-    std::ofstream f(opt.json_path);
-    f << out.dump(2) << "\n";
-    if (!f) {
-      std::fprintf(stderr, "cannot write %s\n", opt.json_path.c_str());
+    try {
+      surfel_nav::bench::writeJson(opt.json_path, out);  // paths relative to the repository
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "cannot write %s: %s\n", opt.json_path.c_str(), e.what());
       return 1;
     }
   }

@@ -50,8 +50,12 @@ struct Fixture {
     Eigen::Vector3d ground, normal;
     double yaw;
   };
-  std::vector<BoxPose> box_poses;         // per valid state: the ground under it and its normal, given to the reference
-  double kdtree_agreement = 0.0;          // fraction of surface_queries where the reference picks surfaceNear's surfel
+  std::vector<BoxPose> box_poses;  // per valid state: the ground under it and its normal, given to the reference
+  double kdtree_agreement = 0.0;
+  /// FNV-1a over every answer of the query sets (validity of each state, with and without the body check; each
+  /// motion's validity; surfaceNear's surfel and height): equal digests, identical results (issue 13: a faster
+  /// layout must not change an answer).
+  std::string results_digest;             // fraction of surface_queries where the reference picks surfaceNear's surfel
   std::vector<ob::State*> valid_states;   // on traversable surfels (sampled)
   std::vector<ob::State*> random_states;  // uniform in the space's bounds (mostly invalid)
   std::vector<std::pair<ob::State*, ob::State*>> motions;  // valid states 1-5 m apart
@@ -61,6 +65,8 @@ struct Fixture {
 };
 
 Fixture* g_fixture = nullptr;
+
+std::string digestOfResults(const Fixture& f);
 
 Fixture& fixture() { return *g_fixture; }
 
@@ -122,6 +128,35 @@ void makeFixture(std::size_t points, std::uint64_t seed, double octomap_resoluti
     agree += f->kdtree->near(q, 0.5) == f->map->surfaceNear(q, 0.5).surfel;
   f->kdtree_agreement = static_cast<double>(agree) / static_cast<double>(f->surface_queries.size());
   g_fixture = f;
+  f->results_digest = digestOfResults(*f);
+}
+
+std::string digestOfResults(const Fixture& f) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](const void* data, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ static_cast<const unsigned char*>(data)[k]) * 1099511628211ull;
+  };
+  const ob::SpaceInformationPtr& si = f.planner->simpleSetup()->getSpaceInformation();
+  const ob::SpaceInformationPtr& body = f.body_planner->simpleSetup()->getSpaceInformation();
+  for (const auto* states : {&f.valid_states, &f.random_states})
+    for (const ob::State* s : *states) {
+      const std::uint8_t v[2] = {static_cast<std::uint8_t>(si->isValid(s)),
+                                 static_cast<std::uint8_t>(body->isValid(s))};
+      mix(v, 2);
+    }
+  for (const auto& m : f.motions) {
+    const std::uint8_t v = si->checkMotion(m.first, m.second);
+    mix(&v, 1);
+  }
+  for (const Eigen::Vector3d& q : f.surface_queries) {
+    const SurfacePoint sp = f.map->surfaceNear(q, 0.5);
+    mix(&sp.surfel, sizeof sp.surfel);
+    const double z = sp ? sp.position.z() : 0.0;
+    mix(&z, sizeof z);
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
 }
 
 void BM_ValidityCheck_Valid(benchmark::State& state) {
@@ -309,6 +344,7 @@ int main(int argc, char** argv) {
   ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed));
   std::fprintf(stderr, "bench_micro: building the %zu-point terrain map ...\n", points);
   makeFixture(points, seed, octomap_resolution);
+  std::fprintf(stderr, "bench_micro: results digest %s\n", fixture().results_digest.c_str());
   std::fprintf(stderr, "bench_micro: %zu surfels, built in %.2f s; reference OctoMap: %s\n", fixture().map->size(),
                fixture().build_s,
                fixture().octomap
@@ -371,6 +407,7 @@ int main(int argc, char** argv) {
                                                                       {"build_s", fixture().octomap->buildSeconds()}}
                                                      : nlohmann::json(nullptr)},
                        {"kdtree_agreement", fixture().kdtree_agreement}};
+  out["results_digest"] = fixture().results_digest;
   out["repetitions"] = repetitions;
   out["results"] = medians;
   const auto target = [&](const std::string& name, double limit_ns) {

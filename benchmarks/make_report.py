@@ -200,7 +200,8 @@ class Report:
                  ", budget " + ", ".join("%g s" % b for b in budgets) +
                  "; exact: within 0.2 m of the goal. Every configuration sets its problems up as `SurfelPlanner::plan()` "
                  "does (regions, `SurfelGoal`, and for surfel sampling with RRT* and BIT* the route guide, whose "
-                 "window follows the tree along the route). Uniform sampling has no route guide; BIT*'s uniform rows "
+                 "window follows the tree along the route; with PRM* the guide's whole tube). Uniform sampling has "
+                 "no route guide; BIT*'s uniform rows "
                  "are uniform since the informed sampler draws from the problem's sampler (before, they sampled the "
                  "surfels too).")
         self.add()
