@@ -159,59 +159,50 @@ std::string digestOfResults(const Fixture& f) {
   return out;
 }
 
-void BM_ValidityCheck_Valid(benchmark::State& state) {
-  Fixture& f = fixture();
-  const ob::SpaceInformationPtr& si = f.planner->simpleSetup()->getSpaceInformation();
-  const ob::StateValidityChecker& checker = *si->getStateValidityChecker();
+/// Times `valid(i)` over the query states, cyclically, and reports the valid fraction.
+template <class Valid>
+void timeValidity(benchmark::State& state, Valid&& valid) {
   std::size_t i = 0, ok = 0;
   for (auto _ : state) {
-    ok += checker.isValid(f.valid_states[i]);
+    ok += valid(i);
     i = (i + 1) % kStates;
   }
   benchmark::DoNotOptimize(ok);
   state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+}
+
+const ob::StateValidityChecker& checkerOf(const SurfelPlanner& planner) {
+  return *planner.simpleSetup()->getSpaceInformation()->getStateValidityChecker();
+}
+
+void BM_ValidityCheck_Valid(benchmark::State& state) {
+  Fixture& f = fixture();
+  const ob::StateValidityChecker& checker = checkerOf(*f.planner);
+  timeValidity(state, [&](std::size_t i) { return checker.isValid(f.valid_states[i]); });
 }
 
 /// The same states with the body box checked against the cloud's points (RobotModel::check_body): the work the
 /// FCL/OctoMap reference does.
 void BM_ValidityCheck_ValidBody(benchmark::State& state) {
   Fixture& f = fixture();
-  const ob::StateValidityChecker& checker =
-      *f.body_planner->simpleSetup()->getSpaceInformation()->getStateValidityChecker();
-  std::size_t i = 0, ok = 0;
-  for (auto _ : state) {
-    ok += checker.isValid(f.valid_states[i]);
-    i = (i + 1) % kStates;
-  }
-  benchmark::DoNotOptimize(ok);
-  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+  const ob::StateValidityChecker& checker = checkerOf(*f.body_planner);
+  timeValidity(state, [&](std::size_t i) { return checker.isValid(f.valid_states[i]); });
 }
 
 /// The published approach: the robot box (footprint x [clearance, height] over the ground under the state,
 /// turned to its heading) against an OctoMap of the cloud with fcl::collide.
 void BM_ValidityCheck_ReferenceFclOctomap(benchmark::State& state) {
   Fixture& f = fixture();
-  using BoxPose = Fixture::BoxPose;
-  std::size_t i = 0, ok = 0;
-  for (auto _ : state) {
-    const BoxPose& b = f.box_poses[i];
-    ok += f.octomap->free(b.ground, b.normal, b.yaw);
-    i = (i + 1) % kStates;
-  }
-  benchmark::DoNotOptimize(ok);
-  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+  timeValidity(state, [&](std::size_t i) {
+    const Fixture::BoxPose& b = f.box_poses[i];
+    return f.octomap->free(b.ground, b.normal, b.yaw);
+  });
 }
 
 void BM_ValidityCheck_UniformState(benchmark::State& state) {
   Fixture& f = fixture();
-  const ob::StateValidityChecker& checker = *f.planner->simpleSetup()->getSpaceInformation()->getStateValidityChecker();
-  std::size_t i = 0, ok = 0;
-  for (auto _ : state) {
-    ok += checker.isValid(f.random_states[i]);
-    i = (i + 1) % kStates;
-  }
-  benchmark::DoNotOptimize(ok);
-  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+  const ob::StateValidityChecker& checker = checkerOf(*f.planner);
+  timeValidity(state, [&](std::size_t i) { return checker.isValid(f.random_states[i]); });
 }
 
 void BM_MotionCheck(benchmark::State& state) {
