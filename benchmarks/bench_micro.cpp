@@ -22,6 +22,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -45,19 +46,18 @@ struct Fixture {
   std::unique_ptr<SurfelPlanner> body_planner;  // RobotModel::check_body: the box the reference tests
   std::unique_ptr<OctomapBoxChecker> octomap;   // null without FCL and OctoMap
   std::unique_ptr<KdTreeSurfaceQuery> kdtree;
-  double octomap_resolution_m = 0.0;
   struct BoxPose {
     Eigen::Vector3d ground, normal;
     double yaw;
   };
   std::vector<BoxPose> box_poses;  // per valid state: the ground under it and its normal, given to the reference
-  double kdtree_agreement = 0.0;
+  double kdtree_agreement = 0.0;   // fraction of surface_queries where the reference picks surfaceNear's surfel
   /// FNV-1a over every answer of the query sets (validity of each state, with and without the body check; each
   /// motion's validity; surfaceNear's surfel and height): equal digests, identical results (issue 13: a faster
   /// layout must not change an answer).
-  std::string results_digest;             // fraction of surface_queries where the reference picks surfaceNear's surfel
-  std::vector<ob::State*> valid_states;   // on traversable surfels (sampled)
-  std::vector<ob::State*> random_states;  // uniform in the space's bounds (mostly invalid)
+  std::string results_digest;
+  std::vector<ob::State*> valid_states;                    // on traversable surfels (sampled)
+  std::vector<ob::State*> random_states;                   // uniform in the space's bounds (mostly invalid)
   std::vector<std::pair<ob::State*, ob::State*>> motions;  // valid states 1-5 m apart
   double motion_metres = 0.0;                              // total SE2 length of `motions`
   std::vector<Eigen::Vector3d> surface_queries;            // x, y on the map, z within +-0.3 m of the elevated layer
@@ -66,7 +66,33 @@ struct Fixture {
 
 Fixture* g_fixture = nullptr;
 
-std::string digestOfResults(const Fixture& f);
+std::string digestOfResults(const Fixture& f) {
+  std::uint64_t h = 1469598103934665603ull;
+  const auto mix = [&](const void* data, std::size_t n) {
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ static_cast<const unsigned char*>(data)[k]) * 1099511628211ull;
+  };
+  const ob::SpaceInformationPtr& si = f.planner->simpleSetup()->getSpaceInformation();
+  const ob::SpaceInformationPtr& body = f.body_planner->simpleSetup()->getSpaceInformation();
+  for (const auto* states : {&f.valid_states, &f.random_states})
+    for (const ob::State* s : *states) {
+      const std::uint8_t v[2] = {static_cast<std::uint8_t>(si->isValid(s)),
+                                 static_cast<std::uint8_t>(body->isValid(s))};
+      mix(v, 2);
+    }
+  for (const auto& m : f.motions) {
+    const std::uint8_t v = si->checkMotion(m.first, m.second);
+    mix(&v, 1);
+  }
+  for (const Eigen::Vector3d& q : f.surface_queries) {
+    const SurfacePoint sp = f.map->surfaceNear(q, 0.5);
+    mix(&sp.surfel, sizeof sp.surfel);
+    const double z = sp ? sp.position.z() : 0.0;
+    mix(&z, sizeof z);
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
 
 Fixture& fixture() { return *g_fixture; }
 
@@ -84,7 +110,6 @@ void makeFixture(std::size_t points, std::uint64_t seed, double octomap_resoluti
   body.check_body = true;
   f->body_planner = std::make_unique<SurfelPlanner>(f->map, body, PlannerOptions{});
   f->body_planner->simpleSetup()->getSpaceInformation()->setup();
-  f->octomap_resolution_m = octomap_resolution_m;
   if (haveOctomapReference()) f->octomap = std::make_unique<OctomapBoxChecker>(cloud, octomap_resolution_m, body);
   f->kdtree = std::make_unique<KdTreeSurfaceQuery>(f->map);
   const ob::SpaceInformationPtr& si = f->planner->simpleSetup()->getSpaceInformation();
@@ -131,44 +156,34 @@ void makeFixture(std::size_t points, std::uint64_t seed, double octomap_resoluti
   f->results_digest = digestOfResults(*f);
 }
 
-std::string digestOfResults(const Fixture& f) {
-  std::uint64_t h = 1469598103934665603ull;
-  const auto mix = [&](const void* data, std::size_t n) {
-    for (std::size_t k = 0; k < n; ++k) h = (h ^ static_cast<const unsigned char*>(data)[k]) * 1099511628211ull;
-  };
-  const ob::SpaceInformationPtr& si = f.planner->simpleSetup()->getSpaceInformation();
-  const ob::SpaceInformationPtr& body = f.body_planner->simpleSetup()->getSpaceInformation();
-  for (const auto* states : {&f.valid_states, &f.random_states})
-    for (const ob::State* s : *states) {
-      const std::uint8_t v[2] = {static_cast<std::uint8_t>(si->isValid(s)),
-                                 static_cast<std::uint8_t>(body->isValid(s))};
-      mix(v, 2);
-    }
-  for (const auto& m : f.motions) {
-    const std::uint8_t v = si->checkMotion(m.first, m.second);
-    mix(&v, 1);
-  }
-  for (const Eigen::Vector3d& q : f.surface_queries) {
-    const SurfacePoint sp = f.map->surfaceNear(q, 0.5);
-    mix(&sp.surfel, sizeof sp.surfel);
-    const double z = sp ? sp.position.z() : 0.0;
-    mix(&z, sizeof z);
-  }
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
-
-/// Times `valid(i)` over the query states, cyclically, and reports the valid fraction.
-template <class Valid>
-void timeValidity(benchmark::State& state, Valid&& valid) {
-  std::size_t i = 0, ok = 0;
+/// Times `query(i)` over the query data, cyclically, and reports the fraction of true answers as `counter`.
+template <class Query>
+void timeCounted(benchmark::State& state, const char* counter, Query&& query) {
+  std::size_t i = 0, yes = 0;
   for (auto _ : state) {
-    ok += valid(i);
+    yes += query(i);
     i = (i + 1) % kStates;
   }
-  benchmark::DoNotOptimize(ok);
-  state.counters["valid_fraction"] = static_cast<double>(ok) / static_cast<double>(state.iterations());
+  benchmark::DoNotOptimize(yes);
+  state.counters[counter] = static_cast<double>(yes) / static_cast<double>(state.iterations());
+}
+
+template <class Valid>
+void timeValidity(benchmark::State& state, Valid&& valid) {
+  timeCounted(state, "valid_fraction", std::forward<Valid>(valid));
+}
+
+/// Times `distance(a, b)` over pairs of the query states, cyclically.
+template <class Distance>
+void timeDistance(benchmark::State& state, Distance&& distance) {
+  const Fixture& f = fixture();
+  std::size_t i = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    sum += distance(f.valid_states[i], f.random_states[i]);
+    i = (i + 1) % kStates;
+  }
+  benchmark::DoNotOptimize(sum);
 }
 
 const ob::StateValidityChecker& checkerOf(const SurfelPlanner& planner) {
@@ -225,28 +240,15 @@ void BM_MotionCheck(benchmark::State& state) {
 
 /// The planners' nearest-neighbour searches call the space's distance most of all.
 void BM_Distance(benchmark::State& state) {
-  Fixture& f = fixture();
-  const auto& space = f.planner->space();
-  std::size_t i = 0;
-  double sum = 0.0;
-  for (auto _ : state) {
-    sum += space->distance(f.valid_states[i], f.random_states[i]);
-    i = (i + 1) % kStates;
-  }
-  benchmark::DoNotOptimize(sum);
+  const auto& space = fixture().planner->space();
+  timeDistance(state, [&](const ob::State* a, const ob::State* b) { return space->distance(a, b); });
 }
 
 /// The same through OMPL's CompoundStateSpace::distance (what ElevationStateSpace inherited before).
 void BM_DistanceReferenceCompound(benchmark::State& state) {
-  Fixture& f = fixture();
-  const auto& space = f.planner->space();
-  std::size_t i = 0;
-  double sum = 0.0;
-  for (auto _ : state) {
-    sum += space->ob::CompoundStateSpace::distance(f.valid_states[i], f.random_states[i]);
-    i = (i + 1) % kStates;
-  }
-  benchmark::DoNotOptimize(sum);
+  const auto& space = fixture().planner->space();
+  timeDistance(state,
+               [&](const ob::State* a, const ob::State* b) { return space->ob::CompoundStateSpace::distance(a, b); });
 }
 
 void BM_SurfelSample(benchmark::State& state) {
@@ -263,26 +265,16 @@ void BM_SurfelSample(benchmark::State& state) {
 
 void BM_SurfaceNear(benchmark::State& state) {
   Fixture& f = fixture();
-  std::size_t i = 0, hit = 0;
-  for (auto _ : state) {
-    hit += static_cast<bool>(f.map->surfaceNear(f.surface_queries[i], 0.5));
-    i = (i + 1) % kStates;
-  }
-  benchmark::DoNotOptimize(hit);
-  state.counters["hit_fraction"] = static_cast<double>(hit) / static_cast<double>(state.iterations());
+  timeCounted(state, "hit_fraction",
+              [&](std::size_t i) { return static_cast<bool>(f.map->surfaceNear(f.surface_queries[i], 0.5)); });
 }
 
 /// The published approach's surface query: PCL's KdTreeFLANN::radiusSearch over the elevated surfel centres,
 /// then surfaceNear()'s rule on the candidates (micro_reference.hpp).
 void BM_SurfaceNearReferenceKdTree(benchmark::State& state) {
   Fixture& f = fixture();
-  std::size_t i = 0, hit = 0;
-  for (auto _ : state) {
-    hit += f.kdtree->near(f.surface_queries[i], 0.5) != SurfacePoint::kNone;
-    i = (i + 1) % kStates;
-  }
-  benchmark::DoNotOptimize(hit);
-  state.counters["hit_fraction"] = static_cast<double>(hit) / static_cast<double>(state.iterations());
+  timeCounted(state, "hit_fraction",
+              [&](std::size_t i) { return f.kdtree->near(f.surface_queries[i], 0.5) != SurfacePoint::kNone; });
 }
 
 }  // namespace
