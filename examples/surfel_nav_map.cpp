@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <iostream>
 
 #include "cli.hpp"
@@ -81,9 +82,13 @@ int run(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   st::PhaseDisplay progress(st::stderrIsTerminal() && map.stats().points_in > st::kProgressPoints);
   progress.phase("writing");
-  saveMap(map, st::joinPath(out, "map.surfels"));
-  exportCostCloud(map, st::joinPath(out, "costmap.pcd"));
-  exportCostCloud(map, st::joinPath(out, "costmap.ply"));
+  // The three map files (disk-bound) are written on a second thread while the picture is drawn (CPU-bound);
+  // each file is written atomically, and a failure of either side is reported after both have ended.
+  std::future<void> files = std::async(std::launch::async, [&map, &out] {
+    saveMap(map, st::joinPath(out, "map.surfels"));
+    exportCostCloud(map, st::joinPath(out, "costmap.pcd"));
+    exportCostCloud(map, st::joinPath(out, "costmap.ply"));
+  });
   const surfel_nav::MapStats& s = map.stats();
   const double max_cost = map.params().critics.max_cost;
   st::MapLook look;
@@ -96,7 +101,13 @@ int run(int argc, char** argv) {
   std::snprintf(title, sizeof title, "%s: %zu surfels, %zu traversable, %zu layers",
                 std::filesystem::path(cloud).filename().string().c_str(), s.surfels, s.traversable, s.max_layers);
   look.title = title;
-  st::renderMap(map, look).savePng(st::joinPath(out, "map.png"));
+  try {
+    st::renderMap(map, look).savePng(st::joinPath(out, "map.png"));
+  } catch (...) {
+    files.wait();
+    throw;
+  }
+  files.get();  // rethrows the files' error, if any
 
   const Eigen::AlignedBox3d box = map.bounds();
   Json j;

@@ -77,6 +77,7 @@ std::string formatPose(const Eigen::Vector4d& p) {
 }
 
 int run(int argc, char** argv) {
+  const auto run_t0 = std::chrono::steady_clock::now();
   CLI::App app;
   app.name(kTool);
   // The defaults the help states come from the configuration table (a default-constructed ToolConfig).
@@ -176,12 +177,15 @@ int run(int argc, char** argv) {
   st::ensureDirectory(out);
 
   // The map: built from the cloud with the config, or loaded (its own build parameters).
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   std::shared_ptr<const surfel_nav::SurfelMap> map;
-  double map_s = 0.0;
+  double map_s = 0.0, read_s = 0.0;
   if (!cloud.empty()) {
     const st::BuiltMap built = st::buildMapFromCloud(cloud, cfg.mapParams());
     map = built.map;
     map_s = built.total_s;
+    read_s = built.read_s;
   } else {
     const auto t0 = std::chrono::steady_clock::now();
     map = std::make_shared<const surfel_nav::SurfelMap>(surfel_nav::loadMap(map_file));
@@ -195,7 +199,9 @@ int run(int argc, char** argv) {
     }
   }
 
+  const auto planner_t0 = Clock::now();
   surfel_nav::SurfelPlanner planner(map, cfg.robot, cfg.planner);
+  const double planner_s = since(planner_t0);
   const surfel_nav::Traversability& trav = planner.traversability();
   std::vector<std::string> warnings = st::checkMap(*map, &trav);
   if (!map_file.empty() && !config.empty() &&
@@ -211,7 +217,10 @@ int run(int argc, char** argv) {
                        "BITstar, InformedRRTstar) to minimise it");
   st::printWarnings(kTool, warnings);
 
+  const auto plan_t0 = Clock::now();
   const surfel_nav::PlanResult r = planner.plan(start, goal);  // PlanningError for a start or goal off the surface
+  const double plan_s = since(plan_t0);
+  const auto write_t0 = Clock::now();
   const int code = r.exact ? st::kExitOk : r.solved ? st::kExitApproximate : st::kExitFailure;
 
   // Outputs.
@@ -250,6 +259,7 @@ int run(int argc, char** argv) {
                   surfel_nav::toString(cfg.robot.motion_model).c_str(), cfg.planner.time_s);
   look.title = title;
   st::renderMap(*map, look, &overlay).savePng(st::joinPath(out, "plan.png"));
+  const double write_s = since(write_t0);
 
   Json j;
   j["tool"] = kTool;
@@ -283,6 +293,19 @@ int run(int argc, char** argv) {
   j["goal_snapped"]["moved_m"] = st::rounded(r.goal.moved_m, 4);
   j["states"] = r.states.size();
   j["message"] = r.message;
+  // Wall time of each phase of this run: the map (read and build, or load), the planner's set-up (the robot's
+  // traversability and regions), the query's set-up, planning, what follows it (path simplification,
+  // densification) and the path files and picture (this summary aside).
+  const double post_s = std::max(0.0, plan_s - r.setup_s - r.time_s);
+  j["phases_s"] = {{"read", cloud.empty() ? Json(nullptr) : Json(st::rounded(read_s, 4))},
+                   {"build", cloud.empty() ? Json(nullptr) : Json(st::rounded(map_s - read_s, 4))},
+                   {"load", cloud.empty() ? Json(st::rounded(map_s, 4)) : Json(nullptr)},
+                   {"planner_setup", st::rounded(planner_s, 4)},
+                   {"query_setup", st::rounded(r.setup_s, 4)},
+                   {"planning", st::rounded(r.time_s, 4)},
+                   {"after_planning", st::rounded(post_s, 4)},
+                   {"outputs", st::rounded(write_s, 4)},
+                   {"total", st::rounded(since(run_t0), 4)}};
   j["map"] = {{"source", cloud.empty() ? map_file : cloud},
               {"from", cloud.empty() ? "map" : "cloud"},
               {"surfels", map->size()},

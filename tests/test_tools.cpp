@@ -193,6 +193,9 @@ TEST(Tools, SceneMapPlanWritesEveryOutput) {
   EXPECT_NEAR(s["start_snapped"]["x"].get<double>(), rows.front()[0], 1e-3);
   EXPECT_NEAR(s["goal_snapped"]["z"].get<double>(), rows.back()[2], 1e-3);
   EXPECT_EQ(s["states"].get<std::size_t>(), rows.size());
+  EXPECT_TRUE(s["phases_s"]["read"].is_null());  // from a saved map: loaded, neither read nor built
+  EXPECT_TRUE(s["phases_s"]["build"].is_null());
+  EXPECT_GT(s["phases_s"]["load"].get<double>(), 0.0);
   const std::string ply = readFile(plan_dir / "path.ply");
   EXPECT_NE(ply.find("element vertex " + std::to_string(rows.size())), std::string::npos);
 }
@@ -206,7 +209,21 @@ TEST(Tools, PlanBuildsTheMapFromACloudWithEveryModel) {
     const ToolRun p = run(kPlan, {"--cloud", cloud, "--start", "-8,-8,0", "--goal", "-4,-8,0,0", "--model", model,
                                   "--out", out.string(), "--image-size", "200"});
     ASSERT_EQ(p.code, 0) << model << describe(p);
-    EXPECT_EQ(readJson(out / "summary.json")["model"], model);
+    const Json s = readJson(out / "summary.json");
+    EXPECT_EQ(s["model"], model);
+    // Every phase of the run timed, from the cloud: read and build, no load; the phases add up to at most the
+    // whole run, and planning is the planner's own time.
+    const Json& ph = s["phases_s"];
+    EXPECT_TRUE(ph["load"].is_null());
+    double sum = 0.0;
+    for (const char* k : {"read", "build", "planner_setup", "query_setup", "planning", "after_planning", "outputs"}) {
+      ASSERT_TRUE(ph[k].is_number()) << k;
+      EXPECT_GE(ph[k].get<double>(), 0.0) << k;
+      sum += ph[k].get<double>();
+    }
+    EXPECT_GT(ph["build"].get<double>(), 0.0);
+    EXPECT_LE(sum, ph["total"].get<double>() + 1e-3);
+    EXPECT_NEAR(ph["planning"].get<double>(), s["time_s"].get<double>(), 1e-3);
   }
 }
 

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
+#include <thread>
+#include <vector>
 
 #include <surfel_nav/io/map_io.hpp>
 
@@ -116,17 +119,38 @@ Raster rasterise(const SurfelMap& map, int max_panel_px) {
   r.y1 = 0.5 * (ymin + ymax) + 0.5 * r.h * r.m_per_px;
   r.ground.assign(static_cast<std::size_t>(r.w) * r.h, SurfacePoint::kNone);
   r.upper = r.ground;
-  for (int j = 0; j < r.h; ++j)
-    for (int i = 0; i < r.w; ++i) {
-      const auto layers = map.layersAt(r.worldX(i + 0.5), r.worldY(j + 0.5));
-      if (layers.empty()) continue;
-      const std::size_t k = static_cast<std::size_t>(j) * r.w + i;
-      r.ground[k] = layers.front().surfel;
-      if (layers.size() >= 2) {
-        r.upper[k] = layers.back().surfel;
-        r.has_upper = true;
+  // One surface query per pixel, the rows shared out among the cores (the map's const queries are
+  // thread-safe; every pixel is its own, so the picture does not depend on the thread count).
+  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
+  std::vector<char> has_upper(static_cast<std::size_t>(threads), 0);
+  const auto rows = [&](int t) {
+    for (int j = t; j < r.h; j += threads)
+      for (int i = 0; i < r.w; ++i) {
+        const auto layers = map.layersAt(r.worldX(i + 0.5), r.worldY(j + 0.5));
+        if (layers.empty()) continue;
+        const std::size_t k = static_cast<std::size_t>(j) * r.w + i;
+        r.ground[k] = layers.front().surfel;
+        if (layers.size() >= 2) {
+          r.upper[k] = layers.back().surfel;
+          has_upper[static_cast<std::size_t>(t)] = 1;
+        }
       }
+  };
+  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
+  const auto guarded = [&](int t) {
+    try {
+      rows(t);
+    } catch (...) {
+      errors[static_cast<std::size_t>(t)] = std::current_exception();  // rethrown on this thread below
     }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(guarded, t);
+  guarded(0);
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  r.has_upper = std::find(has_upper.begin(), has_upper.end(), 1) != has_upper.end();
   return r;
 }
 
@@ -329,9 +353,19 @@ Image renderMap(const SurfelMap& map, const MapLook& look, const PathOverlay* ov
   Image img(width, height, kWhite);
   // Costs in 64 steps: the eye cannot tell finer ones apart, and the picture compresses far better.
   const double step = look.max_cost / 64.0;
-  const auto color = [&](std::uint32_t i) {
+  const auto surfelColor = [&](std::uint32_t i) {
     if (look.failed && (look.failed(i) & kNoHeadroom)) return kNoHeadroomRgb;
     return costRgb(std::round(look.cost(i) / step) * step, look.max_cost, !look.traversable || look.traversable(i));
+  };
+  // Each surfel's colour once (it covers several pixels of each panel).
+  std::vector<Rgb> colors(map.size());
+  std::vector<char> colored(map.size(), 0);
+  const auto color = [&](std::uint32_t i) {
+    if (!colored[i]) {
+      colors[i] = surfelColor(i);
+      colored[i] = 1;
+    }
+    return colors[i];
   };
   img.text(left, title_scale == 2 ? 10 : 14, look.title, kInk, title_scale);
 

@@ -34,14 +34,27 @@ std::uint64_t fnv1a(const char* data, std::size_t n) {
   return h;
 }
 
+/// Appends raw little-endian values to a buffer allocated once at the file's expected size (it grows if that
+/// was short): a copy per value, no per-value string operation.
 class Writer {
 public:
+  explicit Writer(std::size_t bytes) : buf_(bytes, '\0') {}
+  void append(const void* p, std::size_t k) {
+    if (n_ + k > buf_.size()) buf_.resize(std::max(2 * buf_.size(), n_ + k));
+    std::memcpy(&buf_[n_], p, k);
+    n_ += k;
+  }
   template <class T>
   void put(const T& v) {
-    const char* p = reinterpret_cast<const char*>(&v);
-    buf.insert(buf.end(), p, p + sizeof(T));
+    append(&v, sizeof(T));
   }
-  std::string buf;
+  const char* data() const { return buf_.data(); }
+  std::size_t size() const { return n_; }
+  void writeTo(std::ostream& out) const { out.write(buf_.data(), static_cast<std::streamsize>(n_)); }
+
+private:
+  std::string buf_;
+  std::size_t n_ = 0;
 };
 
 class Reader {
@@ -152,8 +165,9 @@ SurfelMap buildMapFromFile(const std::string& cloud_path, const SurfelMapParams&
 
 void saveMap(const SurfelMap& map, const std::string& path) {
   const detail::MapImpl& m = detail::MapAccess::data(map);
-  Writer w;
-  w.buf.append(kMagic, sizeof(kMagic));
+  constexpr std::size_t kSurfelBytes = 3 * 8 + 8 * 4 + 1 + 4, kHeaderBytes = 4096;  // as written below
+  Writer w(kHeaderBytes + m.surfels.size() * kSurfelBytes + m.points.size() * 3 * sizeof(float));
+  w.append(kMagic, sizeof(kMagic));
   w.put(kVersion);
   putParams(w, m.params);
   for (int k = 0; k < 3; ++k) w.put(m.origin[k]);
@@ -177,9 +191,8 @@ void saveMap(const SurfelMap& map, const std::string& path) {
   w.put(static_cast<std::uint64_t>(m.points.size()));
   for (std::uint32_t s = 0; s < m.points.size(); ++s)
     for (int k = 0; k < 3; ++k) w.put(m.points.point(s)[k]);
-  w.put(fnv1a(w.buf.data(), w.buf.size()));
-  writeFileAtomically(path,
-                      [&](std::ostream& out) { out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size())); });
+  w.put(fnv1a(w.data(), w.size()));
+  writeFileAtomically(path, [&](std::ostream& out) { w.writeTo(out); });
 }
 
 SurfelMap loadMap(const std::string& path) {
@@ -288,7 +301,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
           << "FIELDS x y z rgb normal_x normal_y normal_z cost\nSIZE 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F\n"
           << "COUNT 1 1 1 1 1 1 1 1\nWIDTH " << surfels.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
           << surfels.size() << "\nDATA binary\n";
-      Writer w;
+      Writer w(surfels.size() * 8 * 4);
       for (const Surfel& s : surfels) {
         for (int k = 0; k < 3; ++k) w.put(static_cast<float>(s.center[k]));
         const auto c = costColor(s, max_cost);
@@ -296,7 +309,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
         for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
         w.put(s.cost);
       }
-      out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size()));
+      w.writeTo(out);
     });
     return;
   }
@@ -314,7 +327,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
         << "property float height_diff_m\nproperty float clearance_m\nproperty uchar traversable\n"
         << "property float headroom_m\nproperty uchar failed\n"
         << "end_header\n";
-    Writer w;
+    Writer w(surfels.size() * (3 * 8 + 3 + 8 * 4 + 2));
     for (const Surfel& s : surfels) {
       for (int k = 0; k < 3; ++k) w.put(s.center[k]);
       const auto rgb = costColor(s, max_cost);
@@ -329,7 +342,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
       w.put(s.headroom_m);
       w.put(s.failed);
     }
-    out.write(w.buf.data(), static_cast<std::streamsize>(w.buf.size()));
+    w.writeTo(out);
   });
 }
 

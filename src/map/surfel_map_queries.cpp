@@ -62,7 +62,8 @@ std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
     float z, lat2;
     std::uint32_t i;
   };
-  std::vector<Cand> c;
+  thread_local std::vector<Cand> c;  // reused: no allocation per query (one map query per pixel of a picture)
+  c.clear();
   const float r2 = m.reach * m.reach, inf = std::numeric_limits<float>::infinity();
   m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, -inf, inf, [&](std::uint32_t slot) {
     const std::uint32_t i = m.surfel_grid.id(slot);

@@ -3,10 +3,13 @@
 #include "surfel_nav/map/traversability.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <queue>
+#include <system_error>
+#include <thread>
 
 #include "map/build_stages.hpp"
 #include "map/surfel_map_impl.hpp"
@@ -40,7 +43,12 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
   const std::size_t n = map_->size();
   failed_.resize(n);
   cost_.resize(n);
+  footprint_.resize(n);
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
   for (std::size_t i = 0; i < n; ++i) {
+    // The horizontal reach of surfel i's occupancy volume: surfaceReach() plus half its thickness x sin(tilt).
+    const float nz = std::min(1.f, std::abs(m.surfels[i].normal.z()));
+    footprint_[i] = m.reach + m.half_thickness * std::sqrt(std::max(0.f, 1.f - nz * nz));
     // The same judgement as the build's for its own robot, with this robot's ranges, weights and height.
     const detail::Judgement j = detail::judgeSurfel(map_->surfel(i), critics, robot_.height_m);
     failed_[i] = j.failed;
@@ -52,7 +60,7 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
   // regions()' neighbour search: the largest two footprints and a check apart; within the slope over that and
   // two steps in z.
   float max_radius = 0.f;
-  for (std::uint32_t i : traversable_) max_radius = std::max(max_radius, footprintRadius(i));
+  for (std::uint32_t i : traversable_) max_radius = std::max(max_radius, footprint_[i]);
   join_window_ = 2.f * max_radius + static_cast<float>(robot_.motion_resolution_m);
   join_dz_ =
       static_cast<float>(join_window_ * std::tan(robot_.maxTiltDeg() * M_PI / 180.0) + 2.0 * max_step_between_checks_);
@@ -110,12 +118,6 @@ bool Traversability::traversableAt(const Eigen::Vector3d& p) const {
   return s && traversable(s.surfel);
 }
 
-float Traversability::footprintRadius(std::uint32_t i) const {
-  const detail::MapImpl& m = detail::MapAccess::data(*map_);
-  const float nz = std::min(1.f, std::abs(m.surfels[i].normal.z()));
-  return m.reach + m.half_thickness * std::sqrt(std::max(0.f, 1.f - nz * nz));
-}
-
 bool Traversability::transitionAllowed(std::uint32_t i, std::uint32_t j, const Eigen::Vector3f& at) const {
   // A motion's consecutive checked states on surfel i's and surfel j's layers, both near `at`: within one
   // step of each other in z (the states' z is their layer's, ElevationStateSpace::interpolate).
@@ -128,11 +130,11 @@ template <class Skip, class F>
 void Traversability::forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const {
   const detail::MapImpl& m = detail::MapAccess::data(*map_);
   const Eigen::Vector3f& e = m.elevated[i];
-  const float ri = footprintRadius(i), res = static_cast<float>(robot_.motion_resolution_m);
+  const float ri = footprint_[i], res = static_cast<float>(robot_.motion_resolution_m);
   m.surfel_grid.forEachNear(e.x(), e.y(), join_window_, e.z() - join_dz_, e.z() + join_dz_, [&](std::uint32_t slot) {
     const std::uint32_t j = m.surfel_grid.id(slot);
     if (j == i || failed_[j]) return;
-    const float reach = ri + footprintRadius(j) + res;
+    const float reach = ri + footprint_[j] + res;
     if ((m.elevated[j] - e).head<2>().squaredNorm() > reach * reach || skip(j)) return;
     if (transitionAllowed(i, j, 0.5f * (e + m.elevated[j]))) f(j);
   });
@@ -141,23 +143,58 @@ void Traversability::forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const {
 const std::vector<std::int32_t>& Traversability::regions() const {
   std::call_once(regions_once_, [this] {
     const std::size_t n = map_->size();
-    std::vector<std::uint32_t> parent(n);
-    std::iota(parent.begin(), parent.end(), 0u);
+    // Union-find shared by the threads, lock-free: a root only ever gets a parent of a smaller index (CAS on
+    // the root), a path is only ever shortened to an ancestor. The components do not depend on the order of
+    // the joins, and the labels are numbered in map order below: the same regions for any thread count.
+    std::vector<std::atomic<std::uint32_t>> parent(n);
+    for (std::size_t i = 0; i < n; ++i) parent[i].store(static_cast<std::uint32_t>(i), std::memory_order_relaxed);
     const auto find = [&](std::uint32_t a) {
-      while (parent[a] != a) a = parent[a] = parent[parent[a]];
-      return a;
+      for (;;) {
+        const std::uint32_t p = parent[a].load(std::memory_order_relaxed);
+        if (p == a) return a;
+        const std::uint32_t g = parent[p].load(std::memory_order_relaxed);
+        if (g != p) {  // path halving: a's parent becomes its grandparent
+          std::uint32_t expected = p;
+          parent[a].compare_exchange_weak(expected, g, std::memory_order_relaxed);
+        }
+        a = g;
+      }
     };
-    // Surfel i's occupancy volume reaches footprintRadius(i) horizontally from its centre; a motion passes from
+    const auto unite = [&](std::uint32_t a, std::uint32_t b) {
+      for (;;) {
+        a = find(a);
+        b = find(b);
+        if (a == b) return;
+        if (a < b) std::swap(a, b);  // the smaller index becomes the root
+        std::uint32_t expected = a;
+        if (parent[a].compare_exchange_strong(expected, b, std::memory_order_relaxed)) return;
+      }
+    };
+    // Surfel i's occupancy volume reaches footprint_[i] horizontally from its centre; a motion passes from
     // i's volume to j's between two checked states (motion_resolution apart) only where the volumes come that
     // close, and only if the layers there are within one step (transitionAllowed). Those pairs are joined.
-    for (std::uint32_t i : traversable_) {
-      forEachJoined(
-          i, [&](std::uint32_t j) { return j < i || find(i) == find(j); },  // each pair once; joined already
-          [&](std::uint32_t j) {
-            const std::uint32_t a = find(i), b = find(j);
-            parent[std::max(a, b)] = std::min(a, b);  // smallest index is the root: deterministic
-          });
+    // On std::threads, not OpenMP: a query-time call must also work in a fork()ed child of a process that
+    // used OpenMP (libgomp's pool does not survive fork; bench_planners runs each planner in such a child).
+    constexpr std::size_t kChunk = 1024;
+    std::atomic<std::size_t> next_chunk{0};
+    const auto work = [&] {
+      for (std::size_t b; (b = next_chunk.fetch_add(kChunk, std::memory_order_relaxed)) < traversable_.size();)
+        for (std::size_t k = b, e = std::min(traversable_.size(), b + kChunk); k < e; ++k) {
+          const std::uint32_t i = traversable_[k];
+          forEachJoined(
+              i, [&](std::uint32_t j) { return j < i || find(i) == find(j); },  // each pair once; joined already
+              [&](std::uint32_t j) { unite(i, j); });
+        }
+    };
+    const std::size_t threads =
+        std::min<std::size_t>({std::max(1u, std::thread::hardware_concurrency()), 8, traversable_.size() / kChunk + 1});
+    std::vector<std::thread> workers;
+    try {
+      for (std::size_t t = 1; t < threads; ++t) workers.emplace_back(work);
+    } catch (const std::system_error&) {  // no thread to be had: fewer do the work
     }
+    work();
+    for (std::thread& w : workers) w.join();
     regions_.assign(n, -1);
     std::vector<std::int32_t> label(n, -1);
     std::int32_t next = 0;
@@ -183,7 +220,7 @@ std::vector<std::int32_t> Traversability::regionsAt(const Eigen::Vector3d& p) co
   m.surfel_grid.forEachNear(q.x(), q.y(), window, q.z() - window, q.z() + window, [&](std::uint32_t slot) {
     const std::uint32_t j = m.surfel_grid.id(slot);
     if (failed_[j] || std::find(out.begin(), out.end(), reg[j]) != out.end()) return;
-    const float reach = footprintRadius(j) + res;
+    const float reach = footprint_[j] + res;
     if ((m.elevated[j] - q).head<2>().squaredNorm() > reach * reach) return;
     if (transitionAllowed(occ.surfel, j, q)) out.push_back(reg[j]);
   });

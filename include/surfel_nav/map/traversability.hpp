@@ -118,7 +118,6 @@ public:
   std::vector<std::uint32_t> regionMembers(std::int32_t r) const;
 
 private:
-  float footprintRadius(std::uint32_t i) const;
   /// Calls f(j) for each traversable j != i that regions() joins to i; `skip(j)` before the layer test.
   template <class Skip, class F>
   void forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const;
@@ -128,6 +127,7 @@ private:
   RobotModel robot_;
   std::vector<std::uint8_t> failed_;
   std::vector<float> cost_;
+  std::vector<float> footprint_;  ///< per surfel: its occupancy volume's horizontal reach (regions())
   std::vector<std::uint32_t> traversable_;
   double max_step_between_checks_ = 0.0;
   float join_window_ = 0.f, join_dz_ = 0.f;  ///< regions()' neighbour search: horizontal radius, z window
