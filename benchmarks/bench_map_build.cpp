@@ -50,6 +50,7 @@
 #include "surfel_nav/io/cloud_io.hpp"
 #include "surfel_nav/map/cost_critics.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
+#include "surfel_nav/scenes/scenes.hpp"
 #include "surfel_nav/version.hpp"
 #include "terrain.hpp"
 
@@ -456,6 +457,7 @@ void printRow(const Row& r) {
 struct Options {
   std::vector<std::size_t> sizes{100000, 1000000, 4000000};
   std::vector<std::string> clouds;       ///< real clouds, benchmarked after the sizes
+  std::vector<std::string> scenes;       ///< built-in scenes (d_s 0.2 m, r_s 0.6 m), after the clouds
   double voxel_m = 0.0, radius_m = 0.0;  ///< --voxel / --radius for the clouds (0: automatic)
   bool reference = true;
   std::size_t reference_max_points = 1000000;
@@ -465,12 +467,20 @@ struct Options {
   std::string json_path;
 };
 
-/// One size of the synthetic terrain (cloud empty) or one real cloud.
+/// One size of the synthetic terrain (cloud empty), one real cloud or one built-in scene ("scene:NAME").
 Row benchmarkSize(std::size_t n, const Options& opt, const std::string& cloud_path = std::string()) {
   Row row;
   row.baseline_rss_mb = currentRssMb();
   std::vector<Eigen::Vector3d> cloud;
-  if (cloud_path.empty()) {
+  const std::string kScene = "scene:";
+  if (cloud_path.rfind(kScene, 0) == 0) {
+    cloud = surfel_nav::makeScene(cloud_path.substr(kScene.size())).points;  // designed for d_s 0.2, r_s 0.6
+    g_voxel_m = 0.2;
+    g_radius_m = 0.6;
+    g_analytic = false;
+    row.source = cloud_path;
+    n = cloud.size();
+  } else if (cloud_path.empty()) {
     cloud = surfel_nav::bench::makeTerrain(n, opt.seed);
     g_voxel_m = 0.2;
     g_radius_m = 0.6;
@@ -523,6 +533,37 @@ Row benchmarkSize(std::size_t n, const Options& opt, const std::string& cloud_pa
   return row;
 }
 
+/// Issue 13's map-build targets, from this run's rows: >= 60x the reference at 1 M points; 10 M points in
+/// <= 2 s and <= 600 MB; every real cloud and scene at least half the 1 M-point terrain's surfels per second
+/// (its `surfels_per_s_vs_terrain`, added to each row here).
+nlohmann::json targetsJson(nlohmann::json& results) {
+  nlohmann::json t = nlohmann::json::object();
+  const nlohmann::json* terrain = nullptr;
+  for (const auto& r : results)
+    if (r["source"] == "synthetic terrain" && r["points"] == 1000000 && r["surfels_per_s"].is_number()) terrain = &r;
+  if (terrain) {
+    const double rate = (*terrain)["surfels_per_s"].get<double>();
+    t["terrain_surfels_per_s"] = rate;
+    const auto& sp = (*terrain)["speedup_vs_reference"];
+    t["speedup_1m"] = {{"target", ">= 60"}, {"value", sp}, {"met", sp.is_number() && sp.get<double>() >= 60.0}};
+    nlohmann::json per = nlohmann::json::array();
+    for (auto& r : results) {
+      if (r["source"] == "synthetic terrain" || !r["surfels_per_s"].is_number()) continue;
+      const double ratio = r["surfels_per_s"].get<double>() / rate;
+      r["surfels_per_s_vs_terrain"] = ratio;
+      per.push_back({{"source", r["source"]}, {"value", ratio}, {"met", ratio >= 0.5}});
+    }
+    t["half_terrain_rate"] = {{"target", ">= 0.5 x the 1 M-point terrain's surfels/s"}, {"clouds", per}};
+  }
+  for (const auto& r : results)
+    if (r["source"] == "synthetic terrain" && r["points"] == 10000000 && r["build_s"].is_number()) {
+      const double s = r["build_s"].get<double>(), mb = r["peak_rss_mb"].get<double>();
+      t["build_10m"] = {
+          {"target", "<= 2 s, <= 600 MB"}, {"build_s", s}, {"peak_rss_mb", mb}, {"met", s <= 2.0 && mb <= 600.0}};
+    }
+  return t;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -543,6 +584,8 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->capture_default_str();
   app.add_option("--cloud", opt.clouds, "Also benchmark this point cloud file (PCD / PLY; repeatable)");
+  app.add_option("--scene", opt.scenes,
+                 "Also benchmark this built-in scene (e.g. car_park, spiral; d_s 0.2 m, r_s 0.6 m; repeatable)");
   app.add_option("--voxel", opt.voxel_m, "d_s for --cloud [m] (default: automatic from the density)")
       ->check(CLI::PositiveNumber);
   app.add_option("--radius", opt.radius_m, "r_s for --cloud [m] (default: automatic from the density)")
@@ -585,7 +628,9 @@ int main(int argc, char** argv) {
     printRow(rows.back());
     failed = failed || !rows.back().library.result.ok || (rows.back().reference && !rows.back().reference->result.ok);
   }
-  for (const std::string& path : opt.clouds) {
+  std::vector<std::string> inputs = opt.clouds;
+  for (const std::string& name : opt.scenes) inputs.push_back("scene:" + name);
+  for (const std::string& path : inputs) {
     try {
       rows.push_back(benchmarkSize(0, opt, path));
     } catch (const std::exception& e) {
@@ -607,6 +652,7 @@ int main(int argc, char** argv) {
     out["machine"] = machine;
     out["results"] = nlohmann::json::array();
     for (const Row& r : rows) out["results"].push_back(rowJson(r));
+    out["targets"] = targetsJson(out["results"]);
     try {
       surfel_nav::bench::writeJson(opt.json_path, out);  // paths relative to the repository
     } catch (const std::exception& e) {

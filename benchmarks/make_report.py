@@ -538,21 +538,45 @@ class Report:
                  "plain PCL calls the way the published implementation builds its surfels (per centre "
                  "`KdTreeFLANN::radiusSearch`, copy, `SACSegmentation` RANSAC, critics), each in its own child process "
                  "(peak RSS from `wait4`); the library's build time is the median of its runs (`build_s_runs` in the "
-                 "JSON), each in a fresh child, the reference runs once. Synthetic terrain on a 0.1 m grid (d_s 0.2 m, r_s 0.6 m) and the real clouds "
-                 "(parameters from their density). The reference is skipped above the configured size.")
+                 "JSON), each in a fresh child, the reference runs once. Synthetic terrain on a 0.1 m grid (d_s 0.2 m, r_s 0.6 m), the real clouds "
+                 "(parameters from their density) and the multi-level scenes (d_s 0.2 m, r_s 0.6 m). The reference is skipped "
+                 "above the configured size. *vs terrain*: the cloud's surfels per second over the 1 M-point terrain's, "
+                 "same run.")
         self.add()
         rows = []
         for r in d["results"]:
             src = r.get("source", "synthetic terrain")
             src = os.path.basename(src) if src != "synthetic terrain" else "synthetic"
+            vs = r.get("surfels_per_s_vs_terrain")
             rows.append([src, f"{r['points']:,}", f"{r.get('voxel_m', 0.2):g} / {r.get('radius_m', 0.6):g}",
                          f"{r['surfels']:,}" if r["surfels"] is not None else "–", fmt(r["build_s"], 3, " s"),
-                         fmt(r.get("surfels_per_s"), 0), fmt(r["peak_rss_mb"], 0, " MB"), fmt(r["reference_s"], 2, " s"),
+                         fmt(r.get("surfels_per_s"), 0), fmt(vs, 2, "×") if vs is not None else "–",
+                         fmt(r["peak_rss_mb"], 0, " MB"), fmt(r["reference_s"], 2, " s"),
                          fmt(r["speedup_vs_reference"], 1, "×"), fmt(r["reference_peak_rss_mb"], 0, " MB"),
                          fmt(r["normal_error_deg"], 3, "°")])
-        self.add(table(["cloud", "points", "d_s / r_s [m]", "surfels", "build", "surfels/s", "peak RSS", "PCL reference",
-                        "speedup", "reference RSS", "normal error"], rows))
+        self.add(table(["cloud", "points", "d_s / r_s [m]", "surfels", "build", "surfels/s", "vs terrain", "peak RSS",
+                        "PCL reference", "speedup", "reference RSS", "normal error"], rows))
         self.add()
+        t = d.get("targets") or {}
+        lines = []
+        if "speedup_1m" in t:
+            v = t["speedup_1m"]["value"]
+            lines.append(f"- 1 M points, >= 60x the reference: {fmt(v, 1, 'x') if v is not None else '–'} "
+                         f"({'met' if t['speedup_1m']['met'] else 'not met'})")
+        if "build_10m" in t:
+            b = t["build_10m"]
+            lines.append(f"- 10 M points in <= 2 s and <= 600 MB: {b['build_s']:.2f} s, {b['peak_rss_mb']:.0f} MB "
+                         f"({'met' if b['met'] else 'not met'})")
+        if "half_terrain_rate" in t:
+            miss = [os.path.basename(c["source"]) for c in t["half_terrain_rate"]["clouds"] if not c["met"]]
+            lines.append("- every real cloud and scene at >= half the terrain's surfels/s: "
+                         + ("met" if not miss else "not met by " + ", ".join(miss)))
+        if lines:
+            self.add("Issue 13's targets, this run:")
+            self.add()
+            for l in lines:
+                self.add(l)
+            self.add()
         if os.path.exists(os.path.join(self.root, "docs", "bench_map_build.png")):
             self.add("![map build](docs/bench_map_build.png)")
             self.add()

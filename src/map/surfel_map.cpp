@@ -57,7 +57,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   detail::gridPoints(cloud, impl->origin, params, impl->points);
 
   report("sampling", kSampleStart);
-  const std::vector<Eigen::Vector3f> centres =
+  std::vector<Eigen::Vector3f> centres =
       detail::sampleCentres(impl->points, static_cast<float>(params.sampling_voxel_m));
 
   impl->stats.z_quantum_m = detail::detectZQuantum(impl->points.zs(), impl->points.size());
@@ -65,6 +65,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
                      progress ? std::function<void(double)>(
                                     [&](double f) { report("fitting", kFitStart + (kFitEnd - kFitStart) * f); })
                               : std::function<void(double)>());
+  std::vector<Eigen::Vector3f>().swap(centres);  // released before finalize's buffers: a lower peak
   detail::judgeSurfels(impl->surfels, params);
 
   report("finalizing", kFitEnd);
