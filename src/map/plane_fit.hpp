@@ -7,6 +7,10 @@
 #include <cstdint>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "surfel_nav/map/surfel_map_params.hpp"
 
 namespace surfel_nav::detail {
@@ -45,12 +49,41 @@ struct Neighborhood {
       z.resize(cap);
     }
   }
-  /// Appends the points k in [b, e) with |p_k - c|^2 <= r2, relative to c: branch-free compaction.
+  /// Appends the points k in [b, e) with |p_k - c|^2 <= r2, relative to c: four at a time where SSE2 is
+  /// there (a group wholly inside or outside the sphere, the rule on ground sampled finer than the point-grid
+  /// columns, costs one test), branch-free compaction otherwise. The same arithmetic either way: the same points.
   void appendWithin(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e, float cx,
                     float cy, float cz, float r2) {
-    if (x.size() < n + (e - b)) reserve(2 * (n + (e - b)));
+    if (x.size() < n + (e - b) + 4) reserve(2 * (n + (e - b)) + 4);
     float *ox = x.data(), *oy = y.data(), *oz = z.data();
-    for (std::uint32_t k = b; k < e; ++k) {
+    std::uint32_t k = b;
+#if defined(__SSE2__)
+    const __m128 vcx = _mm_set1_ps(cx), vcy = _mm_set1_ps(cy), vcz = _mm_set1_ps(cz), vr2 = _mm_set1_ps(r2);
+    for (; k + 4 <= e; k += 4) {
+      const __m128 qx = _mm_sub_ps(_mm_loadu_ps(px + k), vcx), qy = _mm_sub_ps(_mm_loadu_ps(py + k), vcy),
+                   qz = _mm_sub_ps(_mm_loadu_ps(pz + k), vcz);
+      const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(qx, qx), _mm_mul_ps(qy, qy)), _mm_mul_ps(qz, qz));
+      const int inside = _mm_movemask_ps(_mm_cmple_ps(d2, vr2));
+      if (inside == 0xF) {
+        _mm_storeu_ps(ox + n, qx);
+        _mm_storeu_ps(oy + n, qy);
+        _mm_storeu_ps(oz + n, qz);
+        n += 4;
+      } else if (inside != 0) {
+        alignas(16) float lx[4], ly[4], lz[4];
+        _mm_store_ps(lx, qx);
+        _mm_store_ps(ly, qy);
+        _mm_store_ps(lz, qz);
+        for (int j = 0; j < 4; ++j) {
+          ox[n] = lx[j];
+          oy[n] = ly[j];
+          oz[n] = lz[j];
+          n += (inside >> j) & 1;
+        }
+      }
+    }
+#endif
+    for (; k < e; ++k) {
       const float qx = px[k] - cx, qy = py[k] - cy, qz = pz[k] - cz;
       ox[n] = qx;
       oy[n] = qy;
