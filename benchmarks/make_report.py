@@ -581,6 +581,29 @@ class Report:
             self.add("![map build](docs/bench_map_build.png)")
             self.add()
 
+    def tools(self):
+        """The tools end to end (scripts/bench-tools), after the map build."""
+        d = maybe(os.path.join(self.results, "tools", "end_to_end.json"))
+        if not d:
+            return
+        self.add("### The tools end to end")
+        self.add()
+        self.add(f"`scripts/bench-tools`: `surfel_nav_map` and `surfel_nav_plan --cloud` (default RRTConnect, one query "
+                 f"each) on the bridge demo's scene and the shared real clouds; medians of {d['repeat']} runs, seconds of "
+                 "wall time per phase as `summary.json`'s `phases_s` and `map.json` report them. *outputs*: the path "
+                 "files and plan.png; *map writing*: map.surfels, costmap.pcd/.ply and map.png.")
+        self.add()
+        rows = []
+        for r in d["results"]:
+            p, m = r["plan_tool"]["phases_s"], r["map_tool"]
+            rows.append([r["name"], f"{r['points']:,}", fmt(p["read"], 3), fmt(p["build"], 3), fmt(p["planner_setup"], 3),
+                         fmt(p["query_setup"], 4), fmt(p["planning"], 3), fmt(p["after_planning"], 3),
+                         fmt(p["outputs"], 3), fmt(p["total"], 3), "/".join(r["plan_tool"]["status"]),
+                         fmt(m["build_s"], 3), fmt(m["write_s"], 3)])
+        self.add(table(["cloud", "points", "read", "build", "planner set-up", "query set-up", "planning",
+                        "after planning", "outputs", "total", "status", "map tool: build", "map writing"], rows))
+        self.add()
+
     def micro(self):
         d = maybe(os.path.join(self.results, "micro", "micro.json"))
         self.add("## 5. Micro-benchmarks (Google Benchmark)")
@@ -825,6 +848,7 @@ def main():
     body.objectives()
     body.baselines()
     body.map_build()
+    body.tools()
     body.micro()
     body.hard()
     claims = Report(rep.results, rep.root)

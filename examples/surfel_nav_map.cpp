@@ -108,6 +108,7 @@ int run(int argc, char** argv) {
     throw;
   }
   files.get();  // rethrows the files' error, if any
+  const double files_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const Eigen::AlignedBox3d box = map.bounds();
   Json j;
@@ -123,6 +124,7 @@ int run(int argc, char** argv) {
   j["layers"] = s.max_layers;
   j["build_time_s"] = st::rounded(s.build_seconds, 3);
   j["read_time_s"] = st::rounded(built.read_s, 3);
+  j["write_time_s"] = st::rounded(files_s, 3);  // map.surfels, the cost clouds and map.png (this file aside)
   j["density_points_per_m2"] = st::rounded(st::pointDensity(map), 1);
   j["z_quantum_m"] = st::rounded(s.z_quantum_m, 4);
   j["origin"] = vec(map.origin());
