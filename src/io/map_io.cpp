@@ -165,7 +165,7 @@ SurfelMap buildMapFromFile(const std::string& cloud_path, const SurfelMapParams&
 
 void saveMap(const SurfelMap& map, const std::string& path) {
   const detail::MapImpl& m = detail::MapAccess::data(map);
-  constexpr std::size_t kSurfelBytes = 3 * 8 + 8 * 4 + 1 + 4, kHeaderBytes = 4096;  // as written below
+  constexpr std::size_t kSurfelBytes = 3 * 8 + 8 * 4 + 4 + 1 + 4, kHeaderBytes = 4096;  // as written below
   Writer w(kHeaderBytes + m.surfels.size() * kSurfelBytes + m.points.size() * 3 * sizeof(float));
   w.append(kMagic, sizeof(kMagic));
   w.put(kVersion);
@@ -301,7 +301,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
           << "FIELDS x y z rgb normal_x normal_y normal_z cost\nSIZE 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F\n"
           << "COUNT 1 1 1 1 1 1 1 1\nWIDTH " << surfels.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
           << surfels.size() << "\nDATA binary\n";
-      Writer w(surfels.size() * 8 * 4);
+      Writer w(surfels.size() * 8 * 4);  // eight 4-byte fields
       for (const Surfel& s : surfels) {
         for (int k = 0; k < 3; ++k) w.put(static_cast<float>(s.center[k]));
         const auto c = costColor(s, max_cost);
@@ -327,7 +327,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
         << "property float height_diff_m\nproperty float clearance_m\nproperty uchar traversable\n"
         << "property float headroom_m\nproperty uchar failed\n"
         << "end_header\n";
-    Writer w(surfels.size() * (3 * 8 + 3 + 8 * 4 + 2));
+    Writer w(surfels.size() * (3 * 8 + 3 + 9 * 4 + 2));  // as written below
     for (const Surfel& s : surfels) {
       for (int k = 0; k < 3; ++k) w.put(s.center[k]);
       const auto rgb = costColor(s, max_cost);
