@@ -22,28 +22,45 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
   if (m.surfels.empty() || !pw.allFinite() || !(max_vertical_m >= 0.0)) return out;
   const Eigen::Vector3f p = m.toLocal(pw);
   const float mv = static_cast<float>(max_vertical_m), win = mv + slopeMargin(m.reach), r2 = m.reach * m.reach;
-  // Pass 1: the layer whose plane passes nearest to p vertically.
+  // Pass 1: the layer whose plane passes nearest to p vertically. The candidates (within r_s horizontally) are
+  // kept for pass 2, so that the grid is walked once (again only when there are more than kCandidates).
+  constexpr std::size_t kCandidates = 64;
+  struct Candidate {
+    std::uint32_t i;
+    float lat2, dz;
+  };
+  Candidate cand[kCandidates];
+  std::size_t count = 0;
   float best_dz = std::numeric_limits<float>::infinity();
-  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
-    const std::uint32_t i = m.surfel_grid.id(slot);
-    const Eigen::Vector3f& e = m.elevated[i];
-    if ((e.head<2>() - p.head<2>()).squaredNorm() > r2) return;
-    best_dz = std::min(best_dz, std::abs(m.layerZ(i, p.x(), p.y()) - p.z()));
-  });
-  if (!std::isfinite(best_dz) || !(best_dz <= mv)) return out;  // nothing under p, or too far
-  // Pass 2: within that layer, the horizontally nearest surfel gives the plane.
-  float best_lat = std::numeric_limits<float>::infinity();
   m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
     const std::uint32_t i = m.surfel_grid.id(slot);
     const Eigen::Vector3f& e = m.elevated[i];
     const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
     if (lat2 > r2) return;
-    if (std::abs(m.layerZ(i, p.x(), p.y()) - p.z()) > best_dz + m.layer_gap) return;
+    const float dz = std::abs(m.layerZ(i, p.x(), p.y()) - p.z());
+    best_dz = std::min(best_dz, dz);
+    if (count < kCandidates) cand[count] = {i, lat2, dz};
+    ++count;
+  });
+  if (!std::isfinite(best_dz) || !(best_dz <= mv)) return out;  // nothing under p, or too far
+  // Pass 2: within that layer, the horizontally nearest surfel gives the plane.
+  float best_lat = std::numeric_limits<float>::infinity();
+  const auto consider = [&](std::uint32_t i, float lat2, float dz) {
+    if (dz > best_dz + m.layer_gap) return;
     if (lat2 < best_lat || (lat2 == best_lat && i < out.surfel)) {
       best_lat = lat2;
       out.surfel = i;
     }
-  });
+  };
+  if (count <= kCandidates) {
+    for (std::size_t k = 0; k < count; ++k) consider(cand[k].i, cand[k].lat2, cand[k].dz);
+  } else {
+    m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
+      const std::uint32_t i = m.surfel_grid.id(slot);
+      const float lat2 = (m.elevated[i].head<2>() - p.head<2>()).squaredNorm();
+      if (lat2 <= r2) consider(i, lat2, std::abs(m.layerZ(i, p.x(), p.y()) - p.z()));
+    });
+  }
   if (out.surfel == SurfacePoint::kNone) return out;
   const float z = m.layerZ(out.surfel, p.x(), p.y());
   out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), z));
