@@ -3,9 +3,11 @@
 #include "render.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -119,38 +121,38 @@ Raster rasterise(const SurfelMap& map, int max_panel_px) {
   r.y1 = 0.5 * (ymin + ymax) + 0.5 * r.h * r.m_per_px;
   r.ground.assign(static_cast<std::size_t>(r.w) * r.h, SurfacePoint::kNone);
   r.upper = r.ground;
-  // One surface query per pixel, the rows shared out among the cores (the map's const queries are
+  // One surface query per pixel, the rows handed out one at a time to the cores (the map's const queries are
   // thread-safe; every pixel is its own, so the picture does not depend on the thread count).
-  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
-  std::vector<char> has_upper(static_cast<std::size_t>(threads), 0);
-  const auto rows = [&](int t) {
-    for (int j = t; j < r.h; j += threads)
+  std::atomic<int> next_row{0};
+  const auto rows = [&] {
+    for (int j; (j = next_row.fetch_add(1, std::memory_order_relaxed)) < r.h;)
       for (int i = 0; i < r.w; ++i) {
         const auto layers = map.layersAt(r.worldX(i + 0.5), r.worldY(j + 0.5));
         if (layers.empty()) continue;
         const std::size_t k = static_cast<std::size_t>(j) * r.w + i;
         r.ground[k] = layers.front().surfel;
-        if (layers.size() >= 2) {
-          r.upper[k] = layers.back().surfel;
-          has_upper[static_cast<std::size_t>(t)] = 1;
-        }
+        if (layers.size() >= 2) r.upper[k] = layers.back().surfel;
       }
   };
+  const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
   const auto guarded = [&](int t) {
     try {
-      rows(t);
+      rows();
     } catch (...) {
       errors[static_cast<std::size_t>(t)] = std::current_exception();  // rethrown on this thread below
     }
   };
   std::vector<std::thread> workers;
-  for (int t = 1; t < threads; ++t) workers.emplace_back(guarded, t);
+  try {
+    for (int t = 1; t < threads; ++t) workers.emplace_back(guarded, t);
+  } catch (const std::system_error&) {  // no thread to be had: fewer draw the rows
+  }
   guarded(0);
   for (std::thread& w : workers) w.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
-  r.has_upper = std::find(has_upper.begin(), has_upper.end(), 1) != has_upper.end();
+  r.has_upper = std::any_of(r.upper.begin(), r.upper.end(), [](std::uint32_t u) { return u != SurfacePoint::kNone; });
   return r;
 }
 

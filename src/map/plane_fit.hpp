@@ -54,7 +54,7 @@ struct Neighborhood {
   /// columns, costs one test), branch-free compaction otherwise. The same arithmetic either way: the same points.
   void appendWithin(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e, float cx,
                     float cy, float cz, float r2) {
-    if (x.size() < n + (e - b) + 4) reserve(2 * (n + (e - b)) + 4);
+    if (x.size() < n + (e - b)) reserve(2 * (n + (e - b)));
     float *ox = x.data(), *oy = y.data(), *oz = z.data();
     std::uint32_t k = b;
 #if defined(__SSE2__)
