@@ -13,6 +13,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -252,6 +253,142 @@ TEST(Regions, AnUnreachableSceneQueryIsRefusedWithoutPlanning) {
   // The nearest reachable ground is outside yard B's walls: beyond the 0.2 m wall and the 0.6 m bands either side.
   EXPECT_GT(r.nearest_reachable_m, 2.0);
   EXPECT_LT(r.nearest_reachable_m, 5.0);
+}
+
+/// Flat ground with a strip of `width` metres scanned by no point (x in [0, width)), as between two rings of a
+/// lidar scan: the occupancy volumes either side leave a seam between them.
+std::shared_ptr<const SurfelMap> groundWithUnscannedStrip(double width) {
+  auto pts = test::heightField(
+      -4.0, 4.0, -3.0, 3.0, 0.05, [](double, double) { return 0.0; }, 0.005);
+  pts.erase(
+      std::remove_if(pts.begin(), pts.end(), [&](const Eigen::Vector3d& p) { return p.x() >= 0.0 && p.x() < width; }),
+      pts.end());
+  return std::make_shared<const SurfelMap>(SurfelMap::build(pts));
+}
+
+/// The longest stretch of the line y = 0, x in [-1, 1.5], whose terrain-following states are invalid [m].
+double seamOnTheLine(const Traversability& trav) {
+  double run = 0.0, longest = 0.0;
+  for (double x = -1.0; x <= 1.5; x += 0.001) {
+    const double z = trav.followSurface(x, 0.0, 0.2);
+    run = trav.stateValidity({x, 0.0, z}, 0.0) ? 0.0 : run + 0.001;
+    longest = std::max(longest, run);
+  }
+  return longest;
+}
+
+/// How many of 25 straight motions across the strip along y = 0, their starts shifted by 0 .. 0.048 m (a check's
+/// spacing), the motion validator accepts.
+int motionsAcross(const SurfelPlanner& planner, double width) {
+  const Traversability& trav = planner.traversability();
+  const auto si = planner.simpleSetup()->getSpaceInformation();
+  int valid = 0;
+  for (int k = 0; k < 25; ++k) {
+    const double x0 = -1.0 + 0.05 * k / 25.0, x1 = x0 + 2.0 + width;
+    ob::ScopedState<ElevationStateSpace> a(planner.space()), b(planner.space());
+    a->setXYZYaw(x0, 0.0, trav.followSurface(x0, 0.0, 0.2), 0.0);
+    b->setXYZYaw(x1, 0.0, trav.followSurface(x1, 0.0, 0.2), 0.0);
+    EXPECT_TRUE(si->isValid(a.get()) && si->isValid(b.get()));
+    valid += si->checkMotion(a.get(), b.get());
+  }
+  return valid;
+}
+
+/// A seam narrower than one check (motion_resolution_m, 5 cm) is crossed wherever the checked states fall, as
+/// regions() joins the volumes either side; before, a motion crossed it only when no checked state fell in it
+/// (8 of these 25 motions for the 0.30 m strip). A wider seam is crossed by none, and splits the region.
+TEST(Regions, ASeamNarrowerThanOneCheckIsCrossedWhereverTheChecksFall) {
+  const RobotModel robot;
+  for (const double width : {0.30, 0.40}) {
+    SurfelPlanner planner(groundWithUnscannedStrip(width), robot, PlannerOptions{});
+    const Traversability& trav = planner.traversability();
+    const double seam = seamOnTheLine(trav);
+    const bool joined = trav.regionsAt({-0.5, 0.0, 0.2}) == trav.regionsAt({width + 0.5, 0.0, 0.2});
+    if (width < 0.35) {
+      ASSERT_GT(seam, 0.01) << "the strip leaves a seam";
+      ASSERT_LT(seam, robot.motion_resolution_m);
+      EXPECT_TRUE(joined);
+      EXPECT_EQ(motionsAcross(planner, width), 25) << "seam " << seam << " m";
+    } else {
+      ASSERT_GT(seam, 2.0 * robot.motion_resolution_m);
+      EXPECT_FALSE(joined);
+      EXPECT_EQ(motionsAcross(planner, width), 0) << "seam " << seam << " m";
+    }
+  }
+}
+
+/// The lidar_scan scene's map as bench_planners builds it (automatic d_s 0.2 m, r_s 0.6 m), and the start and goal
+/// of its hard problem scan_002.
+std::shared_ptr<const SurfelMap> lidarScanAsBenchmarked() {
+  static const auto map = [] {
+    SurfelMapParams params = RobotModel{}.mapParams();
+    params.sampling_voxel_m = 0.2;
+    params.neighbor_radius_m = 0.6;
+    return std::make_shared<const SurfelMap>(SurfelMap::build(makeScene("lidar_scan").points, params));
+  }();
+  return map;
+}
+const Eigen::Vector4d kScan002Start(3.9404067993164062, -4.54437255859375, 0.38463473320007324, -0.15963182682781696);
+const Eigen::Vector4d kScan002Goal(-6.872829437255859, 9.241676330566406, -0.09998607635498047, -1.4455127272276025);
+
+/// The lidar_scan scene (one 64-beam scan, rings of points): its hard problem scan_002 (benchmarks/results/hard/
+/// problems_scan_lidar_scan.json) ends on a ring strip that runs beside the neighbouring one, 0.47 m apart,
+/// with a seam of 6-7 cm between their volumes that regions() joins and no motion crosses; the strip itself is
+/// reached 3 m back. The route guide's chain used to cross at the goal and its 3-D tube held the neighbouring
+/// strip, so RRT* piled its tree up there and ended 0.50 m short in every run (and BIT* in most). Now the chain
+/// goes round the seam (every step of it a valid motion), the tube leaves the neighbouring strip out, and RRT*
+/// arrives (Scans.RrtStarReachesTheGoalBesideTheNeighbouringStrip).
+TEST(Scans, TheRouteGuideGoesRoundASeamNoMotionCrosses) {
+  const auto map = lidarScanAsBenchmarked();
+  PlannerOptions opt;
+  opt.planner = "RRTstar";
+  SurfelPlanner planner(map, RobotModel{}, opt);
+  const Traversability& trav = planner.traversability();
+  const auto si = planner.simpleSetup()->getSpaceInformation();
+  const SurfacePoint a = trav.occupant(planner.prepare(kScan002Start, kScan002Goal).start.pose.head<3>());
+  const SurfacePoint b = trav.occupant(planner.prepare(kScan002Start, kScan002Goal).goal.pose.head<3>());
+  ASSERT_TRUE(a && b);
+  const std::vector<std::uint32_t> chain = trav.route(a.surfel, b.surfel);
+  ASSERT_GT(chain.size(), 2u);
+  ob::ScopedState<ElevationStateSpace> from(planner.space()), to(planner.space());
+  for (std::size_t k = 1; k < chain.size(); ++k) {
+    const Eigen::Vector3d p = map->elevatedPosition(chain[k - 1]), q = map->elevatedPosition(chain[k]);
+    const double yaw = std::atan2(q.y() - p.y(), q.x() - p.x());
+    from->setXYZYaw(p.x(), p.y(), p.z(), yaw);
+    to->setXYZYaw(q.x(), q.y(), q.z(), yaw);
+    EXPECT_TRUE(si->checkMotion(from.get(), to.get())) << "step " << k << " of the chain";
+  }
+  // Where the tree piled up: on the neighbouring strip, 0.5 m from the goal and 0.4 m from the chain's last
+  // surfels, but no motion goes from there to the goal; the tube leaves it out.
+  const SurfacePoint beside = trav.occupant({-6.64, 8.80, -0.10});
+  ASSERT_TRUE(beside);
+  double to_chain = 1e9;
+  for (std::uint32_t i : chain) to_chain = std::min(to_chain, (map->elevatedPosition(i) - beside.position).norm());
+  EXPECT_LT(to_chain, opt.guide_radius_m) << "a 3-D tube would hold it";
+  const std::vector<std::uint32_t> tube = trav.corridor(chain, opt.guide_radius_m);
+  EXPECT_FALSE(std::binary_search(tube.begin(), tube.end(), beside.surfel));
+  for (std::uint32_t i : chain) EXPECT_TRUE(std::binary_search(tube.begin(), tube.end(), i));
+  from->setXYZYaw(beside.position.x(), beside.position.y(), beside.position.z(), 2.44);
+  to->setXYZYaw(kScan002Goal.x(), kScan002Goal.y(), kScan002Goal.z(), 2.44);
+  EXPECT_FALSE(si->checkMotion(from.get(), to.get()));
+}
+
+/// RRT* on scan_002 (above), 1 s per seed: before the route guide went round the seam, 0 of 3 runs at 5 s.
+TEST(Scans, RrtStarReachesTheGoalBesideTheNeighbouringStrip) {
+  PlannerOptions opt;
+  opt.planner = "RRTstar";
+  opt.time_s = 1.0;
+  int exact = 0;
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    ompl::RNG::setSeed(seed);
+    SurfelPlanner planner(lidarScanAsBenchmarked(), RobotModel{}, opt);
+    const PlanResult r = planner.plan(kScan002Start, kScan002Goal);
+    exact += r.exact;
+    if (r.exact) {
+      EXPECT_LT((r.states.back().head<3>() - kScan002Goal.head<3>()).norm(), 0.25);
+    }
+  }
+  EXPECT_GE(exact, 2) << "RRT* within 1 s, 3 seeds";
 }
 
 /// RRT* (a single tree, the paper's planner) to the dead end of the pockets scene's corridor: round its open end

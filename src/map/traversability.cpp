@@ -125,6 +125,21 @@ bool Traversability::transitionAllowed(std::uint32_t i, std::uint32_t j, const E
          static_cast<float>(max_step_between_checks_);
 }
 
+namespace {
+/// route() goes up to this much further [m] to avoid a join that leaves a seam between the layers (one the
+/// motions may not cross: between the rings of a lidar scan, say), and takes it where no way round is shorter.
+constexpr float kSeamDetour_m = 20.f;
+}  // namespace
+
+bool Traversability::surelyJoined(std::uint32_t i, std::uint32_t j) const {
+  // On its own plane a surfel's occupancy volume reaches at least reach x |n_z| horizontally; the two meet
+  // within half a check, so a motion between the centres crosses no seam wider than SurfelMotionValidator's.
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
+  const float on_plane = m.reach * (std::abs(m.surfels[i].normal.z()) + std::abs(m.surfels[j].normal.z())) +
+                         0.5f * static_cast<float>(robot_.motion_resolution_m);
+  return (m.elevated[j] - m.elevated[i]).head<2>().squaredNorm() <= on_plane * on_plane;
+}
+
 template <class Skip, class F>
 void Traversability::forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const {
   const detail::MapImpl& m = detail::MapAccess::data(*map_);
@@ -250,7 +265,7 @@ std::vector<std::uint32_t> Traversability::route(std::uint32_t from, std::uint32
     forEachJoined(
         i, [](std::uint32_t) { return false; },
         [&](std::uint32_t j) {
-          const float gj = g[i] + (m.elevated[j] - m.elevated[i]).norm();
+          const float gj = g[i] + (m.elevated[j] - m.elevated[i]).norm() + (surelyJoined(i, j) ? 0.f : kSeamDetour_m);
           if (gj < g[j]) {
             g[j] = gj;
             came[j] = i;
@@ -263,6 +278,40 @@ std::vector<std::uint32_t> Traversability::route(std::uint32_t from, std::uint32
   while (chain.back() != from) chain.push_back(came[chain.back()]);
   std::reverse(chain.begin(), chain.end());
   return chain;
+}
+
+std::vector<std::uint32_t> Traversability::corridor(const std::vector<std::uint32_t>& chain, double radius_m) const {
+  const std::size_t n = map_->size();
+  const detail::MapImpl& m = detail::MapAccess::data(*map_);
+  // Dijkstra from every surfel of the chain at once, over the sure joins, no further than radius_m.
+  std::vector<float> dist(n, std::numeric_limits<float>::infinity());
+  using Entry = std::pair<float, std::uint32_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  for (std::uint32_t i : chain)
+    if (i < n && !failed_[i] && dist[i] > 0.f) {
+      dist[i] = 0.f;
+      open.emplace(0.f, i);
+    }
+  const float radius = static_cast<float>(radius_m);
+  std::vector<std::uint32_t> out;
+  while (!open.empty()) {
+    const float d = open.top().first;
+    const std::uint32_t i = open.top().second;
+    open.pop();
+    if (d > dist[i]) continue;
+    out.push_back(i);
+    forEachJoined(
+        i, [](std::uint32_t) { return false; },
+        [&](std::uint32_t j) {
+          const float dj = d + (m.elevated[j] - m.elevated[i]).norm();
+          if (dj <= radius && dj < dist[j] && surelyJoined(i, j)) {
+            dist[j] = dj;
+            open.emplace(dj, j);
+          }
+        });
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 std::vector<std::uint32_t> Traversability::regionMembers(std::int32_t r) const {

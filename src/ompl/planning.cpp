@@ -274,8 +274,12 @@ void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint
   const GuideUse use = routeGuideUse(options_.planner);
   if (!guide.empty() && options_.guide_sampling_fraction > 0.0 && use != GuideUse::none) {
     const double window = use == GuideUse::window ? options_.guide_window_m : std::numeric_limits<double>::infinity();
-    route_guide = std::make_shared<const RouteGuide>(trav_->map(), guide, options_.guide_radius_m, window,
-                                                     [&](std::uint32_t i) { return dist->allows(i); });
+    // The tube holds what the chain reaches without crossing a seam: a strip of a lidar scan beside the chain
+    // but joined to it only far back would draw the tree there and move the guide's progress past it.
+    const std::vector<std::uint32_t> near = trav_->corridor(guide, options_.guide_radius_m);
+    route_guide = std::make_shared<const RouteGuide>(
+        trav_->map(), guide, options_.guide_radius_m, window,
+        [&](std::uint32_t i) { return dist->allows(i) && std::binary_search(near.begin(), near.end(), i); });
     dist = dist->withGuide(route_guide, options_.guide_sampling_fraction);
   }
   // The guide's window follows the tree; the whole tube stays where it is.

@@ -56,6 +56,51 @@ unsigned int SurfelMotionValidator::steps(const ob::State* s1, const ob::State* 
                                                              s2->as<ElevationStateSpace::StateType>()->getZ());
 }
 
+bool SurfelMotionValidator::stepAllowed(const ob::State* a, const ob::State* b) const {
+  return std::abs(a->as<ElevationStateSpace::StateType>()->getZ() - b->as<ElevationStateSpace::StateType>()->getZ()) <=
+         trav_->maxStepBetweenChecks();
+}
+
+bool SurfelMotionValidator::crossSeam(const ob::State* s1, const ob::State* s2, double seam, const ob::State* prev,
+                                      double& t_prev, double t, ob::State* out) const {
+  // Only a stretch inside no occupancy volume is a seam (a non-traversable surfel or the body's collision is
+  // not), and it must end within one check of where it begins: the state after it becomes `out`, at t_prev.
+  const auto* c = out->as<ElevationStateSpace::StateType>();
+  if (!space_->satisfiesBounds(out) ||
+      trav_->stateValidity(c->position(), c->getYaw()).reason != InvalidReason::OffSurface)
+    return false;
+  constexpr int kRefine = 6;  // the seam's ends to 1/64 of the interval they are known in
+  ob::State* probe = si_->allocState();
+  const auto valid_at = [&](double u) {
+    space_->interpolate(s1, s2, u, probe);
+    return si_->isValid(probe);
+  };
+  double begin = t_prev, first_invalid = t;  // the seam begins between them
+  for (int r = 0; r < kRefine; ++r) {
+    const double mid = 0.5 * (begin + first_invalid);
+    (valid_at(mid) ? begin : first_invalid) = mid;
+  }
+  const double stride = seam / 8.0, limit = std::min(1.0, begin + seam);
+  double end = -1.0;
+  for (double u = t + stride; end < 0.0 && u <= limit + 1e-12; u += stride) {
+    if (!valid_at(std::min(u, 1.0))) continue;
+    double invalid = u - stride;  // the seam ends between it and u
+    end = std::min(u, 1.0);
+    for (int r = 0; r < kRefine; ++r) {
+      const double mid = 0.5 * (invalid + end);
+      (valid_at(mid) ? end : invalid) = mid;
+    }
+  }
+  bool crossed = end >= 0.0 && end - begin <= seam;
+  if (crossed) {
+    space_->interpolate(s1, s2, end, out);
+    crossed = stepAllowed(prev, out) && si_->isValid(out);
+    t_prev = end;
+  }
+  si_->freeState(probe);
+  return crossed;
+}
+
 bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   std::pair<ob::State*, double> unused{nullptr, 0.0};
   return checkMotion(s1, s2, unused);
@@ -64,16 +109,23 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
 bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
                                         std::pair<ob::State*, double>& last_valid) const {
   const unsigned int n = steps(s1, s2);
+  // A seam narrower than one check (motion_resolution_m) between two occupancy volumes is crossed wherever the
+  // checked states fall (crossSeam), as regions() joins such volumes; as a fraction of the motion:
+  const double seam =
+      trav_->robot().motion_resolution_m / std::max(space_->se2Distance(s1, s2), trav_->robot().motion_resolution_m);
   ob::State* prev = si_->allocState();
   ob::State* cur = si_->allocState();
   si_->copyState(prev, s1);
+  double t_prev = 0.0;  // prev's place on the motion
   bool ok = true;
   unsigned int k = 1;
   for (; k <= n; ++k) {
-    space_->interpolate(s1, s2, static_cast<double>(k) / n, cur);
-    const double dz = std::abs(cur->as<ElevationStateSpace::StateType>()->getZ() -
-                               prev->as<ElevationStateSpace::StateType>()->getZ());
-    if (dz > trav_->maxStepBetweenChecks() || !si_->isValid(cur)) {
+    const double t = static_cast<double>(k) / n;
+    if (t <= t_prev) continue;  // passed already by crossing a seam
+    space_->interpolate(s1, s2, t, cur);
+    if (stepAllowed(prev, cur) && si_->isValid(cur)) {
+      t_prev = t;
+    } else if (!crossSeam(s1, s2, seam, prev, t_prev, t, cur)) {
       ok = false;
       break;
     }
@@ -85,7 +137,7 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
       if (at) guide_->reached(at.surfel);
     }
   if (!ok) {
-    last_valid.second = static_cast<double>(k - 1) / n;
+    last_valid.second = t_prev;
     if (last_valid.first) si_->copyState(last_valid.first, prev);
   }
   si_->freeState(prev);

@@ -112,8 +112,15 @@ public:
   std::vector<std::int32_t> regionsAt(const Eigen::Vector3d& p) const;
   /// The shortest chain of surfels (3-D length between elevated centres, A*) from surfel `from` to surfel `to`
   /// along the joins of regions(), both ends included; empty when none joins them or either is not traversable.
-  /// A guide for sampling (SurfelPlanner), not a path: it ignores headings and the body.
+  /// A join that leaves a seam between the layers (not one of corridor()'s sure joins) counts 20 m longer, so
+  /// the chain goes round such a seam where it can. A guide for sampling (SurfelPlanner), not a path: it
+  /// ignores headings and the body.
   std::vector<std::uint32_t> route(std::uint32_t from, std::uint32_t to) const;
+  /// The traversable surfels within `radius_m` of a chain of surfels (e.g. route()) along sure joins: joined
+  /// pairs whose layers meet without a seam, so every motion between their centres passes (a join of regions()
+  /// may leave a seam up to one check wide). Sorted by index. A neighbouring strip of a lidar scan that no
+  /// motion reaches from the chain here stays out, however near it lies.
+  std::vector<std::uint32_t> corridor(const std::vector<std::uint32_t>& chain, double radius_m) const;
   /// Traversable surfels of region r, in map order.
   std::vector<std::uint32_t> regionMembers(std::int32_t r) const;
 
@@ -122,6 +129,8 @@ private:
   template <class Skip, class F>
   void forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const;
   bool transitionAllowed(std::uint32_t i, std::uint32_t j, const Eigen::Vector3f& at) const;
+  /// A join of regions() whose layers meet without a seam (see corridor()).
+  bool surelyJoined(std::uint32_t i, std::uint32_t j) const;
 
   std::shared_ptr<const SurfelMap> map_;
   RobotModel robot_;

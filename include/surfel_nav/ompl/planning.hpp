@@ -41,7 +41,7 @@ struct PlannerOptions {
   /// the planners that grow one tree from the start (RRT, RRTstar, InformedRRTstar, TRRT, BITstar): goals at
   /// dead ends, behind narrow openings, along strips, up spiral ramps (0: none).
   double guide_sampling_fraction = 0.3;
-  double guide_radius_m = 1.0;  ///< the tube's radius (3-D, around each surfel of the route)
+  double guide_radius_m = 1.0;  ///< the tube's radius around the route, along its sure joins (Traversability::corridor)
   double guide_window_m = 4.0;  ///< how far past the tree's progress along the route the guide draws
   /// Longest motion a tree planner adds at once (OMPL's `range`) [m]. 0: automatic, for the RRT family (RRT,
   /// RRTConnect, RRTstar, InformedRRTstar, TRRT, ...) 20 d_s (4 m at the published 0.2 m) or OMPL's fifth of

@@ -36,7 +36,9 @@ private:
 /// @brief Checks motions state by state every `motion_resolution_m` metres along the terrain-following
 /// interpolation (not a fraction of the space's extent), and refuses a motion that jumps between layers or
 /// climbs / drops a step higher than the robot's `max_step_m` between consecutive checked states: the rule of
-/// Traversability (motionSteps, maxStepBetweenChecks), which its regions() follow too.
+/// Traversability (motionSteps, maxStepBetweenChecks), which its regions() follow too. A seam between
+/// occupancy volumes (states inside none, e.g. between the rings of a lidar scan) at most one check long is
+/// crossed wherever the checked states fall along it, as regions() joins volumes that close.
 /// Thread-safe: states are allocated per call, and OMPL's valid/invalid motion counters (plain integers in
 /// OMPL 1.5, a data race under PRM's threads) are left untouched.
 class SURFEL_NAV_OMPL_EXPORT SurfelMotionValidator : public ompl::base::MotionValidator {
@@ -55,6 +57,12 @@ public:
   void reportProgressTo(std::shared_ptr<const RouteGuide> guide) { guide_ = std::move(guide); }
 
 private:
+  bool stepAllowed(const ompl::base::State* a, const ompl::base::State* b) const;
+  /// The motion s1 -> s2 found `out` (at t) invalid after the valid `prev` (at t_prev): whether that is a seam
+  /// between occupancy volumes (OffSurface) shorter than `seam` (a fraction of the motion); if so `out` becomes
+  /// the first valid state after it and t_prev its place.
+  bool crossSeam(const ompl::base::State* s1, const ompl::base::State* s2, double seam, const ompl::base::State* prev,
+                 double& t_prev, double t, ompl::base::State* out) const;
   const ElevationStateSpace* space_;
   const Traversability* trav_;
   std::shared_ptr<const RouteGuide> guide_;
