@@ -63,17 +63,22 @@ bool SurfelMotionValidator::stepAllowed(const ob::State* a, const ob::State* b) 
 
 bool SurfelMotionValidator::crossSeam(const ob::State* s1, const ob::State* s2, double seam, const ob::State* prev,
                                       double& t_prev, double t, ob::State* out) const {
-  // Only a stretch inside no occupancy volume is a seam (a non-traversable surfel or the body's collision is
-  // not), and it must end within one check of where it begins: the state after it becomes `out`, at t_prev.
-  const auto* c = out->as<ElevationStateSpace::StateType>();
-  if (!space_->satisfiesBounds(out) ||
-      trav_->stateValidity(c->position(), c->getYaw()).reason != InvalidReason::OffSurface)
-    return false;
+  // A seam is a stretch inside no occupancy volume (a non-traversable surfel, the body's collision or the
+  // bounds are not), ending within one check of where it begins: the state after it becomes `out`, at t_prev.
+  const auto off_surface = [&](const ob::State* st) {
+    const auto* c = st->as<ElevationStateSpace::StateType>();
+    return space_->satisfiesBounds(st) &&
+           trav_->stateValidity(c->position(), c->getYaw()).reason == InvalidReason::OffSurface;
+  };
+  if (!off_surface(out)) return false;
   constexpr int kRefine = 6;  // the seam's ends to 1/64 of the interval they are known in
   ob::State* probe = si_->allocState();
+  bool blocked = false;  // a probe found something other than a seam
   const auto valid_at = [&](double u) {
     space_->interpolate(s1, s2, u, probe);
-    return si_->isValid(probe);
+    if (si_->isValid(probe)) return true;
+    blocked = blocked || !off_surface(probe);
+    return false;
   };
   double begin = t_prev, first_invalid = t;  // the seam begins between them
   for (int r = 0; r < kRefine; ++r) {
@@ -82,7 +87,7 @@ bool SurfelMotionValidator::crossSeam(const ob::State* s1, const ob::State* s2, 
   }
   const double stride = seam / 8.0, limit = std::min(1.0, begin + seam);
   double end = -1.0;
-  for (double u = t + stride; end < 0.0 && u <= limit + 1e-12; u += stride) {
+  for (double u = t + stride; !blocked && end < 0.0 && u <= limit + 1e-12; u += stride) {
     if (!valid_at(std::min(u, 1.0))) continue;
     double invalid = u - stride;  // the seam ends between it and u
     end = std::min(u, 1.0);
@@ -91,10 +96,13 @@ bool SurfelMotionValidator::crossSeam(const ob::State* s1, const ob::State* s2, 
       (valid_at(mid) ? end : invalid) = mid;
     }
   }
-  bool crossed = end >= 0.0 && end - begin <= seam;
+  bool crossed = !blocked && end >= 0.0 && end - begin <= seam;
   if (crossed) {
-    space_->interpolate(s1, s2, end, out);
-    crossed = stepAllowed(prev, out) && si_->isValid(out);
+    space_->interpolate(s1, s2, end, probe);
+    crossed = stepAllowed(prev, probe);
+  }
+  if (crossed) {
+    si_->copyState(out, probe);
     t_prev = end;
   }
   si_->freeState(probe);
