@@ -214,8 +214,8 @@ const std::vector<ParameterInfo>& robotParameterTable() {
     t.push_back(positive("robot.max_step_m", "", "m",
                          "highest step between two checked states; also keeps paths from jumping between layers"));
     t.push_back(positive("robot.motion_resolution_m", "", "m",
-                         "distance between checked states along a motion; the spacing of `path.csv`, at most 0.25 "
-                         "in the tools"));
+                         "distance between checked states along a motion (a seam between surfels no wider is "
+                         "crossed); the spacing of `path.csv`, at most 0.25 in the tools"));
     t.push_back(flag("robot.check_body",
                      "check that the body box (footprint × from the ground clearance to `height_m`) holds no cloud "
                      "point"));

@@ -65,7 +65,8 @@ const std::vector<ParameterInfo>& plannerParameterTable() {
     t.back().max = 1.0;
     t.back().max_open = true;
     t.push_back(entry("planner.guide_radius_m", K::Real, "m", 0.0, true,
-                      "radius of that tube around each surfel of the chain"));
+                      "radius of that tube around the chain, along the joins that leave no seam between the "
+                      "surfels (a strip beside the chain that only a seam joins to it stays out)"));
     t.push_back(entry("planner.guide_window_m", K::Real, "m", 0.0, true,
                       "how far past the tree's furthest point along the chain the tube's samples reach"));
     t.push_back(entry("planner.range_m", K::Real, "m", 0.0, false,
