@@ -247,6 +247,21 @@ class Report:
             out.append([cls, model, planner, f(s), f(u), ratio])
         self.add(table(["class", "model", "planner", "surfel exact", "uniform exact", "surfel / uniform"], out))
         self.add()
+        # Issue 11's targets, from the rows: SE2 and surfel sampling, every class.
+        checks = []
+        for planners, need, label in ((("PRMstar", "RRTstar", "BITstar"), 0.95, ">= 95 %% exact"),
+                                      (("RRTConnect",), 1.0, "100 %% exact (every problem was solved by RRTConnect)")):
+            short = ["%s %s %d/%d" % (cls, planner, r["exact"], r["problems"])
+                     for (cls, model, planner, sampler), r in sorted(rows.items())
+                     if model == "se2" and sampler == "surfel" and planner in planners and r["problems"] and
+                     r["exact"] < need * r["problems"]]
+            present = any(k[1] == "se2" and k[2] in planners and k[3] == "surfel" for k in rows)
+            if present:
+                checks.append("%s %s in every class: %s" % (", ".join(planners), label.replace("%%", "%"),
+                                                              "met" if not short else "**not met** (" + ", ".join(short) + ")"))
+        if checks:
+            self.add("Targets (issue 11; SE2, surfel sampling): " + "; ".join(checks) + ".")
+            self.add()
 
     def commands(self):
         self.add("## Reproducing")
