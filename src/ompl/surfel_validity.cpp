@@ -126,8 +126,7 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
   si_->copyState(prev, s1);
   double t_prev = 0.0;  // prev's place on the motion
   bool ok = true;
-  unsigned int k = 1;
-  for (; k <= n; ++k) {
+  for (unsigned int k = 1; k <= n; ++k) {
     const double t = static_cast<double>(k) / n;
     if (t <= t_prev) continue;  // passed already by crossing a seam
     space_->interpolate(s1, s2, t, cur);
