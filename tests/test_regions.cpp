@@ -345,8 +345,8 @@ TEST(Scans, TheRouteGuideGoesRoundASeamNoMotionCrosses) {
   SurfelPlanner planner(map, RobotModel{}, opt);
   const Traversability& trav = planner.traversability();
   const auto si = planner.simpleSetup()->getSpaceInformation();
-  const SurfacePoint a = trav.occupant(planner.prepare(kScan002Start, kScan002Goal).start.pose.head<3>());
-  const SurfacePoint b = trav.occupant(planner.prepare(kScan002Start, kScan002Goal).goal.pose.head<3>());
+  const PreparedQuery q = planner.prepare(kScan002Start, kScan002Goal);
+  const SurfacePoint a = trav.occupant(q.start.pose.head<3>()), b = trav.occupant(q.goal.pose.head<3>());
   ASSERT_TRUE(a && b);
   const std::vector<std::uint32_t> chain = trav.route(a.surfel, b.surfel);
   ASSERT_GT(chain.size(), 2u);
