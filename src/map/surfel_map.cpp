@@ -112,6 +112,12 @@ void finalize(MapImpl& impl) {
     if (s.failed & kTooFewPoints) ++st.too_few_points;
   }
   impl.surfel_grid.build(impl.elevated, impl.reach, maxColumns(n));
+  reserveLarge(impl.slots, n);
+  impl.slots.resize(n);
+  for (std::uint32_t s = 0; s < n; ++s) {
+    const std::uint32_t i = impl.surfel_grid.id(s);
+    impl.slots[s] = {impl.elevated[i], impl.surfels[i].normal, i};
+  }
   std::size_t layers_max = n > 0 ? 1 : 0;
   const detail::ColumnGrid& g = impl.surfel_grid;
   for (std::size_t c = 0; c < g.columns(); ++c) {

@@ -24,6 +24,15 @@ struct MapImpl {
   // Derived.
   std::vector<Eigen::Vector3f> elevated;  ///< local frame, eq. 7
   ColumnGrid surfel_grid;                 ///< elevated centres, columns of surfaceReach()
+  /// What the queries read of a surfel, one record per surfel_grid slot, in slot order: a query reads its
+  /// candidates row by row of columns from contiguous memory (two records a cache line), never through the
+  /// surfel index.
+  struct alignas(32) SlotSurfel {
+    Eigen::Vector3f centre;  ///< elevated centre, local frame
+    Eigen::Vector3f normal;
+    std::uint32_t id;  ///< index in surfels
+  };
+  std::vector<SlotSurfel> slots;
   float reach = 0.f;
   float half_thickness = 0.f;  ///< cylinder half height along the normal
   float waffle_half = 0.f;     ///< waffle half height: (floor(t / 2s) + 1/2) s
@@ -36,11 +45,20 @@ struct MapImpl {
   /// elevated centre's.
   static constexpr float kSteepLayerNormalZ = 0.2f;
   /// Height of surfel i's elevated plane at local (x, y); its elevated centre's height for steep surfels.
-  float layerZ(std::uint32_t i, float x, float y) const {
-    const Eigen::Vector3f& e = elevated[i];
-    const Eigen::Vector3f& n = surfels[i].normal;
+  float layerZ(std::uint32_t i, float x, float y) const { return layerZ(elevated[i], surfels[i].normal, x, y); }
+  /// The same for an elevated centre e and normal n.
+  static float layerZ(const Eigen::Vector3f& e, const Eigen::Vector3f& n, float x, float y) {
     if (n.z() < kSteepLayerNormalZ) return e.z();
     return e.z() - (n.x() * (x - e.x()) + n.y() * (y - e.y())) / n.z();
+  }
+  /// Calls f(SlotSurfel) for each surfel whose elevated centre lies in the columns the disc of radius r around
+  /// (x, y) touches, with z in [zlo, zhi] (ColumnGrid::forEachNear over the records); f tests the exact shape.
+  template <class F>
+  void forEachSurfelNear(float x, float y, float r, float zlo, float zhi, F&& f) const {
+    surfel_grid.forEachRange(x, y, r, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+      for (const SlotSurfel* c = slots.data() + b; c != slots.data() + e; ++c)
+        if (c->centre.z() >= zlo && c->centre.z() <= zhi) f(*c);
+    });
   }
 };
 

@@ -32,14 +32,13 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
   Candidate cand[kCandidates];
   std::size_t count = 0;
   float best_dz = std::numeric_limits<float>::infinity();
-  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
-    const std::uint32_t i = m.surfel_grid.id(slot);
-    const Eigen::Vector3f& e = m.elevated[i];
+  m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
+    const Eigen::Vector3f e = rec.centre;
     const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
     if (lat2 > r2) return;
-    const float dz = std::abs(m.layerZ(i, p.x(), p.y()) - p.z());
+    const float dz = std::abs(detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()) - p.z());
     best_dz = std::min(best_dz, dz);
-    if (count < kCandidates) cand[count] = {i, lat2, dz};
+    if (count < kCandidates) cand[count] = {rec.id, lat2, dz};
     ++count;
   });
   if (!std::isfinite(best_dz) || !(best_dz <= mv)) return out;  // nothing under p, or too far
@@ -55,10 +54,10 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
   if (count <= kCandidates) {
     for (std::size_t k = 0; k < count; ++k) consider(cand[k].i, cand[k].lat2, cand[k].dz);
   } else {
-    m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
-      const std::uint32_t i = m.surfel_grid.id(slot);
-      const float lat2 = (m.elevated[i].head<2>() - p.head<2>()).squaredNorm();
-      if (lat2 <= r2) consider(i, lat2, std::abs(m.layerZ(i, p.x(), p.y()) - p.z()));
+    m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
+      const Eigen::Vector3f e = rec.centre;
+      const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
+      if (lat2 <= r2) consider(rec.id, lat2, std::abs(detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()) - p.z()));
     });
   }
   if (out.surfel == SurfacePoint::kNone) return out;
@@ -82,10 +81,10 @@ std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
   thread_local std::vector<Cand> c;  // reused: no allocation per query (one map query per pixel of a picture)
   c.clear();
   const float r2 = m.reach * m.reach, inf = std::numeric_limits<float>::infinity();
-  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, -inf, inf, [&](std::uint32_t slot) {
-    const std::uint32_t i = m.surfel_grid.id(slot);
-    const float lat2 = (m.elevated[i].head<2>() - p.head<2>()).squaredNorm();
-    if (lat2 <= r2) c.push_back({m.layerZ(i, p.x(), p.y()), lat2, i});
+  m.forEachSurfelNear(p.x(), p.y(), m.reach, -inf, inf, [&](const detail::MapImpl::SlotSurfel& rec) {
+    const Eigen::Vector3f e = rec.centre;
+    const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
+    if (lat2 <= r2) c.push_back({detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()), lat2, rec.id});
   });
   std::sort(c.begin(), c.end(), [](const Cand& a, const Cand& b) { return a.z < b.z || (a.z == b.z && a.i < b.i); });
   for (std::size_t k = 0; k < c.size();) {
@@ -115,13 +114,15 @@ SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,
   float best = std::numeric_limits<float>::infinity();
   Eigen::Vector3f best_q = Eigen::Vector3f::Zero();
   float best_lat2 = 0.f;
-  m.surfel_grid.forEachNear(
-      p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach), [&](std::uint32_t slot) {
-        const std::uint32_t i = m.surfel_grid.id(slot);
+  m.forEachSurfelNear(
+      p.x(), p.y(), r, p.z() - r - slopeMargin(m.reach), p.z() + r + slopeMargin(m.reach),
+      [&](const detail::MapImpl::SlotSurfel& rec) {
+        const std::uint32_t i = rec.id;
         if (accept && !accept(i)) return;
-        const Eigen::Vector3f& e = m.elevated[i];
+        const Eigen::Vector3f e = rec.centre;
         const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
-        const Eigen::Vector3f q = lat2 <= r2 ? Eigen::Vector3f(p.x(), p.y(), m.layerZ(i, p.x(), p.y())) : e;
+        const Eigen::Vector3f q =
+            lat2 <= r2 ? Eigen::Vector3f(p.x(), p.y(), detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y())) : e;
         const float d = (q - p).norm();
         if (d < best || (d == best && i < out.surfel)) {
           best = d;
@@ -145,10 +146,9 @@ std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, 
   if (m.surfels.empty() || k == 0 || !pw.allFinite() || !(max_radius_m >= 0.0)) return {};
   const Eigen::Vector3f p = m.toLocal(pw);
   const float r = static_cast<float>(max_radius_m), r2 = r * r;
-  m.surfel_grid.forEachNear(p.x(), p.y(), r, p.z() - r, p.z() + r, [&](std::uint32_t slot) {
-    const std::uint32_t i = m.surfel_grid.id(slot);
-    const float d2 = (m.elevated[i] - p).squaredNorm();
-    if (d2 <= r2) c.emplace_back(d2, i);
+  m.forEachSurfelNear(p.x(), p.y(), r, p.z() - r, p.z() + r, [&](const detail::MapImpl::SlotSurfel& rec) {
+    const float d2 = (rec.centre - p).squaredNorm();
+    if (d2 <= r2) c.emplace_back(d2, rec.id);
   });
   const std::size_t kk = std::min(k, c.size());
   std::partial_sort(c.begin(), c.begin() + kk, c.end());
@@ -159,11 +159,15 @@ std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, 
 
 namespace {
 
-/// Offset along the normal and squared distance from the normal axis of p relative to elevated surfel i.
-inline void axial(const detail::MapImpl& m, std::uint32_t i, const Eigen::Vector3f& p, float& h, float& rho2) {
-  const Eigen::Vector3f q = p - m.elevated[i];
-  h = q.dot(m.surfels[i].normal);
+/// Offset along the normal n and squared distance from the normal axis of q, a point relative to an elevated
+/// surfel centre.
+inline void axial(const Eigen::Vector3f& q, const Eigen::Vector3f& n, float& h, float& rho2) {
+  h = q.dot(n);
   rho2 = std::max(0.f, q.squaredNorm() - h * h);
+}
+/// The same for p and elevated surfel i.
+inline void axial(const detail::MapImpl& m, std::uint32_t i, const Eigen::Vector3f& p, float& h, float& rho2) {
+  axial(p - m.elevated[i], m.surfels[i].normal, h, rho2);
 }
 
 }  // namespace
@@ -191,11 +195,12 @@ SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) c
   const float half = model == VolumeModel::Cylinder ? m.half_thickness : m.waffle_half;
   const float win = half + slopeMargin(m.reach), r2 = m.reach * m.reach;
   float best_rho2 = std::numeric_limits<float>::infinity(), best_h = 0.f;
-  m.surfel_grid.forEachNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](std::uint32_t slot) {
-    const std::uint32_t i = m.surfel_grid.id(slot);
+  m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
+    const Eigen::Vector3f q = p - rec.centre;
     float h, rho2;
-    axial(m, i, p, h, rho2);
+    axial(q, rec.normal, h, rho2);
     if (rho2 > r2 || std::abs(h) > half) return;
+    const std::uint32_t i = rec.id;
     if (rho2 < best_rho2 || (rho2 == best_rho2 && i < out.surfel)) {
       best_rho2 = rho2;
       best_h = h;
