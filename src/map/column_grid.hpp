@@ -89,14 +89,100 @@ public:
     }
   }
 
+  /// The slots forEachRange hands over, for callers that test each slot's z, in fewer calls and with the
+  /// memory fetched ahead: the columns of one row that the disc touches are adjacent in slot order, and
+  /// unless one of them is tall (then each column is passed as in forEachRange) they are one range. The rows'
+  /// column starts, then their slots, are prefetched before any is read: a query far from the last one
+  /// waits for memory twice, not twice per row.
+  template <class Prefetch, class F>
+  void forEachRun(float x, float y, float r, float zlo, float zhi, Prefetch&& prefetch, F&& f) const {
+    if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;
+    const auto col = [this](float v, int n) {
+      const float f = std::floor(v * inv_cell_);
+      if (!(f >= 0.f)) return -1;
+      return f < static_cast<float>(n) ? static_cast<int>(f) : n;
+    };
+    const int ix0 = std::clamp(col(x - r, nx_), 0, nx_ - 1), ix1 = std::clamp(col(x + r, nx_), 0, nx_ - 1);
+    const int iy0 = std::clamp(col(y - r, ny_), 0, ny_ - 1), iy1 = std::clamp(col(y + r, ny_), 0, ny_ - 1);
+    constexpr int kRows = 4;
+    if (iy1 - iy0 >= kRows) {  // a wide disc: no prefetching
+      forEachRange(x, y, r, zlo, zhi, f);
+      return;
+    }
+    const float r2 = r * r;
+    struct Row {
+      int a, b;  // the columns kept (forEachRange's culling, border columns aside)
+      bool left, right;
+    } rows[kRows];
+    const int nrows = iy1 - iy0 + 1;
+    for (int k = 0; k < nrows; ++k) {
+      const int iy = iy0 + k;
+      const float cy0 = iy * cell_, dy = std::max({0.f, cy0 - y, y - (cy0 + cell_)});
+      const bool border_row = iy == 0 || iy == ny_ - 1;
+      // The columns forEachRange keeps are contiguous, as the distance to x grows away from x's column, but
+      // for the border columns it always keeps: those are added at the row's ends.
+      const auto culled = [&](int ix) {
+        const float cx0 = ix * cell_, dx = std::max({0.f, cx0 - x, x - (cx0 + cell_)});
+        return dx * dx + dy * dy > r2 && !border_row;
+      };
+      Row& w = rows[k];
+      w.a = ix0;
+      w.b = ix1;
+      while (w.a <= w.b && culled(w.a)) ++w.a;
+      while (w.b >= w.a && culled(w.b)) --w.b;
+      w.left = ix0 == 0 && w.a > 0;
+      w.right = ix1 == nx_ - 1 && !(w.a <= w.b && w.b == nx_ - 1) && !(w.left && nx_ == 1);
+      __builtin_prefetch(begin_.data() + static_cast<std::size_t>(iy) * nx_ + std::min(w.a, ix1));
+    }
+    std::uint32_t rb[kRows], re[kRows];
+    for (int k = 0; k < nrows; ++k) {
+      const std::size_t row = static_cast<std::size_t>(iy0 + k) * nx_;
+      rb[k] = begin_[row + (rows[k].left ? 0 : rows[k].a)];
+      re[k] = begin_[row + (rows[k].right ? nx_ : rows[k].b + 1)];
+      prefetch(rb[k], re[k]);
+    }
+    for (int k = 0; k < nrows; ++k) {
+      const Row& w = rows[k];
+      const std::size_t row = static_cast<std::size_t>(iy0 + k) * nx_;
+      const auto column = [&](int ix) {  // one column, cut to the z-window when tall (forEachRange)
+        const float* zb = z_.data() + begin_[row + ix];
+        const float* ze = z_.data() + begin_[row + ix + 1];
+        if (ze - zb > 32) {
+          zb = std::lower_bound(zb, ze, zlo);
+          ze = std::upper_bound(zb, ze, zhi);
+        }
+        if (ze != zb) f(static_cast<std::uint32_t>(zb - z_.data()), static_cast<std::uint32_t>(ze - z_.data()));
+      };
+      if (w.left) column(0);
+      if (w.a <= w.b) {
+        const std::uint32_t b = begin_[row + w.a], e = begin_[row + w.b + 1];
+        if (e - b <= 32) {  // no tall column among them
+          if (e != b) f(b, e);
+        } else {
+          for (int ix = w.a; ix <= w.b; ++ix) column(ix);
+        }
+      }
+      if (w.right) column(nx_ - 1);
+    }
+  }
+
   /// Calls f(slot) for each point in the columns touched by the disc of radius r around (x, y) with z in
   /// [zlo, zhi]; the caller tests the exact shape.
   template <class F>
   void forEachNear(float x, float y, float r, float zlo, float zhi, F&& f) const {
-    forEachRange(x, y, r, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+    const auto prefetch = [this](std::uint32_t b, std::uint32_t e) { prefetchRange(z_.data(), b, e); };
+    forEachRun(x, y, r, zlo, zhi, prefetch, [&](std::uint32_t b, std::uint32_t e) {
       for (std::uint32_t s = b; s < e; ++s)
         if (z_[s] >= zlo && z_[s] <= zhi) f(s);
     });
+  }
+
+  /// Prefetches the cache lines of items [b, e) of `a` (at most 8 lines).
+  template <class T>
+  static void prefetchRange(const T* a, std::uint32_t b, std::uint32_t e) {
+    const char* p = reinterpret_cast<const char*>(a + b);
+    const char* end = reinterpret_cast<const char*>(a + e);
+    for (int k = 0; k < 8 && p < end; ++k, p += 64) __builtin_prefetch(p);
   }
 
   std::size_t size() const { return x_.size(); }

@@ -55,7 +55,8 @@ struct MapImpl {
   /// (x, y) touches, with z in [zlo, zhi] (ColumnGrid::forEachNear over the records); f tests the exact shape.
   template <class F>
   void forEachSurfelNear(float x, float y, float r, float zlo, float zhi, F&& f) const {
-    surfel_grid.forEachRange(x, y, r, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+    const auto prefetch = [this](std::uint32_t b, std::uint32_t e) { ColumnGrid::prefetchRange(slots.data(), b, e); };
+    surfel_grid.forEachRun(x, y, r, zlo, zhi, prefetch, [&](std::uint32_t b, std::uint32_t e) {
       for (const SlotSurfel* c = slots.data() + b; c != slots.data() + e; ++c)
         if (c->centre.z() >= zlo && c->centre.z() <= zhi) f(*c);
     });
