@@ -27,7 +27,7 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
   constexpr std::size_t kCandidates = 64;
   struct Candidate {
     std::uint32_t i;
-    float lat2, dz;
+    float lat2, z, dz;  // z: the layer's height at p (x, y)
   };
   Candidate cand[kCandidates];
   std::size_t count = 0;
@@ -36,33 +36,35 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
     const Eigen::Vector3f e = rec.centre;
     const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
     if (lat2 > r2) return;
-    const float dz = std::abs(detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()) - p.z());
+    const float z = detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()), dz = std::abs(z - p.z());
     best_dz = std::min(best_dz, dz);
-    if (count < kCandidates) cand[count] = {rec.id, lat2, dz};
+    if (count < kCandidates) cand[count] = {rec.id, lat2, z, dz};
     ++count;
   });
   if (!std::isfinite(best_dz) || !(best_dz <= mv)) return out;  // nothing under p, or too far
   // Pass 2: within that layer, the horizontally nearest surfel gives the plane.
-  float best_lat = std::numeric_limits<float>::infinity();
-  const auto consider = [&](std::uint32_t i, float lat2, float dz) {
-    if (dz > best_dz + m.layer_gap) return;
-    if (lat2 < best_lat || (lat2 == best_lat && i < out.surfel)) {
-      best_lat = lat2;
-      out.surfel = i;
+  float best_lat = std::numeric_limits<float>::infinity(), best_z = 0.f;
+  const auto consider = [&](const Candidate& c) {
+    if (c.dz > best_dz + m.layer_gap) return;
+    if (c.lat2 < best_lat || (c.lat2 == best_lat && c.i < out.surfel)) {
+      best_lat = c.lat2;
+      best_z = c.z;
+      out.surfel = c.i;
     }
   };
   if (count <= kCandidates) {
-    for (std::size_t k = 0; k < count; ++k) consider(cand[k].i, cand[k].lat2, cand[k].dz);
+    for (std::size_t k = 0; k < count; ++k) consider(cand[k]);
   } else {
     m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
       const Eigen::Vector3f e = rec.centre;
       const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
-      if (lat2 <= r2) consider(rec.id, lat2, std::abs(detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()) - p.z()));
+      if (lat2 > r2) return;
+      const float z = detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y());
+      consider({rec.id, lat2, z, std::abs(z - p.z())});
     });
   }
   if (out.surfel == SurfacePoint::kNone) return out;
-  const float z = m.layerZ(out.surfel, p.x(), p.y());
-  out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), z));
+  out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), best_z));
   out.position.head<2>() = pw.head<2>();
   out.lateral_m = std::sqrt(best_lat);
   out.offset_m = pw.z() - out.position.z();
@@ -195,6 +197,7 @@ SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) c
   const float half = model == VolumeModel::Cylinder ? m.half_thickness : m.waffle_half;
   const float win = half + slopeMargin(m.reach), r2 = m.reach * m.reach;
   float best_rho2 = std::numeric_limits<float>::infinity(), best_h = 0.f;
+  const detail::MapImpl::SlotSurfel* best = nullptr;
   m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
     const Eigen::Vector3f q = p - rec.centre;
     float h, rho2;
@@ -204,11 +207,13 @@ SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) c
     if (rho2 < best_rho2 || (rho2 == best_rho2 && i < out.surfel)) {
       best_rho2 = rho2;
       best_h = h;
+      best = &rec;
       out.surfel = i;
     }
   });
-  if (out.surfel == SurfacePoint::kNone) return out;
-  out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), m.layerZ(out.surfel, p.x(), p.y())));
+  if (!best) return out;
+  out.position =
+      m.toWorld(Eigen::Vector3f(p.x(), p.y(), detail::MapImpl::layerZ(best->centre, best->normal, p.x(), p.y())));
   out.position.head<2>() = pw.head<2>();
   out.lateral_m = std::sqrt(best_rho2);
   out.offset_m = best_h;
