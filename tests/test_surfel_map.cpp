@@ -67,6 +67,40 @@ TEST(SurfelMap, BridgeKeepsTwoLayers) {
   EXPECT_EQ(map.layersAt(10.0, 10.0).size(), 1u);
 }
 
+TEST(SurfelMap, LayersAtFindsEveryFloorOfATallStackIntoAReusedBuffer) {
+  // 80 storeys 3 m apart (scanned: 5 mm noise): far more surfels over one x, y than a query keeps on its stack
+  // (64).
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k < 80; ++k) {
+    const auto floor = test::heightField(
+        -1, 1, -1, 1, 0.1, [k](double, double) { return 3.0 * k; }, 0.005, 10 + k);
+    pts.insert(pts.end(), floor.begin(), floor.end());
+  }
+  const SurfelMap stack = SurfelMap::build(pts);
+  const double de = stack.params().elevation_m;
+  std::vector<SurfacePoint> buffer(3);  // stale contents: the call clears them
+  stack.layersAt(0.05, 0.05, buffer);
+  ASSERT_EQ(buffer.size(), 80u);
+  for (std::size_t k = 0; k < buffer.size(); ++k) EXPECT_NEAR(buffer[k].position.z(), 3.0 * k + de, 0.02) << k;
+  const auto same = [](const std::vector<SurfacePoint>& a, const std::vector<SurfacePoint>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (a[k].surfel != b[k].surfel || a[k].position != b[k].position || a[k].lateral_m != b[k].lateral_m)
+        return false;
+    return true;
+  };
+  EXPECT_TRUE(same(buffer, stack.layersAt(0.05, 0.05)));
+  // The buffer form and the returning form agree over a bridge, on and off the deck, and off the map.
+  const SurfelMap bridge = SurfelMap::build(roadUnderDeck());
+  for (double x = -16.0; x <= 16.0; x += 0.7)
+    for (double y = -3.0; y <= 3.0; y += 0.45) {
+      bridge.layersAt(x, y, buffer);
+      EXPECT_TRUE(same(buffer, bridge.layersAt(x, y))) << x << ", " << y;
+    }
+  bridge.layersAt(100.0, 100.0, buffer);
+  EXPECT_TRUE(buffer.empty());
+}
+
 TEST(SurfelMap, SnapPrefersTheNearestLayer) {
   const SurfelMap map = SurfelMap::build(roadUnderDeck());
   const Traversability view = test::buildTimeView(map);

@@ -125,9 +125,10 @@ Raster rasterise(const SurfelMap& map, int max_panel_px) {
   // thread-safe; every pixel is its own, so the picture does not depend on the thread count).
   std::atomic<int> next_row{0};
   const auto rows = [&] {
+    std::vector<SurfacePoint> layers;  // one per thread, reused for every pixel
     for (int j; (j = next_row.fetch_add(1, std::memory_order_relaxed)) < r.h;)
       for (int i = 0; i < r.w; ++i) {
-        const auto layers = map.layersAt(r.worldX(i + 0.5), r.worldY(j + 0.5));
+        map.layersAt(r.worldX(i + 0.5), r.worldY(j + 0.5), layers);
         if (layers.empty()) continue;
         const std::size_t k = static_cast<std::size_t>(j) * r.w + i;
         r.ground[k] = layers.front().surfel;

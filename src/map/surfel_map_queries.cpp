@@ -72,26 +72,43 @@ SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertic
 }
 
 std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
-  const Impl& m = *impl_;
   std::vector<SurfacePoint> layers;
-  if (m.surfels.empty() || !std::isfinite(x) || !std::isfinite(y)) return layers;
+  layersAt(x, y, layers);
+  return layers;
+}
+
+void SurfelMap::layersAt(double x, double y, std::vector<SurfacePoint>& layers) const {
+  const Impl& m = *impl_;
+  layers.clear();
+  if (m.surfels.empty() || !std::isfinite(x) || !std::isfinite(y)) return;
   const Eigen::Vector3f p = m.toLocal(Eigen::Vector3d(x, y, m.origin.z()));
   struct Cand {
     float z, lat2;
     std::uint32_t i;
   };
-  thread_local std::vector<Cand> c;  // reused: no allocation per query (one map query per pixel of a picture)
-  c.clear();
+  // On the stack up to kOnStack candidates (no allocation per query), on the heap beyond.
+  constexpr std::size_t kOnStack = 64;
+  Cand stack[kOnStack];
+  std::vector<Cand> heap;
+  std::size_t count = 0;
   const float r2 = m.reach * m.reach, inf = std::numeric_limits<float>::infinity();
   m.forEachSurfelNear(p.x(), p.y(), m.reach, -inf, inf, [&](const detail::MapImpl::SlotSurfel& rec) {
     const Eigen::Vector3f e = rec.centre;
     const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
-    if (lat2 <= r2) c.push_back({detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()), lat2, rec.id});
+    if (lat2 > r2) return;
+    const Cand c{detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()), lat2, rec.id};
+    if (count == kOnStack) heap.assign(stack, stack + kOnStack);
+    if (count < kOnStack)
+      stack[count] = c;
+    else
+      heap.push_back(c);
+    ++count;
   });
-  std::sort(c.begin(), c.end(), [](const Cand& a, const Cand& b) { return a.z < b.z || (a.z == b.z && a.i < b.i); });
-  for (std::size_t k = 0; k < c.size();) {
+  Cand* const c = count <= kOnStack ? stack : heap.data();
+  std::sort(c, c + count, [](const Cand& a, const Cand& b) { return a.z < b.z || (a.z == b.z && a.i < b.i); });
+  for (std::size_t k = 0; k < count;) {
     std::size_t best = k, j = k + 1;
-    while (j < c.size() && c[j].z - c[j - 1].z <= m.layer_gap) {
+    while (j < count && c[j].z - c[j - 1].z <= m.layer_gap) {
       if (c[j].lat2 < c[best].lat2) best = j;
       ++j;
     }
@@ -103,7 +120,6 @@ std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
     layers.push_back(sp);
     k = j;
   }
-  return layers;
 }
 
 SurfacePoint SurfelMap::snap(const Eigen::Vector3d& pw, double tolerance_m,

@@ -103,6 +103,8 @@ public:
 
   /// @brief Every separate surface layer over (x, y), sorted by height (one SurfacePoint per layer).
   std::vector<SurfacePoint> layersAt(double x, double y) const;
+  /// @brief The same into `layers` (cleared first), reusing its storage: for a query per pixel of a picture.
+  void layersAt(double x, double y, std::vector<SurfacePoint>& layers) const;
 
   /// @brief Snaps `p` to the nearest point of the elevated layer within `tolerance_m` (3-D distance), among
   /// the surfels for which `accept(index)` is true (e.g. Traversability::traversable for one robot; empty:
