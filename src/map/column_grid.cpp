@@ -50,6 +50,7 @@ void ColumnGrid::sortColumnsByZ() {
                        [&](std::uint32_t u, std::uint32_t v) { return z_[b + u] < z_[b + v]; });
       tmp.resize(k);
       for (std::vector<float>* a : {&x_, &y_, &z_}) {
+        if (a->empty()) continue;  // built without x, y
         for (std::uint32_t j = 0; j < k; ++j) tmp[j] = (*a)[b + order[j]];
         std::copy(tmp.begin(), tmp.end(), a->begin() + b);
       }

@@ -19,21 +19,24 @@ class ColumnGrid {
 public:
   /// @brief Bins `pts` (local frame, x, y >= 0) into columns of side `cell`. Deterministic: slots are
   /// ordered by (column, z, input index). @throws CloudError when more than `max_columns` columns are needed.
-  void build(const std::vector<Eigen::Vector3f>& pts, float cell, std::size_t max_columns, bool keep_ids = true) {
+  void build(const std::vector<Eigen::Vector3f>& pts, float cell, std::size_t max_columns, bool keep_ids = true,
+             bool keep_xy = true) {
     build(
-        pts.size(), [&](std::size_t i) { return pts[i]; }, cell, max_columns, keep_ids);
+        pts.size(), [&](std::size_t i) { return pts[i]; }, cell, max_columns, keep_ids, keep_xy);
   }
 
   /// @brief Same, reading point i through get(i) -> Eigen::Vector3f, so that no copy of the cloud is needed.
-  /// Without `keep_ids`, id() is unavailable (saves 4 bytes a point).
+  /// Without `keep_ids`, id() is unavailable (saves 4 bytes a point); without `keep_xy`, point(), xs() and ys()
+  /// are (8 bytes a point, for a caller that keeps its own copy in slot order).
   template <class Get>
-  void build(std::size_t n, Get&& get, float cell, std::size_t max_columns, bool keep_ids) {
+  void build(std::size_t n, Get&& get, float cell, std::size_t max_columns, bool keep_ids, bool keep_xy = true) {
     setExtent(n, get, cell, max_columns);
     const std::size_t ncols = columns();
     // Counting sort by column: histogram, prefix sum, stable scatter (input order within a column).
     for (std::size_t i = 0; i < n; ++i) ++begin_[columnOf(get(i)) + 1];
     for (std::size_t c = 0; c < ncols; ++c) begin_[c + 1] += begin_[c];
     for (std::vector<float>* a : {&x_, &y_, &z_}) {
+      if (!keep_xy && a != &z_) continue;
       reserveLarge(*a, n);
       a->resize(n);
     }
@@ -46,8 +49,10 @@ public:
       for (std::size_t i = 0; i < n; ++i) {
         const Eigen::Vector3f p = get(i);
         const std::uint32_t s = fill[columnOf(p)]++;
-        x_[s] = p.x();
-        y_[s] = p.y();
+        if (keep_xy) {
+          x_[s] = p.x();
+          y_[s] = p.y();
+        }
         z_[s] = p.z();
         if (keep_ids) ids_[s] = static_cast<std::uint32_t>(i);
       }
@@ -185,7 +190,7 @@ public:
     for (int k = 0; k < 8 && p < end; ++k, p += 64) __builtin_prefetch(p);
   }
 
-  std::size_t size() const { return x_.size(); }
+  std::size_t size() const { return z_.size(); }
   float cell() const { return cell_; }
   int nx() const { return nx_; }
   int ny() const { return ny_; }
@@ -198,6 +203,8 @@ public:
   const float* ys() const { return y_.data(); }
   const float* zs() const { return z_.data(); }
   std::uint32_t id(std::uint32_t slot) const { return ids_[slot]; }  ///< needs build(..., keep_ids)
+  /// Frees the ids (id() is unavailable after), for a caller that has copied them.
+  void releaseIds() { std::vector<std::uint32_t>().swap(ids_); }
   std::size_t memoryBytes() const {
     return (x_.capacity() + y_.capacity() + z_.capacity() + ids_.capacity() + begin_.capacity()) * 4;
   }

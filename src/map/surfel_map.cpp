@@ -92,32 +92,40 @@ void finalize(MapImpl& impl) {
   // layer_gap_m between their points, and their fitted planes are that far apart plus the points' spread.
   impl.layer_gap = static_cast<float>(1.5 * (p.layer_gap_m + impl.stats.z_quantum_m));
   const std::size_t n = impl.surfels.size();
-  reserveLarge(impl.elevated, n);
-  impl.elevated.resize(n);
   MapStats& st = impl.stats;
   st.surfels = n;
   st.traversable = 0;
   st.too_few_points = 0;
+  // Elevated centres (eq. 7) are computed where they are needed, never stored in surfel order: the map keeps
+  // them once, in the query records.
+  const float de = static_cast<float>(p.elevation_m);
+  const auto elevated = [&](std::size_t i) {
+    const Surfel& s = impl.surfels[i];
+    return Eigen::Vector3f(impl.toLocal(s.center) + de * s.normal);
+  };
   for (std::size_t i = 0; i < n; ++i) {
     const Surfel& s = impl.surfels[i];
-    impl.elevated[i] = impl.toLocal(s.center) + static_cast<float>(p.elevation_m) * s.normal;  // eq. 7
-    if (!(impl.elevated[i].cwiseAbs().maxCoeff() <= 2.0 * kMaxLocalExtent)) {
+    const float extent = elevated(i).cwiseAbs().maxCoeff();
+    if (!(extent <= 2.0 * kMaxLocalExtent)) {
       std::ostringstream m;
-      m << "elevated surfel " << i << " lies " << impl.elevated[i].cwiseAbs().maxCoeff()
-        << " m from the map's origin, beyond the " << 2.0 * kMaxLocalExtent << " m of its local frame (elevation_m "
-        << p.elevation_m << ")";
+      m << "elevated surfel " << i << " lies " << extent << " m from the map's origin, beyond the "
+        << 2.0 * kMaxLocalExtent << " m of its local frame (elevation_m " << p.elevation_m << ")";
       throw CloudError(m.str());
     }
     if (s.traversable()) ++st.traversable;
     if (s.failed & kTooFewPoints) ++st.too_few_points;
   }
-  impl.surfel_grid.build(impl.elevated, impl.reach, maxColumns(n));
+  impl.surfel_grid.build(n, elevated, impl.reach, maxColumns(n), /*keep_ids=*/true, /*keep_xy=*/false);
   reserveLarge(impl.slots, n);
   impl.slots.resize(n);
   for (std::uint32_t s = 0; s < n; ++s) {
     const std::uint32_t i = impl.surfel_grid.id(s);
-    impl.slots[s] = {impl.elevated[i], impl.surfels[i].normal, i};
+    impl.slots[s] = {elevated(i), impl.surfels[i].normal, i};
   }
+  impl.surfel_grid.releaseIds();  // the records hold them
+  reserveLarge(impl.slot_of, n);
+  impl.slot_of.resize(n);
+  for (std::uint32_t s = 0; s < n; ++s) impl.slot_of[impl.slots[s].id] = s;
   std::size_t layers_max = n > 0 ? 1 : 0;
   const detail::ColumnGrid& g = impl.surfel_grid;
   for (std::size_t c = 0; c < g.columns(); ++c) {
@@ -125,9 +133,9 @@ void finalize(MapImpl& impl) {
     float last = -std::numeric_limits<float>::infinity();
     for (std::uint32_t s = g.columnBegin(c); s < g.columnEnd(c); ++s) {
       // Layers are surfaces a robot could stand on: walls and steep faces (tilt > 45 deg) do not count.
-      if (impl.surfels[g.id(s)].normal.z() < kStandableNormalZ) continue;
-      if (g.point(s).z() - last > impl.layer_gap) ++layers;
-      last = g.point(s).z();
+      if (impl.slots[s].normal.z() < kStandableNormalZ) continue;
+      if (g.zs()[s] - last > impl.layer_gap) ++layers;
+      last = g.zs()[s];
     }
     layers_max = std::max(layers_max, layers);
   }
@@ -145,11 +153,13 @@ const MapStats& SurfelMap::stats() const { return impl_->stats; }
 const Eigen::Vector3d& SurfelMap::origin() const { return impl_->origin; }
 std::size_t SurfelMap::pointCount() const { return impl_->points.size(); }
 
-Eigen::Vector3d SurfelMap::elevatedPosition(std::size_t i) const { return impl_->toWorld(impl_->elevated.at(i)); }
+Eigen::Vector3d SurfelMap::elevatedPosition(std::size_t i) const {
+  return impl_->toWorld(impl_->slots[impl_->slot_of.at(i)].centre);
+}
 
 Eigen::AlignedBox3d SurfelMap::bounds() const {
   Eigen::AlignedBox3d box;
-  for (const auto& e : impl_->elevated) box.extend(impl_->toWorld(e));
+  for (const auto& r : impl_->slots) box.extend(impl_->toWorld(r.centre));
   return box;
 }
 

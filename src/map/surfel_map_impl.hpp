@@ -22,8 +22,7 @@ struct MapImpl {
   ColumnGrid points;  ///< original (preprocessed) points, local frame, columns of d_s (pointColumnSize)
 
   // Derived.
-  std::vector<Eigen::Vector3f> elevated;  ///< local frame, eq. 7
-  ColumnGrid surfel_grid;                 ///< elevated centres, columns of surfaceReach()
+  ColumnGrid surfel_grid;  ///< elevated centres (z only: the rest is in `slots`), columns of surfaceReach()
   /// What the queries read of a surfel, one record per surfel_grid slot, in slot order: a query reads its
   /// candidates row by row of columns from contiguous memory (two records a cache line), never through the
   /// surfel index.
@@ -33,6 +32,10 @@ struct MapImpl {
     std::uint32_t id;  ///< index in surfels
   };
   std::vector<SlotSurfel> slots;
+  std::vector<std::uint32_t> slot_of;  ///< surfel index -> its slot
+
+  /// Elevated centre of surfel i, local frame (eq. 7).
+  const Eigen::Vector3f& elevated(std::uint32_t i) const { return slots[slot_of[i]].centre; }
   float reach = 0.f;
   float half_thickness = 0.f;  ///< cylinder half height along the normal
   float waffle_half = 0.f;     ///< waffle half height: (floor(t / 2s) + 1/2) s
@@ -45,7 +48,10 @@ struct MapImpl {
   /// elevated centre's.
   static constexpr float kSteepLayerNormalZ = 0.2f;
   /// Height of surfel i's elevated plane at local (x, y); its elevated centre's height for steep surfels.
-  float layerZ(std::uint32_t i, float x, float y) const { return layerZ(elevated[i], surfels[i].normal, x, y); }
+  float layerZ(std::uint32_t i, float x, float y) const {
+    const SlotSurfel& r = slots[slot_of[i]];
+    return layerZ(r.centre, r.normal, x, y);
+  }
   /// The same for an elevated centre e and normal n.
   static float layerZ(const Eigen::Vector3f& e, const Eigen::Vector3f& n, float x, float y) {
     if (n.z() < kSteepLayerNormalZ) return e.z();

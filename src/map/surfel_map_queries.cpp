@@ -185,7 +185,8 @@ inline void axial(const Eigen::Vector3f& q, const Eigen::Vector3f& n, float& h, 
 }
 /// The same for p and elevated surfel i.
 inline void axial(const detail::MapImpl& m, std::uint32_t i, const Eigen::Vector3f& p, float& h, float& rho2) {
-  axial(p - m.elevated[i], m.surfels[i].normal, h, rho2);
+  const detail::MapImpl::SlotSurfel& r = m.slots[m.slot_of[i]];
+  axial(p - r.centre, r.normal, h, rho2);
 }
 
 }  // namespace

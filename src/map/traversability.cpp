@@ -137,21 +137,22 @@ bool Traversability::surelyJoined(std::uint32_t i, std::uint32_t j) const {
   const detail::MapImpl& m = detail::MapAccess::data(*map_);
   const float on_plane = m.reach * (std::abs(m.surfels[i].normal.z()) + std::abs(m.surfels[j].normal.z())) +
                          0.5f * static_cast<float>(robot_.motion_resolution_m);
-  return (m.elevated[j] - m.elevated[i]).head<2>().squaredNorm() <= on_plane * on_plane;
+  return (m.elevated(j) - m.elevated(i)).head<2>().squaredNorm() <= on_plane * on_plane;
 }
 
 template <class Skip, class F>
 void Traversability::forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const {
   const detail::MapImpl& m = detail::MapAccess::data(*map_);
-  const Eigen::Vector3f& e = m.elevated[i];
+  const Eigen::Vector3f e = m.elevated(i);
   const float ri = footprint_[i], res = static_cast<float>(robot_.motion_resolution_m);
-  m.surfel_grid.forEachNear(e.x(), e.y(), join_window_, e.z() - join_dz_, e.z() + join_dz_, [&](std::uint32_t slot) {
-    const std::uint32_t j = m.surfel_grid.id(slot);
-    if (j == i || failed_[j]) return;
-    const float reach = ri + footprint_[j] + res;
-    if ((m.elevated[j] - e).head<2>().squaredNorm() > reach * reach || skip(j)) return;
-    if (transitionAllowed(i, j, 0.5f * (e + m.elevated[j]))) f(j);
-  });
+  m.forEachSurfelNear(e.x(), e.y(), join_window_, e.z() - join_dz_, e.z() + join_dz_,
+                      [&](const detail::MapImpl::SlotSurfel& rec) {
+                        const std::uint32_t j = rec.id;
+                        if (j == i || failed_[j]) return;
+                        const float reach = ri + footprint_[j] + res;
+                        if ((rec.centre - e).head<2>().squaredNorm() > reach * reach || skip(j)) return;
+                        if (transitionAllowed(i, j, 0.5f * (e + rec.centre))) f(j);
+                      });
 }
 
 const std::vector<std::int32_t>& Traversability::regions() const {
@@ -231,13 +232,14 @@ std::vector<std::int32_t> Traversability::regionsAt(const Eigen::Vector3d& p) co
   // The surfels a motion from p can pass to: their volumes within one check of p, their layer within a step.
   const Eigen::Vector3f q = m.toLocal(p);
   const float res = static_cast<float>(robot_.motion_resolution_m), window = 2.f * m.reach + res + 1.f;
-  m.surfel_grid.forEachNear(q.x(), q.y(), window, q.z() - window, q.z() + window, [&](std::uint32_t slot) {
-    const std::uint32_t j = m.surfel_grid.id(slot);
-    if (failed_[j] || std::find(out.begin(), out.end(), reg[j]) != out.end()) return;
-    const float reach = footprint_[j] + res;
-    if ((m.elevated[j] - q).head<2>().squaredNorm() > reach * reach) return;
-    if (transitionAllowed(occ.surfel, j, q)) out.push_back(reg[j]);
-  });
+  m.forEachSurfelNear(q.x(), q.y(), window, q.z() - window, q.z() + window,
+                      [&](const detail::MapImpl::SlotSurfel& rec) {
+                        const std::uint32_t j = rec.id;
+                        if (failed_[j] || std::find(out.begin(), out.end(), reg[j]) != out.end()) return;
+                        const float reach = footprint_[j] + res;
+                        if ((rec.centre - q).head<2>().squaredNorm() > reach * reach) return;
+                        if (transitionAllowed(occ.surfel, j, q)) out.push_back(reg[j]);
+                      });
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -251,25 +253,25 @@ std::vector<std::uint32_t> Traversability::route(std::uint32_t from, std::uint32
   constexpr std::uint32_t kNone = SurfacePoint::kNone;
   std::vector<float> g(n, std::numeric_limits<float>::infinity());
   std::vector<std::uint32_t> came(n, kNone);
-  const Eigen::Vector3f goal = m.elevated[to];
+  const Eigen::Vector3f goal = m.elevated(to);
   using Entry = std::pair<float, std::uint32_t>;  // f = g + h, surfel; ties by index: deterministic
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   g[from] = 0.f;
-  open.emplace((m.elevated[from] - goal).norm(), from);
+  open.emplace((m.elevated(from) - goal).norm(), from);
   while (!open.empty()) {
     const float f = open.top().first;
     const std::uint32_t i = open.top().second;  // not a structured binding: lambdas below capture it (C++17)
     open.pop();
     if (i == to) break;
-    if (f > g[i] + (m.elevated[i] - goal).norm() + 1e-4f) continue;  // a stale entry
+    if (f > g[i] + (m.elevated(i) - goal).norm() + 1e-4f) continue;  // a stale entry
     forEachJoined(
         i, [](std::uint32_t) { return false; },
         [&](std::uint32_t j) {
-          const float gj = g[i] + (m.elevated[j] - m.elevated[i]).norm() + (surelyJoined(i, j) ? 0.f : kSeamDetour_m);
+          const float gj = g[i] + (m.elevated(j) - m.elevated(i)).norm() + (surelyJoined(i, j) ? 0.f : kSeamDetour_m);
           if (gj < g[j]) {
             g[j] = gj;
             came[j] = i;
-            open.emplace(gj + (m.elevated[j] - goal).norm(), j);
+            open.emplace(gj + (m.elevated(j) - goal).norm(), j);
           }
         });
   }
@@ -303,7 +305,7 @@ std::vector<std::uint32_t> Traversability::corridor(const std::vector<std::uint3
     forEachJoined(
         i, [](std::uint32_t) { return false; },
         [&](std::uint32_t j) {
-          const float dj = d + (m.elevated[j] - m.elevated[i]).norm();
+          const float dj = d + (m.elevated(j) - m.elevated(i)).norm();
           if (dj <= radius && dj < dist[j] && surelyJoined(i, j)) {
             dist[j] = dj;
             open.emplace(dj, j);
