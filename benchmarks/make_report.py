@@ -279,7 +279,9 @@ class Report:
         self.add("```bash\nscripts/bench-planners     # success rates, OMPL logs, Planner Arena database\n"
                  "scripts/bench-objectives   # SCOO against path length\nscripts/bench-baselines    # 2-D grid and "
                  "elevation grid against the elevation state space\nscripts/bench-map-build    # map build and scaling\n"
-                 "scripts/bench-micro        # Google Benchmark micro-benchmarks\nscripts/bench-plots && scripts/bench-report\n```")
+                 "scripts/bench-micro        # Google Benchmark micro-benchmarks\n"
+                 "BASE=<commit> scripts/bench-micro-ab  # the same against an earlier commit's libraries, alternating\n"
+                 "scripts/bench-plots && scripts/bench-report\n```")
         self.add()
         cmds = []
         for path in sorted(glob.glob(os.path.join(self.results, "*", "*.json"))):
@@ -693,6 +695,22 @@ class Report:
                              ("met" if t.get("met_cpu") else "**not met**") if "met_cpu" in t else "–"])
         self.add(table(["target", "benchmark", "target", "median, real", "median, CPU", "real", "CPU"], rows))
         self.add()
+        ab = maybe(os.path.join(self.results, "micro", "ab.json"))
+        if ab:
+            self.add(f"Before and after in one session (`scripts/bench-micro-ab`): this `bench_micro` against the "
+                     f"libraries of {ab['base']} and of {ab['head']}, {ab['rounds']} alternating rounds on the "
+                     f"{ab['points']:,}-point map (the same drift of the shared machine hits both sides); medians of "
+                     "each round's medians, real time. Results "
+                     + ("identical on both sides (one results digest: "
+                        + ", ".join(ab["results_digests"]["head"]) + ")." if ab["identical_results"]
+                        else "**differ** between the sides (digests " + json.dumps(ab["results_digests"]) + ")."))
+            self.add()
+            rows = [[n, fmt(r["base_median_ns"], 0, " ns"), fmt(r["head_median_ns"], 0, " ns"), fmt(r["speedup"], 2, "×"),
+                     f"{fmt(min(r['base_ns']), 0)}–{fmt(max(r['base_ns']), 0)}", f"{fmt(min(r['head_ns']), 0)}–{fmt(max(r['head_ns']), 0)}"]
+                    for n, r in sorted(ab["benchmarks"].items())]
+            self.add(table(["benchmark", ab["base"], ab["head"], "speed-up", f"{ab['base']}: rounds", f"{ab['head']}: rounds"],
+                           rows))
+            self.add()
 
     # ------------------------------------------------------------------------------------------------------
     def claims_table(self):
