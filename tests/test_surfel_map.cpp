@@ -101,6 +101,25 @@ TEST(SurfelMap, LayersAtFindsEveryFloorOfATallStackIntoAReusedBuffer) {
   EXPECT_TRUE(buffer.empty());
 }
 
+TEST(SurfelMap, TheExactFloorsOfASimulatedBuildingAreSeparateSurfacesNotALattice) {
+  // Five flat floors 3 m apart with exact heights (a simulator's scan without noise): every height a multiple of
+  // 3 m, as on a voxel lattice, but far coarser than a neighbourhood. Each floor is its own level surface.
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k < 5; ++k) {
+    const auto floor = test::heightField(-4, 4, -4, 4, 0.1, [k](double, double) { return 3.0 * k; });
+    pts.insert(pts.end(), floor.begin(), floor.end());
+  }
+  const SurfelMap map = SurfelMap::build(pts);
+  EXPECT_EQ(map.stats().z_quantum_m, 0.0);
+  EXPECT_EQ(map.stats().max_layers, 5u);
+  const auto layers = map.layersAt(0.05, 0.05);
+  ASSERT_EQ(layers.size(), 5u);
+  for (std::size_t k = 0; k < layers.size(); ++k) {
+    EXPECT_NEAR(layers[k].position.z(), 3.0 * k + map.params().elevation_m, 0.01) << k;
+    EXPECT_GT(map.surfel(layers[k].surfel).normal.z(), 0.999) << k;  // level, not fitted across the floors
+  }
+}
+
 TEST(SurfelMap, SnapPrefersTheNearestLayer) {
   const SurfelMap map = SurfelMap::build(roadUnderDeck());
   const Traversability view = test::buildTimeView(map);

@@ -61,6 +61,9 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
       detail::sampleCentres(impl->points, static_cast<float>(params.sampling_voxel_m));
 
   impl->stats.z_quantum_m = detail::detectZQuantum(impl->points.zs(), impl->points.size());
+  // A lattice coarser than the neighbourhood is no voxel grid but flat surfaces at exact heights (the floors of a
+  // simulated building, 3 m apart): each neighbourhood holds one of them, and they stay separate surfaces.
+  if (impl->stats.z_quantum_m > params.neighbor_radius_m) impl->stats.z_quantum_m = 0.0;
   detail::fitSurfels(impl->points, centres, impl->origin, params, impl->stats.z_quantum_m, impl->surfels,
                      progress ? std::function<void(double)>(
                                     [&](double f) { report("fitting", kFitStart + (kFitEnd - kFitStart) * f); })

@@ -32,7 +32,8 @@ struct MapStats {
   std::size_t too_few_points = 0;  ///< Surfels with fewer than `min_neighbors` neighbours.
   std::size_t max_layers = 0;      ///< Most separate surfaces (tilt <= 45 deg) over one column of the map.
   /// Height step of a z-quantised cloud (stored on a height or voxel grid), detected by the build; 0 if the
-  /// heights are not on a lattice of >= 1 cm. The RANSAC threshold is at least 0.75 of it (README).
+  /// heights are not on a lattice of >= 1 cm, or on one coarser than `neighbor_radius_m` (flat surfaces at exact
+  /// heights, such as a simulated building's floors). The RANSAC threshold is at least 0.75 of it (README).
   double z_quantum_m = 0.0;
   double build_seconds = 0.0;  ///< Wall time of the build; 0 for a map read by load().
 };
