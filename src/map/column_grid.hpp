@@ -5,7 +5,9 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "map/large_buffer.hpp"
@@ -66,15 +68,8 @@ public:
   template <class F>
   void forEachRange(float x, float y, float r, float zlo, float zhi, F&& f) const {
     if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;  // a NaN query touches nothing
-    // Clamp in floating point before converting: a huge radius must not overflow int.
-    const auto col = [this](float v, int n) {  // NaN (inf * 0) goes to -1, like -inf
-      const float f = std::floor(v * inv_cell_);
-      if (!(f >= 0.f)) return -1;
-      return f < static_cast<float>(n) ? static_cast<int>(f) : n;
-    };
-    // Points beyond the grid were clamped into its border columns, so ranges are clamped the same way.
-    const int ix0 = std::clamp(col(x - r, nx_), 0, nx_ - 1), ix1 = std::clamp(col(x + r, nx_), 0, nx_ - 1);
-    const int iy0 = std::clamp(col(y - r, ny_), 0, ny_ - 1), iy1 = std::clamp(col(y + r, ny_), 0, ny_ - 1);
+    const std::pair<int, int> sx = span(x, r, nx_), sy = span(y, r, ny_);
+    const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
     const float r2 = r * r;
     for (int iy = iy0; iy <= iy1; ++iy) {
       // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped.
@@ -82,14 +77,7 @@ public:
       for (int ix = ix0; ix <= ix1; ++ix) {
         const float cx0 = ix * cell_, dx = std::max({0.f, cx0 - x, x - (cx0 + cell_)});
         if (dx * dx + dy * dy > r2 && ix != 0 && iy != 0 && ix != nx_ - 1 && iy != ny_ - 1) continue;
-        const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
-        const float* zb = z_.data() + begin_[c];
-        const float* ze = z_.data() + begin_[c + 1];
-        if (ze - zb > 32) {  // tall or multi-layer column: cut it to the z-window
-          zb = std::lower_bound(zb, ze, zlo);
-          ze = std::upper_bound(zb, ze, zhi);
-        }  // short columns are handed over whole: the caller's exact test rejects the rest
-        if (ze != zb) f(static_cast<std::uint32_t>(zb - z_.data()), static_cast<std::uint32_t>(ze - z_.data()));
+        passColumn(static_cast<std::size_t>(iy) * nx_ + ix, zlo, zhi, f);
       }
     }
   }
@@ -102,13 +90,8 @@ public:
   template <class Prefetch, class F>
   void forEachRun(float x, float y, float r, float zlo, float zhi, Prefetch&& prefetch, F&& f) const {
     if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;
-    const auto col = [this](float v, int n) {
-      const float f = std::floor(v * inv_cell_);
-      if (!(f >= 0.f)) return -1;
-      return f < static_cast<float>(n) ? static_cast<int>(f) : n;
-    };
-    const int ix0 = std::clamp(col(x - r, nx_), 0, nx_ - 1), ix1 = std::clamp(col(x + r, nx_), 0, nx_ - 1);
-    const int iy0 = std::clamp(col(y - r, ny_), 0, ny_ - 1), iy1 = std::clamp(col(y + r, ny_), 0, ny_ - 1);
+    const std::pair<int, int> sx = span(x, r, nx_), sy = span(y, r, ny_);
+    const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
     constexpr int kRows = 4;
     if (iy1 - iy0 >= kRows) {  // a wide disc: no prefetching
       forEachRange(x, y, r, zlo, zhi, f);
@@ -149,25 +132,16 @@ public:
     for (int k = 0; k < nrows; ++k) {
       const Row& w = rows[k];
       const std::size_t row = static_cast<std::size_t>(iy0 + k) * nx_;
-      const auto column = [&](int ix) {  // one column, cut to the z-window when tall (forEachRange)
-        const float* zb = z_.data() + begin_[row + ix];
-        const float* ze = z_.data() + begin_[row + ix + 1];
-        if (ze - zb > 32) {
-          zb = std::lower_bound(zb, ze, zlo);
-          ze = std::upper_bound(zb, ze, zhi);
-        }
-        if (ze != zb) f(static_cast<std::uint32_t>(zb - z_.data()), static_cast<std::uint32_t>(ze - z_.data()));
-      };
-      if (w.left) column(0);
+      if (w.left) passColumn(row, zlo, zhi, f);
       if (w.a <= w.b) {
         const std::uint32_t b = begin_[row + w.a], e = begin_[row + w.b + 1];
-        if (e - b <= 32) {  // no tall column among them
+        if (e - b <= kTall) {  // no tall column among them
           if (e != b) f(b, e);
         } else {
-          for (int ix = w.a; ix <= w.b; ++ix) column(ix);
+          for (int ix = w.a; ix <= w.b; ++ix) passColumn(row + ix, zlo, zhi, f);
         }
       }
-      if (w.right) column(nx_ - 1);
+      if (w.right) passColumn(row + nx_ - 1, zlo, zhi, f);
     }
   }
 
@@ -210,6 +184,31 @@ public:
   }
 
 private:
+  /// Columns longer than this are cut to a query's z-window by binary search; shorter ones are passed whole.
+  static constexpr std::uint32_t kTall = 32;
+  /// The columns [i0, i1] that [v - r, v + r] touches along an axis of n columns, clamped to the grid as the
+  /// points beyond it were. In floating point before converting: a huge radius must not overflow int; NaN
+  /// (inf * 0) goes below the grid, like -inf.
+  std::pair<int, int> span(float v, float r, int n) const {
+    const auto col = [this, n](float u) {
+      const float f = std::floor(u * inv_cell_);
+      if (!(f >= 0.f)) return -1;
+      return f < static_cast<float>(n) ? static_cast<int>(f) : n;
+    };
+    return {std::clamp(col(v - r), 0, n - 1), std::clamp(col(v + r), 0, n - 1)};
+  }
+  /// Calls f(begin, end) with column c's slot range, cut to [zlo, zhi] when the column is tall.
+  template <class F>
+  void passColumn(std::size_t c, float zlo, float zhi, F& f) const {
+    const float* zb = z_.data() + begin_[c];
+    const float* ze = z_.data() + begin_[c + 1];
+    if (ze - zb > static_cast<std::ptrdiff_t>(kTall)) {  // tall or multi-layer column: cut it to the z-window
+      zb = std::lower_bound(zb, ze, zlo);
+      ze = std::upper_bound(zb, ze, zhi);
+    }  // short columns are handed over whole: the caller's exact test rejects the rest
+    if (ze != zb) f(static_cast<std::uint32_t>(zb - z_.data()), static_cast<std::uint32_t>(ze - z_.data()));
+  }
+
   template <class Get>
   void setExtent(std::size_t n, Get& get, float cell, std::size_t max_columns) {
     float xmax = 0.f, ymax = 0.f;
