@@ -73,9 +73,9 @@ public:
     const float r2 = r * r;
     for (int iy = iy0; iy <= iy1; ++iy) {
       // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped.
-      const float cy0 = iy * cell_, dy = std::max({0.f, cy0 - y, y - (cy0 + cell_)});
+      const float dy = gap(iy, y);
       for (int ix = ix0; ix <= ix1; ++ix) {
-        const float cx0 = ix * cell_, dx = std::max({0.f, cx0 - x, x - (cx0 + cell_)});
+        const float dx = gap(ix, x);
         if (dx * dx + dy * dy > r2 && ix != 0 && iy != 0 && ix != nx_ - 1 && iy != ny_ - 1) continue;
         passColumn(static_cast<std::size_t>(iy) * nx_ + ix, zlo, zhi, f);
       }
@@ -105,12 +105,12 @@ public:
     const int nrows = iy1 - iy0 + 1;
     for (int k = 0; k < nrows; ++k) {
       const int iy = iy0 + k;
-      const float cy0 = iy * cell_, dy = std::max({0.f, cy0 - y, y - (cy0 + cell_)});
+      const float dy = gap(iy, y);
       const bool border_row = iy == 0 || iy == ny_ - 1;
       // The columns forEachRange keeps are contiguous, as the distance to x grows away from x's column, but
       // for the border columns it always keeps: those are added at the row's ends.
       const auto culled = [&](int ix) {
-        const float cx0 = ix * cell_, dx = std::max({0.f, cx0 - x, x - (cx0 + cell_)});
+        const float dx = gap(ix, x);
         return dx * dx + dy * dy > r2 && !border_row;
       };
       Row& w = rows[k];
@@ -196,6 +196,11 @@ private:
       return f < static_cast<float>(n) ? static_cast<int>(f) : n;
     };
     return {std::clamp(col(v - r), 0, n - 1), std::clamp(col(v + r), 0, n - 1)};
+  }
+  /// Distance along one axis from coordinate v to the cells of index i (0 inside them).
+  float gap(int i, float v) const {
+    const float c0 = i * cell_;
+    return std::max({0.f, c0 - v, v - (c0 + cell_)});
   }
   /// Calls f(begin, end) with column c's slot range, cut to [zlo, zhi] when the column is tall.
   template <class F>
