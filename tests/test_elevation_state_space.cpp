@@ -5,13 +5,17 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/DubinsStateSpace.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <typeinfo>
 
+#include "surfel_nav/map/preprocess.hpp"
 #include "surfel_nav/ompl/planning.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
 #include "test_util.hpp"
@@ -264,6 +268,57 @@ TEST_P(EveryModel, DistanceIsOmplsCompoundDistanceBitForBit) {
   EXPECT_GT(seam, 1000) << "pairs whose headings are nearer across +-pi";
 }
 
+/// Interpolation's SE2 part and the bounds test are computed directly for the SE2 model and must be OMPL's bit
+/// for bit: headings across the +-pi seam, states on, just inside and just outside every bound.
+TEST_P(EveryModel, PlanarInterpolationAndBoundsAreOmplsBitForBit) {
+  RobotModel robot;
+  robot.motion_model = GetParam();
+  Fixture f(hillMap(), robot);
+  const auto& space = f.planner.space();
+  const ob::StateSpacePtr& planar = space->getSubspace(0);
+  const auto* se2 = planar->as<ob::SE2StateSpace>();
+  const ob::RealVectorBounds& xy = se2->getBounds();
+  const ob::RealVectorBounds& zb = space->getSubspace(1)->as<ob::RealVectorStateSpace>()->getBounds();
+  ob::StateSamplerPtr uniform = space->allocUniformStateSampler();
+  ob::ScopedState<ElevationStateSpace> a(space), b(space), ours(space), ompl(space);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double eps = std::numeric_limits<double>::epsilon();
+  int outside = 0, seam = 0;
+  for (int k = 0; k < 20000; ++k) {
+    uniform->sampleUniform(a.get());
+    uniform->sampleUniform(b.get());
+    if (k % 4 == 0) b->setXYZYaw(b->getX(), b->getY(), b->getZ(), -a->getYaw());
+    seam += std::abs(a->getYaw() - b->getYaw()) > M_PI;
+    const double t = unit(rng);
+    space->interpolatePlanar(a.get(), b.get(), t, ours.get());
+    planar->interpolate(a->components[0], b->components[0], t, ompl->components[0]);
+    const auto* o = ours->as<ob::SE2StateSpace::StateType>(0);
+    const auto* e = ompl->as<ob::SE2StateSpace::StateType>(0);
+    ASSERT_EQ(o->getX(), e->getX()) << k;
+    ASSERT_EQ(o->getY(), e->getY()) << k;
+    ASSERT_EQ(o->getYaw(), e->getYaw()) << k;
+    // A coordinate put on a bound, a hair inside or outside it (within and beyond OMPL's epsilon), or the yaw on
+    // +-pi.
+    const double offsets[] = {0.0, eps, -eps, 4 * eps, -4 * eps, 1e-9, -1e-9, 0.5, -0.5};
+    const double off = offsets[k % 9];
+    auto* c = a->as<ob::SE2StateSpace::StateType>(0);
+    switch (k % 7) {
+      case 0: c->setX((k % 2 ? xy.low[0] : xy.high[0]) + off); break;
+      case 1: c->setY((k % 2 ? xy.low[1] : xy.high[1]) + off); break;
+      case 2: a->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = (k % 2 ? zb.low[0] : zb.high[0]) + off; break;
+      case 3: c->setYaw(k % 2 ? M_PI : -M_PI); break;
+      case 4: c->setYaw((k % 2 ? M_PI : -M_PI) + off); break;
+      default: break;
+    }
+    const bool in = space->satisfiesBounds(a.get());
+    ASSERT_EQ(in, space->ob::CompoundStateSpace::satisfiesBounds(a.get())) << k;
+    outside += !in;
+  }
+  EXPECT_GT(seam, 1000);
+  EXPECT_GT(outside, 3000);
+}
+
 TEST(SurfelSampling, DrawsTraversableSurfelsWithRandomHeadings) {
   Fixture f(deckMap());
   auto sampler = f.planner.space()->allocStateSampler();
@@ -413,6 +468,62 @@ TEST(MotionValidator, RefusesLayerJumpsAndHighSteps) {
   EXPECT_GT(last.second, 0.1);
   EXPECT_LT(last.second, 0.5);  // the deck ends at y = 2 of 8
   g.si->freeState(last.first);
+}
+
+/// The same checks through OMPL's generic path: a checker of another type, so SurfelMotionValidator
+/// interpolates and calls isValid() state by state instead of its one walk per state.
+class PlainChecker : public SurfelValidityChecker {
+public:
+  using SurfelValidityChecker::SurfelValidityChecker;
+};
+
+TEST_P(EveryModel, MotionChecksFromOneWalkPerStateEqualInterpolateThenIsValid) {
+  // Scanned road under a deck, and a voxelised car park with its ramps (10-15 %) and slabs: every motion
+  // between random states (valid or not, 0.2-8 m) has the same outcome and the same last valid state and
+  // place as through interpolate() and isValid(), with and without the body check.
+  const auto car_park =
+      std::make_shared<const SurfelMap>(SurfelMap::build(voxelDownsample(makeScene("car_park").points, 0.2)));
+  for (const auto& map : {deckMap(), car_park})
+    for (const bool body : {false, true}) {
+      RobotModel robot;
+      robot.motion_model = GetParam();
+      robot.check_body = body;
+      Fixture f(map, robot);
+      const auto& space = f.planner.space();
+      const ob::MotionValidator& mv = *f.si->getMotionValidator();
+      const ob::StateValidityCheckerPtr own = f.si->getStateValidityChecker();
+      ASSERT_EQ(typeid(*own), typeid(SurfelValidityChecker));
+      const auto plain = std::make_shared<PlainChecker>(f.si);
+      ob::StateSamplerPtr surfel = space->allocDefaultStateSampler();
+      ob::StateSamplerPtr uniform = space->CompoundStateSpace::allocDefaultStateSampler();
+      ob::State *a = f.si->allocState(), *b = f.si->allocState(), *la = f.si->allocState(), *lb = f.si->allocState();
+      std::mt19937_64 rng(7);
+      std::uniform_real_distribution<double> len(0.2, 8.0);
+      int valid = 0, invalid = 0;
+      for (int k = 0; k < 300; ++k) {
+        surfel->sampleUniform(a);
+        if (k % 3 == 0)
+          uniform->sampleUniform(b);
+        else
+          surfel->sampleUniformNear(b, a, len(rng));
+        std::pair<ob::State*, double> last_own{la, -1.0}, last_plain{lb, -1.0};
+        f.si->setStateValidityChecker(own);
+        const bool by_walk = mv.checkMotion(a, b, last_own);
+        f.si->setStateValidityChecker(plain);
+        const bool by_ompl = mv.checkMotion(a, b, last_plain);
+        ASSERT_EQ(by_walk, by_ompl) << k;
+        (by_walk ? valid : invalid)++;
+        if (!by_walk) {
+          EXPECT_EQ(last_own.second, last_plain.second) << k;
+          EXPECT_TRUE(space->equalStates(la, lb)) << k;
+          EXPECT_EQ(space->distance(la, lb), 0.0) << k;
+        }
+      }
+      // Both outcomes are exercised, so the comparison means something.
+      EXPECT_GT(valid, 30);
+      EXPECT_GT(invalid, 30);
+      for (ob::State* s : {a, b, la, lb}) f.si->freeState(s);
+    }
 }
 
 TEST(CostObjective, IntegratesSurfelCostAlongTheMotion) {

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <random>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -15,6 +18,7 @@
 #include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
+#include "surfel_nav/map/preprocess.hpp"
 #include "test_util.hpp"
 
 namespace surfel_nav {
@@ -99,6 +103,54 @@ TEST(SurfelMap, LayersAtFindsEveryFloorOfATallStackIntoAReusedBuffer) {
     }
   bridge.layersAt(100.0, 100.0, buffer);
   EXPECT_TRUE(buffer.empty());
+}
+
+TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
+  // The one-walk query against its two-query definition: over a bridge, a voxelised and a z-quantised car park
+  // (ramps, slabs scanned on both faces), and 80 storeys over one spot (more candidates than one walk keeps:
+  // its fallback), at random points in, over, under and beside each map.
+  std::vector<Eigen::Vector3d> stack;
+  for (int k = 0; k < 80; ++k) {
+    const auto floor = test::heightField(
+        -1, 1, -1, 1, 0.1, [k](double, double) { return 3.0 * k; }, 0.005, 10 + k);
+    stack.insert(stack.end(), floor.begin(), floor.end());
+  }
+  const std::vector<Eigen::Vector3d> car_park = makeScene("car_park").points;
+  const std::vector<SurfelMap> maps = {
+      SurfelMap::build(roadUnderDeck()), SurfelMap::build(voxelDownsample(car_park, 0.2)),
+      SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(stack)};
+  std::mt19937_64 rng(3);
+  int on_surface = 0, occupied = 0;
+  for (const SurfelMap& map : maps) {
+    const Eigen::Vector3d lo = map.bounds().min() - Eigen::Vector3d::Constant(1.0);
+    const Eigen::Vector3d hi = map.bounds().max() + Eigen::Vector3d::Constant(1.0);
+    for (int k = 0; k < 20000; ++k) {
+      Eigen::Vector3d line;
+      for (int d = 0; d < 3; ++d) line[d] = std::uniform_real_distribution<double>(lo[d], hi[d])(rng);
+      if (k % 2 == 0) {  // near a surface, as a motion's straight line is
+        const Eigen::Vector3d& e = map.elevatedPosition(static_cast<std::size_t>(rng() % map.size()));
+        line = e + Eigen::Vector3d(0.1 * ((rng() % 21) - 10.0) / 10.0, 0.1 * ((rng() % 21) - 10.0) / 10.0,
+                                   0.3 * ((rng() % 21) - 10.0) / 10.0);
+      }
+      const SurfacePoint s = map.surfaceNear(line, std::numeric_limits<double>::infinity());
+      const Eigen::Vector3d expected_on(line.x(), line.y(), s ? s.position.z() : line.z());
+      const SurfacePoint expected = map.occupant(expected_on);
+      Eigen::Vector3d on;
+      const SurfacePoint got = map.occupantOnSurface(line, on);
+      ASSERT_EQ(on, expected_on) << line.transpose();
+      ASSERT_EQ(got.surfel, expected.surfel) << line.transpose();
+      ASSERT_EQ(got.position, expected.position) << line.transpose();
+      ASSERT_EQ(got.lateral_m, expected.lateral_m);
+      ASSERT_EQ(got.offset_m, expected.offset_m);
+      on_surface += s ? 1 : 0;
+      occupied += got ? 1 : 0;
+    }
+  }
+  EXPECT_GT(occupied, 20000);  // most of the near-surface half
+  EXPECT_GT(on_surface, occupied);
+  Eigen::Vector3d on;
+  EXPECT_FALSE(maps[0].occupantOnSurface({std::nan(""), 0.0, 0.0}, on));
+  EXPECT_TRUE(std::isnan(on.x()));
 }
 
 TEST(SurfelMap, TheExactFloorsOfASimulatedBuildingAreSeparateSurfacesNotALattice) {

@@ -14,61 +14,169 @@ namespace {
 /// through the window are found within `reach` horizontally.
 float slopeMargin(float reach) { return 2.f * reach; }
 
+using Record = detail::MapImpl::SlotSurfel;
+
+/// Squared horizontal distance of p from rec's elevated centre.
+inline float lateral2(const Record& rec, const Eigen::Vector3f& p) {
+  return (rec.centre.head<2>() - p.head<2>()).squaredNorm();
+}
+
+/// surfaceNear's pass 1 for one record: a surfel within r_s of p horizontally (lat2, lateral2() <= r_s^2), its
+/// layer's height at p's x, y.
+struct LayerCandidate {
+  std::uint32_t i;
+  float lat2, z, dz;
+  LayerCandidate() = default;
+  LayerCandidate(const Record& rec, const Eigen::Vector3f& p, float lat2_)
+      : i(rec.id),
+        lat2(lat2_),
+        z(detail::MapImpl::layerZ(rec.centre, rec.normal, p.x(), p.y())),
+        dz(std::abs(z - p.z())) {}
+};
+
+/// surfaceNear's pass 2: within the layer best_dz found (layer_gap deep), the horizontally nearest surfel
+/// (the lower index on a tie) gives the plane.
+struct NearestInLayer {
+  float best_dz, layer_gap;
+  float lat2 = std::numeric_limits<float>::infinity(), z = 0.f;
+  std::uint32_t surfel = SurfacePoint::kNone;
+  void consider(const LayerCandidate& c) {
+    if (c.dz > best_dz + layer_gap) return;
+    if (c.lat2 < lat2 || (c.lat2 == lat2 && c.i < surfel)) {
+      lat2 = c.lat2;
+      z = c.z;
+      surfel = c.i;
+    }
+  }
+  /// The SurfacePoint for query pw (p: local).
+  SurfacePoint result(const detail::MapImpl& m, const Eigen::Vector3d& pw, const Eigen::Vector3f& p) const {
+    SurfacePoint out;
+    if (surfel == SurfacePoint::kNone) return out;
+    out.surfel = surfel;
+    out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), z));
+    out.position.head<2>() = pw.head<2>();
+    out.lateral_m = std::sqrt(lat2);
+    out.offset_m = pw.z() - out.position.z();
+    return out;
+  }
+};
+
+/// Offset along the normal n and squared distance from the normal axis of q, a point relative to an elevated
+/// surfel centre.
+inline void axial(const Eigen::Vector3f& q, const Eigen::Vector3f& n, float& h, float& rho2) {
+  h = q.dot(n);
+  rho2 = std::max(0.f, q.squaredNorm() - h * h);
+}
+
+/// occupant's choice: among the records whose occupancy volume (|h| <= half along the normal, within r_s of
+/// its axis) holds p, the nearest axis (the lower index on a tie).
+struct NearestAxis {
+  Eigen::Vector3f p;
+  float r2, half;
+  float rho2 = std::numeric_limits<float>::infinity(), h = 0.f;
+  const Record* best = nullptr;
+  void consider(const Record& rec) {
+    float hr, rr;
+    axial(p - rec.centre, rec.normal, hr, rr);
+    if (rr > r2 || std::abs(hr) > half) return;
+    if (rr < rho2 || (rr == rho2 && rec.id < best->id)) {
+      rho2 = rr;
+      h = hr;
+      best = &rec;
+    }
+  }
+  SurfacePoint result(const detail::MapImpl& m, const Eigen::Vector3d& pw) const {
+    SurfacePoint out;
+    if (!best) return out;
+    out.surfel = best->id;
+    out.position =
+        m.toWorld(Eigen::Vector3f(p.x(), p.y(), detail::MapImpl::layerZ(best->centre, best->normal, p.x(), p.y())));
+    out.position.head<2>() = pw.head<2>();
+    out.lateral_m = std::sqrt(rho2);
+    out.offset_m = h;
+    return out;
+  }
+};
+
 }  // namespace
 
 SurfacePoint SurfelMap::surfaceNear(const Eigen::Vector3d& pw, double max_vertical_m) const {
   const Impl& m = *impl_;
-  SurfacePoint out;
-  if (m.surfels.empty() || !pw.allFinite() || !(max_vertical_m >= 0.0)) return out;
+  if (m.surfels.empty() || !pw.allFinite() || !(max_vertical_m >= 0.0)) return {};
   const Eigen::Vector3f p = m.toLocal(pw);
   const float mv = static_cast<float>(max_vertical_m), win = mv + slopeMargin(m.reach), r2 = m.reach * m.reach;
   // Pass 1: the layer whose plane passes nearest to p vertically. The candidates (within r_s horizontally) are
   // kept for pass 2, so that the grid is walked once (again only when there are more than kCandidates).
   constexpr std::size_t kCandidates = 64;
-  struct Candidate {
-    std::uint32_t i;
-    float lat2, z, dz;  // z: the layer's height at p (x, y)
-  };
-  Candidate cand[kCandidates];
+  LayerCandidate cand[kCandidates];
   std::size_t count = 0;
   float best_dz = std::numeric_limits<float>::infinity();
-  m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
-    const Eigen::Vector3f e = rec.centre;
-    const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
+  m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const Record& rec) {
+    const float lat2 = lateral2(rec, p);
     if (lat2 > r2) return;
-    const float z = detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()), dz = std::abs(z - p.z());
-    best_dz = std::min(best_dz, dz);
-    if (count < kCandidates) cand[count] = {rec.id, lat2, z, dz};
+    const LayerCandidate c(rec, p, lat2);
+    best_dz = std::min(best_dz, c.dz);
+    if (count < kCandidates) cand[count] = c;
     ++count;
   });
-  if (!std::isfinite(best_dz) || !(best_dz <= mv)) return out;  // nothing under p, or too far
+  if (!std::isfinite(best_dz) || !(best_dz <= mv)) return {};  // nothing under p, or too far
   // Pass 2: within that layer, the horizontally nearest surfel gives the plane.
-  float best_lat = std::numeric_limits<float>::infinity(), best_z = 0.f;
-  const auto consider = [&](const Candidate& c) {
-    if (c.dz > best_dz + m.layer_gap) return;
-    if (c.lat2 < best_lat || (c.lat2 == best_lat && c.i < out.surfel)) {
-      best_lat = c.lat2;
-      best_z = c.z;
-      out.surfel = c.i;
-    }
-  };
+  NearestInLayer layer{best_dz, m.layer_gap};
   if (count <= kCandidates) {
-    for (std::size_t k = 0; k < count; ++k) consider(cand[k]);
+    for (std::size_t k = 0; k < count; ++k) layer.consider(cand[k]);
   } else {
-    m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
-      const Eigen::Vector3f e = rec.centre;
-      const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
-      if (lat2 > r2) return;
-      const float z = detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y());
-      consider({rec.id, lat2, z, std::abs(z - p.z())});
+    m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const Record& rec) {
+      const float lat2 = lateral2(rec, p);
+      if (lat2 <= r2) layer.consider(LayerCandidate(rec, p, lat2));
     });
   }
-  if (out.surfel == SurfacePoint::kNone) return out;
-  out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), best_z));
-  out.position.head<2>() = pw.head<2>();
-  out.lateral_m = std::sqrt(best_lat);
-  out.offset_m = pw.z() - out.position.z();
-  return out;
+  return layer.result(m, pw, p);
+}
+
+SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Vector3d& on) const {
+  const Impl& m = *impl_;
+  on = line;
+  if (m.surfels.empty() || !line.allFinite()) return {};
+  const Eigen::Vector3f p = m.toLocal(line);
+  const float r2 = m.reach * m.reach;
+  // One walk over every record of the columns the r_s disc touches (surfaceNear's window is unbounded): both
+  // queries read the same columns, and occupant's z-window only drops records its exact test rejects. That
+  // test holds only within sqrt(r_s^2 + half^2) of the centre (|q|^2 = h^2 + rho^2), so records horizontally
+  // farther (1 % margin for rounding) are not kept for it.
+  const float held_lat2 = 1.01f * (r2 + m.half_thickness * m.half_thickness);
+  constexpr std::size_t kCandidates = 64;
+  const Record* held[kCandidates];   // for occupant
+  LayerCandidate cand[kCandidates];  // for surfaceNear, within r_s: a subset of `held`
+  std::size_t nheld = 0, count = 0;
+  float best_dz = std::numeric_limits<float>::infinity();
+  const float inf = std::numeric_limits<float>::infinity();
+  const auto prefetch = [&m](std::uint32_t b, std::uint32_t e) {
+    detail::ColumnGrid::prefetchRange(m.slots.data(), b, e);
+  };
+  m.surfel_grid.forEachRun(p.x(), p.y(), m.reach, -inf, inf, prefetch, [&](std::uint32_t b, std::uint32_t e) {
+    for (const Record* rec = m.slots.data() + b; rec != m.slots.data() + e; ++rec) {  // no z-window
+      const float lat2 = lateral2(*rec, p);
+      if (lat2 > held_lat2) continue;
+      if (nheld < kCandidates) held[nheld] = rec;
+      ++nheld;
+      if (lat2 > r2 || count == kCandidates) continue;
+      cand[count] = LayerCandidate(*rec, p, lat2);
+      best_dz = std::min(best_dz, cand[count++].dz);
+    }
+  });
+  if (nheld > kCandidates) {  // a tall stack of layers: the two queries
+    const SurfacePoint s = surfaceNear(line, std::numeric_limits<double>::infinity());
+    if (s) on.z() = s.position.z();
+    return occupant(on);
+  }
+  if (std::isfinite(best_dz)) {
+    NearestInLayer layer{best_dz, m.layer_gap};
+    for (std::size_t k = 0; k < count; ++k) layer.consider(cand[k]);
+    on.z() = layer.result(m, line, p).position.z();
+  }
+  NearestAxis axis{m.toLocal(on), r2, m.half_thickness};
+  for (std::size_t k = 0; k < nheld; ++k) axis.consider(*held[k]);
+  return axis.result(m, on);
 }
 
 std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
@@ -177,13 +285,7 @@ std::vector<std::uint32_t> SurfelMap::nearestSurfels(const Eigen::Vector3d& pw, 
 
 namespace {
 
-/// Offset along the normal n and squared distance from the normal axis of q, a point relative to an elevated
-/// surfel centre.
-inline void axial(const Eigen::Vector3f& q, const Eigen::Vector3f& n, float& h, float& rho2) {
-  h = q.dot(n);
-  rho2 = std::max(0.f, q.squaredNorm() - h * h);
-}
-/// The same for p and elevated surfel i.
+/// axial() for p and elevated surfel i.
 inline void axial(const detail::MapImpl& m, std::uint32_t i, const Eigen::Vector3f& p, float& h, float& rho2) {
   const detail::MapImpl::SlotSurfel& r = m.slots[m.slot_of[i]];
   axial(p - r.centre, r.normal, h, rho2);
@@ -208,33 +310,13 @@ bool SurfelMap::inWaffle(std::size_t i, const Eigen::Vector3d& pw) const {
 
 SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) const {
   const Impl& m = *impl_;
-  SurfacePoint out;
-  if (m.surfels.empty() || !pw.allFinite()) return out;
-  const Eigen::Vector3f p = m.toLocal(pw);
+  if (m.surfels.empty() || !pw.allFinite()) return {};
   const float half = model == VolumeModel::Cylinder ? m.half_thickness : m.waffle_half;
-  const float win = half + slopeMargin(m.reach), r2 = m.reach * m.reach;
-  float best_rho2 = std::numeric_limits<float>::infinity(), best_h = 0.f;
-  const detail::MapImpl::SlotSurfel* best = nullptr;
-  m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const detail::MapImpl::SlotSurfel& rec) {
-    const Eigen::Vector3f q = p - rec.centre;
-    float h, rho2;
-    axial(q, rec.normal, h, rho2);
-    if (rho2 > r2 || std::abs(h) > half) return;
-    const std::uint32_t i = rec.id;
-    if (rho2 < best_rho2 || (rho2 == best_rho2 && i < out.surfel)) {
-      best_rho2 = rho2;
-      best_h = h;
-      best = &rec;
-      out.surfel = i;
-    }
-  });
-  if (!best) return out;
-  out.position =
-      m.toWorld(Eigen::Vector3f(p.x(), p.y(), detail::MapImpl::layerZ(best->centre, best->normal, p.x(), p.y())));
-  out.position.head<2>() = pw.head<2>();
-  out.lateral_m = std::sqrt(best_rho2);
-  out.offset_m = best_h;
-  return out;
+  NearestAxis axis{m.toLocal(pw), m.reach * m.reach, half};
+  const float win = half + slopeMargin(m.reach);
+  const Eigen::Vector3f& p = axis.p;
+  m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const Record& rec) { axis.consider(rec); });
+  return axis.result(m, pw);
 }
 
 bool SurfelMap::anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half) const {

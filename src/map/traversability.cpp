@@ -66,9 +66,20 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
 }
 
 Validity Traversability::stateValidity(const Eigen::Vector3d& p, double yaw) const {
-  Validity v;
   if (!p.allFinite() || !std::isfinite(yaw)) return {InvalidReason::OutOfBounds, 0, SurfacePoint::kNone};
-  const SurfacePoint occ = occupant(p);
+  return judge(occupant(p), yaw);
+}
+
+Validity Traversability::followedStateValidity(double x, double y, double z_line, double yaw, double& z) const {
+  Eigen::Vector3d on;
+  const SurfacePoint occ = map_->occupantOnSurface({x, y, z_line}, on);
+  z = on.z();
+  if (!on.allFinite() || !std::isfinite(yaw)) return {InvalidReason::OutOfBounds, 0, SurfacePoint::kNone};
+  return judge(occ, yaw);
+}
+
+Validity Traversability::judge(const SurfacePoint& occ, double yaw) const {
+  Validity v;
   if (!occ) return {InvalidReason::OffSurface, 0, SurfacePoint::kNone};
   v.surfel = occ.surfel;
   if (!traversable(occ.surfel)) {

@@ -136,13 +136,54 @@ void ElevationStateSpace::interpolate(const ob::State* from, const ob::State* to
     if (state != to) copyState(state, to);
     return;
   }
+  auto* out = state->as<StateType>();
+  const double z_line = interpolatePlanar(from, to, t, state);
+  out->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = trav_->followSurface(out->getX(), out->getY(), z_line);
+}
+
+double ElevationStateSpace::interpolatePlanar(const ob::State* from, const ob::State* to, double t,
+                                              ob::State* state) const {
   // Read the ends first: `state` may alias `from` or `to`.
   const double z0 = from->as<StateType>()->getZ(), z1 = to->as<StateType>()->getZ();
-  auto* out = state->as<StateType>();
-  components_[0]->interpolate(from->as<StateType>()->components[0], to->as<StateType>()->components[0], t,
-                              out->components[0]);
-  out->as<ob::RealVectorStateSpace::StateType>(1)->values[0] =
-      trav_->followSurface(out->getX(), out->getY(), z0 + t * (z1 - z0));
+  if (model_ != MotionModel::SE2) {
+    components_[0]->interpolate(from->as<StateType>()->components[0], to->as<StateType>()->components[0], t,
+                                state->as<StateType>()->components[0]);
+    return z0 + t * (z1 - z0);
+  }
+  // The operations of OMPL 1.5's RealVectorStateSpace and SO2StateSpace::interpolate, in their order.
+  const auto* a = from->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
+  const auto* b = to->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
+  const double ax = a->getX(), ay = a->getY(), ayaw = a->getYaw(), bx = b->getX(), by = b->getY(), byaw = b->getYaw();
+  auto* out = state->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
+  out->setXY(ax + (bx - ax) * t, ay + (by - ay) * t);
+  double diff = byaw - ayaw, yaw;
+  if (std::fabs(diff) <= M_PI) {
+    yaw = ayaw + diff * t;
+  } else {
+    diff = diff > 0.0 ? 2.0 * M_PI - diff : -2.0 * M_PI - diff;
+    yaw = ayaw - diff * t;
+    if (yaw > M_PI)
+      yaw -= 2.0 * M_PI;
+    else if (yaw < -M_PI)
+      yaw += 2.0 * M_PI;
+  }
+  out->setYaw(yaw);
+  return z0 + t * (z1 - z0);
+}
+
+bool ElevationStateSpace::satisfiesBounds(const ob::State* state) const {
+  if (model_ != MotionModel::SE2) return CompoundStateSpace::satisfiesBounds(state);
+  // RealVectorStateSpace's test (to within epsilon) for x, y and z, SO2StateSpace's for the yaw.
+  const auto within = [](double v, double low, double high) {
+    constexpr double eps = std::numeric_limits<double>::epsilon();
+    return !(v - eps > high || v + eps < low);
+  };
+  const auto* s = state->as<StateType>();
+  const ob::RealVectorBounds& xy = components_[0]->as<ob::SE2StateSpace>()->getBounds();
+  const ob::RealVectorBounds& z = components_[1]->as<ob::RealVectorStateSpace>()->getBounds();
+  const double yaw = s->getYaw();
+  return within(s->getX(), xy.low[0], xy.high[0]) && within(s->getY(), xy.low[1], xy.high[1]) && yaw < M_PI &&
+         yaw >= -M_PI && within(s->getZ(), z.low[0], z.high[0]);
 }
 
 void ElevationStateSpace::sanityChecks() const {

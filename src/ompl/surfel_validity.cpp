@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <typeinfo>
 
 #include "surfel_nav/errors.hpp"
 
@@ -59,6 +60,28 @@ unsigned int SurfelMotionValidator::steps(const ob::State* s1, const ob::State* 
 bool SurfelMotionValidator::stepAllowed(const ob::State* a, const ob::State* b) const {
   return std::abs(a->as<ElevationStateSpace::StateType>()->getZ() - b->as<ElevationStateSpace::StateType>()->getZ()) <=
          trav_->maxStepBetweenChecks();
+}
+
+bool SurfelMotionValidator::ownStateChecks() const {
+  const ob::StateValidityChecker* checker = si_->getStateValidityChecker().get();
+  return checker && typeid(*checker) == typeid(SurfelValidityChecker) &&
+         &static_cast<const SurfelValidityChecker*>(checker)->space() == space_ &&
+         typeid(*space_) == typeid(ElevationStateSpace);
+}
+
+bool SurfelMotionValidator::validStep(const ob::State* s1, const ob::State* s2, double t, const ob::State* prev,
+                                      ob::State* cur, bool own) const {
+  if (!own || t <= 0.0 || t >= 1.0) {
+    space_->interpolate(s1, s2, t, cur);
+    return stepAllowed(prev, cur) && si_->isValid(cur);
+  }
+  // interpolate() and isValid() as one: the SE2 part, then the surface z and the validity from one walk.
+  const double z_line = space_->interpolatePlanar(s1, s2, t, cur);
+  auto* c = cur->as<ElevationStateSpace::StateType>();
+  double z;
+  const Validity v = trav_->followedStateValidity(c->getX(), c->getY(), z_line, c->getYaw(), z);
+  c->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = z;
+  return stepAllowed(prev, cur) && space_->satisfiesBounds(cur) && v;
 }
 
 bool SurfelMotionValidator::crossSeam(const ob::State* s1, const ob::State* s2, double seam, const ob::State* prev,
@@ -126,11 +149,11 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
   si_->copyState(prev, s1);
   double t_prev = 0.0;  // prev's place on the motion
   bool ok = true;
+  const bool own = ownStateChecks();
   for (unsigned int k = 1; k <= n; ++k) {
     const double t = static_cast<double>(k) / n;
     if (t <= t_prev) continue;  // passed already by crossing a seam
-    space_->interpolate(s1, s2, t, cur);
-    if (stepAllowed(prev, cur) && si_->isValid(cur)) {
+    if (validStep(s1, s2, t, prev, cur, own)) {
       t_prev = t;
     } else if (!crossSeam(s1, s2, seam, prev, t_prev, t, cur)) {
       ok = false;

@@ -119,6 +119,11 @@ public:
   /// @brief The surfel whose occupancy volume holds p: horizontally within surfaceReach() of its elevated
   /// centre (the nearest such centre wins) and along its normal inside the waffle or cylinder.
   SurfacePoint occupant(const Eigen::Vector3d& p, VolumeModel model = VolumeModel::Cylinder) const;
+  /// @brief Where a terrain-following motion passes over (x, y) of `line` (a point of its straight line), and
+  /// who holds it: `on` = line with z on the layer surfaceNear(line, infinity) finds (line's z off the surface),
+  /// and the result is occupant(on), the same bit for bit as those two calls, from one walk of the grid (the
+  /// per-state work of a motion check).
+  SurfacePoint occupantOnSurface(const Eigen::Vector3d& line, Eigen::Vector3d& on) const;
 
   /// @brief Per-surfel volume tests: offset of p along the normal from the elevated surfel, and p's distance
   /// from the normal axis within surfaceReach().

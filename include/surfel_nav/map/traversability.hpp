@@ -91,6 +91,9 @@ public:
   /// The z of a terrain-following state at (x, y) whose straight-line z would be `z_line`: the elevated layer
   /// there nearest z_line (SurfelMap::surfaceNear), z_line itself off the surface.
   double followSurface(double x, double y, double z_line) const;
+  /// Both at once, from one walk of the map (SurfelMap::occupantOnSurface): `z` = followSurface(x, y, z_line),
+  /// and the result is stateValidity({x, y, z}, yaw), bit for bit (SurfelMotionValidator's per-state work).
+  Validity followedStateValidity(double x, double y, double z_line, double yaw, double& z) const;
   /// Largest rise or drop between consecutive checked states of a motion: a step plus the slope the robot may
   /// climb over one check, max_step + motion_resolution tan(max tilt).
   double maxStepBetweenChecks() const { return max_step_between_checks_; }
@@ -125,6 +128,8 @@ public:
   std::vector<std::uint32_t> regionMembers(std::int32_t r) const;
 
 private:
+  /// stateValidity's judgement of a state whose occupant is `occ` (the occupant query done).
+  Validity judge(const SurfacePoint& occ, double yaw) const;
   /// Calls f(j) for each traversable j != i that regions() joins to i; `skip(j)` before the layer test.
   template <class Skip, class F>
   void forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const;

@@ -61,6 +61,11 @@ public:
   /// planners' nearest-neighbour searches spend most of their time here). Dubins and Reeds-Shepp: OMPL's.
   double distance(const ompl::base::State* a, const ompl::base::State* b) const override;
 
+  /// OMPL's compound bounds test (x, y within the bounds and z within its bounds, both to within machine epsilon;
+  /// yaw in [-pi, pi)), the same answer; for the SE2 model read from the state directly (every checked state of a
+  /// motion asks). Dubins and Reeds-Shepp: OMPL's.
+  bool satisfiesBounds(const ompl::base::State* state) const override;
+
   /// As the SE2 model's: Dubins is neither a metric nor symmetric (OMPL then avoids GNAT, which can loop
   /// forever on a non-metric distance).
   bool isMetricSpace() const override { return components_[0]->isMetricSpace(); }
@@ -69,6 +74,11 @@ public:
 
   void interpolate(const ompl::base::State* from, const ompl::base::State* to, double t,
                    ompl::base::State* state) const override;
+  /// interpolate()'s first half for 0 < t < 1: the SE2 part of `state` by the motion model (for SE2 the same
+  /// doubles as OMPL's SE2StateSpace::interpolate, computed directly); returns the straight-line z, which
+  /// interpolate() then puts on the surface (Traversability::followSurface).
+  double interpolatePlanar(const ompl::base::State* from, const ompl::base::State* to, double t,
+                           ompl::base::State* state) const;
 
   /// OMPL's own checks with the flags OMPL uses for its Dubins space (interpolation, triangle inequality
   /// and distance bound off, symmetry off for Dubins): terrain-following interpolation is not a geodesic of

@@ -27,6 +27,7 @@ public:
   Validity explain(const ompl::base::State* state) const;
   /// Explains a world point with heading (used to report why a start or goal is refused).
   Validity explain(const Eigen::Vector3d& p, double yaw, bool check_bounds = false) const;
+  const ElevationStateSpace& space() const { return *space_; }
 
 private:
   const ElevationStateSpace* space_;
@@ -58,6 +59,13 @@ public:
 
 private:
   bool stepAllowed(const ompl::base::State* a, const ompl::base::State* b) const;
+  /// Whether the state checks are this library's own (a SurfelValidityChecker on this space, whose
+  /// interpolate() is ElevationStateSpace's): then a state's surface and validity come from one walk.
+  bool ownStateChecks() const;
+  /// Puts the state at t of s1 -> s2 in `cur`: whether it is valid and a step from `prev` allowed
+  /// (`own`: ownStateChecks(), the same answer from Traversability::followedStateValidity).
+  bool validStep(const ompl::base::State* s1, const ompl::base::State* s2, double t, const ompl::base::State* prev,
+                 ompl::base::State* cur, bool own) const;
   /// The motion s1 -> s2 found `out` (at t) invalid after the valid `prev` (at t_prev): whether that is a seam
   /// between occupancy volumes (OffSurface) shorter than `seam` (a fraction of the motion); if so `out` becomes
   /// the first valid state after it and t_prev its place.
