@@ -68,6 +68,9 @@ double queryDigest(const SurfelMap& map) {
         if (c) sum += map.surfel(c.surfel).cost * 1e-3 + map.surfel(c.surfel).traversable();
         const SurfacePoint o = map.occupant(p, VolumeModel::Waffle);
         if (o) sum += o.offset_m;
+        Eigen::Vector3d on;
+        const SurfacePoint f = map.occupantOnSurface(p, on);
+        sum += 1e-2 * on.z() + (f ? 1e-3 * f.surfel : 0.0);
         for (std::uint32_t i : map.nearestSurfels(p, 3, 0.5)) sum += 1e-6 * i;
       }
       for (const auto& l : map.layersAt(x, y)) sum += l.position.z();

@@ -191,9 +191,11 @@ private:
   /// (inf * 0) goes below the grid, like -inf.
   std::pair<int, int> span(float v, float r, int n) const {
     const auto col = [this, n](float u) {
-      const float f = std::floor(u * inv_cell_);
-      if (!(f >= 0.f)) return -1;
-      return f < static_cast<float>(n) ? static_cast<int>(f) : n;
+      // floor(g) for 0 <= g < n, without std::floor (a dozen instructions without SSE4.1): truncation is the
+      // floor of a non-negative float, floor(g) >= 0 iff g >= 0, and floor(g) < n iff g < n.
+      const float g = u * inv_cell_;
+      if (!(g >= 0.f)) return -1;
+      return g < static_cast<float>(n) ? static_cast<int>(g) : n;
     };
     return {std::clamp(col(v - r), 0, n - 1), std::clamp(col(v + r), 0, n - 1)};
   }
