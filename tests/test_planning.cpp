@@ -4,11 +4,13 @@
 // ways, SCOO against length, Dubins curvature, every planner, and the awkward queries.
 #include <gtest/gtest.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <string>
@@ -273,6 +275,30 @@ TEST(Planning, BitStarRunsWithoutGraphPruning) {
   const ompl::base::PlannerPtr p = allocatePlanner(si, "BITstar");
   ASSERT_TRUE(p->params().getParam("use_graph_pruning", value));
   EXPECT_EQ(value, "0");
+}
+
+TEST(Planning, PrmStarReportsTheSolutionItHasBeforeItsRoadmapIsGrown) {
+  // PRM checks for a solution from a second thread, every millisecond, under the graph lock its roadmap thread
+  // holds while connecting each milestone; with instant surfel samples that thread took the lock back at once
+  // and the check starved through the whole growth phase (0.4 s). Here start and goal see each other across
+  // flat ground, so PRM* joins them with its first edges: it must stop there, not hundreds of milestones later.
+  ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  PlannerOptions opt;
+  opt.planner = "PRMstar";
+  SurfelPlanner planner(sceneMap("flat"), RobotModel{}, opt);
+  for (int run = 0; run < 5; ++run) {
+    const PreparedQuery q = planner.prepare({-8.0, -1.0 + run, 0.2, 0.0}, {8.0, 1.0 - run, 0.2, 0.0});
+    ASSERT_TRUE(q.reachable) << q.message;
+    const std::shared_ptr<ompl::geometric::SimpleSetup>& ss = planner.simpleSetup();
+    const auto prm = std::make_shared<ompl::geometric::PRMstar>(ss->getSpaceInformation());
+    ss->setPlanner(prm);
+    ss->setup();
+    ss->getOptimizationObjective()->setCostThreshold(ompl::base::Cost(std::numeric_limits<double>::infinity()));
+    ASSERT_EQ(ss->solve(10.0), ompl::base::PlannerStatus::EXACT_SOLUTION);
+    // 3-5 milestones measured; starved, the check mostly saw the solution with 130-410 (and 3 in 2 runs of 15).
+    EXPECT_LT(prm->milestoneCount(), 50u) << "run " << run;
+    ss->clear();
+  }
 }
 
 TEST(Planning, ThreadedPlannersRunOnTheSameMap) {

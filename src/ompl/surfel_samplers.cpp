@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "surfel_nav/errors.hpp"
 
@@ -101,7 +102,16 @@ SurfelValidStateSampler::SurfelValidStateSampler(const ob::SpaceInformation* si,
   name_ = "surfel";
 }
 
+void SurfelValidStateSampler::letWaitingThreadsIn() {
+  // PRM's solution check waits for the graph lock once a millisecond: give it the lock that often.
+  constexpr auto kEvery = std::chrono::milliseconds(1);
+  if (std::chrono::steady_clock::now() - last_pause_ < kEvery) return;
+  std::this_thread::sleep_for(std::chrono::microseconds(1));  // the kernel's timer slack makes it ~50 us
+  last_pause_ = std::chrono::steady_clock::now();
+}
+
 bool SurfelValidStateSampler::sample(ob::State* state) {
+  letWaitingThreadsIn();
   for (unsigned int k = 0; k < attempts_; ++k) {
     sampler_.sampleUniform(state);
     if (si_->isValid(state)) return true;  // e.g. the body check may still refuse a traversable surfel
@@ -110,6 +120,7 @@ bool SurfelValidStateSampler::sample(ob::State* state) {
 }
 
 bool SurfelValidStateSampler::sampleNear(ob::State* state, const ob::State* near, double distance) {
+  letWaitingThreadsIn();
   for (unsigned int k = 0; k < attempts_; ++k) {
     sampler_.sampleUniformNear(state, near, distance);
     if (si_->isValid(state) && si_->distance(state, near) > 0.0) return true;

@@ -5,6 +5,7 @@
 #include <ompl/base/StateSampler.h>
 #include <ompl/base/ValidStateSampler.h>
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -64,6 +65,12 @@ private:
 /// @brief The paper's SVSS: a ValidStateSampler drawing only states on traversable elevated surfels
 /// (then checked by the space information's validity checker, e.g. for the robot body), with a random
 /// heading. Used by the PRM family. One instance per thread.
+///
+/// At most once per millisecond a sample ends with a short sleep of the calling thread: OMPL 1.5.2's PRM checks
+/// for a solution from a second thread every millisecond, under the graph lock its roadmap thread holds while
+/// it connects each new milestone and takes again at once when the next sample is instant, as these are;
+/// without the pause the check starved until the growth phase ended (0.2-0.4 s), however early start and goal
+/// were joined (issue 13). The samples drawn are the same.
 class SURFEL_NAV_OMPL_EXPORT SurfelValidStateSampler : public ompl::base::ValidStateSampler {
 public:
   SurfelValidStateSampler(const ompl::base::SpaceInformation* si, std::shared_ptr<const SurfelDistribution> dist);
@@ -71,7 +78,10 @@ public:
   bool sampleNear(ompl::base::State* state, const ompl::base::State* near, double distance) override;
 
 private:
+  /// The sleep above, if a millisecond has passed since the last one.
+  void letWaitingThreadsIn();
   SurfelStateSampler sampler_;
+  std::chrono::steady_clock::time_point last_pause_{};
 };
 
 /// @brief Allocator for SpaceInformation::setValidStateSamplerAllocator(); each allocation uses the space's
