@@ -61,11 +61,17 @@ struct MapImpl {
   /// (x, y) touches, with z in [zlo, zhi] (ColumnGrid::forEachNear over the records); f tests the exact shape.
   template <class F>
   void forEachSurfelNear(float x, float y, float r, float zlo, float zhi, F&& f) const {
-    const auto prefetch = [this](std::uint32_t b, std::uint32_t e) { ColumnGrid::prefetchRange(slots.data(), b, e); };
-    surfel_grid.forEachRun(x, y, r, zlo, zhi, prefetch, [&](std::uint32_t b, std::uint32_t e) {
-      for (const SlotSurfel* c = slots.data() + b; c != slots.data() + e; ++c)
+    forEachRecordRun(x, y, r, zlo, zhi, [&](const SlotSurfel* b, const SlotSurfel* e) {
+      for (const SlotSurfel* c = b; c != e; ++c)
         if (c->centre.z() >= zlo && c->centre.z() <= zhi) f(*c);
     });
+  }
+  /// The same as runs of records, f(begin, end), z unchecked (ColumnGrid::forEachRun, the records prefetched).
+  template <class F>
+  void forEachRecordRun(float x, float y, float r, float zlo, float zhi, F&& f) const {
+    const auto prefetch = [this](std::uint32_t b, std::uint32_t e) { ColumnGrid::prefetchRange(slots.data(), b, e); };
+    surfel_grid.forEachRun(x, y, r, zlo, zhi, prefetch,
+                           [&](std::uint32_t b, std::uint32_t e) { f(slots.data() + b, slots.data() + e); });
   }
 };
 

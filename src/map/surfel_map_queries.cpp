@@ -150,11 +150,8 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
   std::size_t nheld = 0, count = 0;
   float best_dz = std::numeric_limits<float>::infinity();
   const float inf = std::numeric_limits<float>::infinity();
-  const auto prefetch = [&m](std::uint32_t b, std::uint32_t e) {
-    detail::ColumnGrid::prefetchRange(m.slots.data(), b, e);
-  };
-  m.surfel_grid.forEachRun(p.x(), p.y(), m.reach, -inf, inf, prefetch, [&](std::uint32_t b, std::uint32_t e) {
-    for (const Record* rec = m.slots.data() + b; rec != m.slots.data() + e; ++rec) {  // no z-window
+  m.forEachRecordRun(p.x(), p.y(), m.reach, -inf, inf, [&](const Record* b, const Record* e) {
+    for (const Record* rec = b; rec != e; ++rec) {  // no z-window
       const float lat2 = lateral2(*rec, p);
       if (lat2 > held_lat2) continue;
       if (nheld < kCandidates) held[nheld] = rec;
