@@ -52,8 +52,6 @@ std::shared_ptr<ob::SE2StateSpace> makePlanarSpace(MotionModel model, double tur
   throw ParameterError("unknown motion model " + std::to_string(static_cast<int>(model)));
 }
 
-double ElevationStateSpace::StateType::getZ() const { return as<ob::RealVectorStateSpace::StateType>(1)->values[0]; }
-
 void ElevationStateSpace::StateType::setXYZYaw(double x, double y, double z, double yaw) {
   auto* se2 = as<ob::SE2StateSpace::StateType>(0);
   se2->setXY(x, y);
@@ -61,7 +59,7 @@ void ElevationStateSpace::StateType::setXYZYaw(double x, double y, double z, dou
   double a = std::remainder(yaw, 2.0 * M_PI);
   if (a >= M_PI) a -= 2.0 * M_PI;
   se2->setYaw(a);
-  as<ob::RealVectorStateSpace::StateType>(1)->values[0] = z;
+  setZ(z);
 }
 
 ElevationStateSpace::ElevationStateSpace(std::shared_ptr<const Traversability> trav)
@@ -138,7 +136,7 @@ void ElevationStateSpace::interpolate(const ob::State* from, const ob::State* to
   }
   auto* out = state->as<StateType>();
   const double z_line = interpolatePlanar(from, to, t, state);
-  out->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = trav_->followSurface(out->getX(), out->getY(), z_line);
+  out->setZ(trav_->followSurface(out->getX(), out->getY(), z_line));
 }
 
 double ElevationStateSpace::interpolatePlanar(const ob::State* from, const ob::State* to, double t,

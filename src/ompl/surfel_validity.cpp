@@ -80,7 +80,7 @@ bool SurfelMotionValidator::validStep(const ob::State* s1, const ob::State* s2, 
   auto* c = cur->as<ElevationStateSpace::StateType>();
   double z;
   const Validity v = trav_->followedStateValidity(c->getX(), c->getY(), z_line, c->getYaw(), z);
-  c->as<ob::RealVectorStateSpace::StateType>(1)->values[0] = z;
+  c->setZ(z);
   return stepAllowed(prev, cur) && space_->satisfiesBounds(cur) && v;
 }
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <ompl/base/StateSpace.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SE2StateSpace.h>
 
 #include <Eigen/Core>
@@ -40,7 +41,8 @@ public:
     double getX() const { return as<ompl::base::SE2StateSpace::StateType>(0)->getX(); }
     double getY() const { return as<ompl::base::SE2StateSpace::StateType>(0)->getY(); }
     double getYaw() const { return as<ompl::base::SE2StateSpace::StateType>(0)->getYaw(); }
-    double getZ() const;
+    double getZ() const { return as<ompl::base::RealVectorStateSpace::StateType>(1)->values[0]; }
+    void setZ(double z) { as<ompl::base::RealVectorStateSpace::StateType>(1)->values[0] = z; }
     Eigen::Vector3d position() const { return {getX(), getY(), getZ()}; }
     /// Sets the state; yaw is normalised to [-pi, pi) (OMPL 1.5's SO2 bounds).
     void setXYZYaw(double x, double y, double z, double yaw);
