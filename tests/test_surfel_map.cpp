@@ -36,6 +36,18 @@ std::vector<Eigen::Vector3d> roadUnderDeck() {
   return pts;
 }
 
+/// 80 storeys 3 m apart over 2 m x 2 m (scanned: 5 mm noise): far more surfels over one x, y than a query keeps
+/// on its stack (64).
+std::vector<Eigen::Vector3d> eightyStoreys() {
+  std::vector<Eigen::Vector3d> pts;
+  for (int k = 0; k < 80; ++k) {
+    const auto floor = test::heightField(
+        -1, 1, -1, 1, 0.1, [k](double, double) { return 3.0 * k; }, 0.005, 10 + k);
+    pts.insert(pts.end(), floor.begin(), floor.end());
+  }
+  return pts;
+}
+
 std::vector<Eigen::Vector3d> hills(double half = 12.0) {
   return test::heightField(
       -half, half, -half, half, 0.1, [](double x, double y) { return 1.5 * std::sin(x / 4.0) * std::cos(y / 5.0); },
@@ -72,15 +84,7 @@ TEST(SurfelMap, BridgeKeepsTwoLayers) {
 }
 
 TEST(SurfelMap, LayersAtFindsEveryFloorOfATallStackIntoAReusedBuffer) {
-  // 80 storeys 3 m apart (scanned: 5 mm noise): far more surfels over one x, y than a query keeps on its stack
-  // (64).
-  std::vector<Eigen::Vector3d> pts;
-  for (int k = 0; k < 80; ++k) {
-    const auto floor = test::heightField(
-        -1, 1, -1, 1, 0.1, [k](double, double) { return 3.0 * k; }, 0.005, 10 + k);
-    pts.insert(pts.end(), floor.begin(), floor.end());
-  }
-  const SurfelMap stack = SurfelMap::build(pts);
+  const SurfelMap stack = SurfelMap::build(eightyStoreys());
   const double de = stack.params().elevation_m;
   std::vector<SurfacePoint> buffer(3);  // stale contents: the call clears them
   stack.layersAt(0.05, 0.05, buffer);
@@ -109,16 +113,10 @@ TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   // The one-walk query against its two-query definition: over a bridge, a voxelised and a z-quantised car park
   // (ramps, slabs scanned on both faces), and 80 storeys over one spot (more candidates than one walk keeps:
   // its fallback), at random points in, over, under and beside each map.
-  std::vector<Eigen::Vector3d> stack;
-  for (int k = 0; k < 80; ++k) {
-    const auto floor = test::heightField(
-        -1, 1, -1, 1, 0.1, [k](double, double) { return 3.0 * k; }, 0.005, 10 + k);
-    stack.insert(stack.end(), floor.begin(), floor.end());
-  }
   const std::vector<Eigen::Vector3d> car_park = makeScene("car_park").points;
   const std::vector<SurfelMap> maps = {
       SurfelMap::build(roadUnderDeck()), SurfelMap::build(voxelDownsample(car_park, 0.2)),
-      SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(stack)};
+      SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(eightyStoreys())};
   std::mt19937_64 rng(3);
   int on_surface = 0, occupied = 0;
   for (const SurfelMap& map : maps) {
