@@ -151,6 +151,42 @@ TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   EXPECT_TRUE(std::isnan(on.x()));
 }
 
+TEST(SurfelMap, SmallLedgesHighAboveTheGroundAreFoundWhereverTheyStand) {
+  // A long strip of ground (24 m x 6 m: more columns along x than y) with 0.6 m ledges 2.5 m up, at the grid's
+  // corners, across its tile borders (8 columns) and in between. Queries skip the parts of the grid whose
+  // surfaces lie all far above or below them: each ledge is still found from its own height, and nothing is
+  // found at that height beside a ledge, nor below the ground.
+  std::vector<Eigen::Vector3d> pts = test::heightField(
+      -12, 12, -3, 3, 0.1, [](double, double) { return 0.0; }, 0.005, 5);
+  const std::vector<Eigen::Vector2d> ledges = {{-11.6, -2.6}, {11.6, 2.6}, {-11.6, 2.6}, {11.6, -2.6}, {-10.4, -1.4},
+                                               {-8.8, 0.2},   {0.0, 0.0},  {3.2, -1.6},  {6.4, 1.6},   {9.6, 0.3}};
+  for (const Eigen::Vector2d& c : ledges) {
+    const auto top = test::heightField(
+        c.x() - 0.3, c.x() + 0.3, c.y() - 0.3, c.y() + 0.3, 0.1, [](double, double) { return 2.5; }, 0.005, 6);
+    pts.insert(pts.end(), top.begin(), top.end());
+  }
+  const SurfelMap map = SurfelMap::build(pts);
+  const double de = map.params().elevation_m;
+  for (const Eigen::Vector2d& c : ledges) {
+    const Eigen::Vector3d on(c.x(), c.y(), 2.5 + de);
+    const SurfacePoint occ = map.occupant(on);
+    ASSERT_TRUE(occ) << c.transpose();
+    EXPECT_NEAR(map.elevatedPosition(occ.surfel).z(), 2.5 + de, 0.05) << c.transpose();
+    const SurfacePoint s = map.surfaceNear(on + Eigen::Vector3d(0, 0, 0.2), 0.3);
+    ASSERT_TRUE(s) << c.transpose();
+    EXPECT_NEAR(s.position.z(), 2.5 + de, 0.05);
+    Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
+    box.translation() = Eigen::Vector3d(c.x(), c.y(), 2.5);
+    EXPECT_TRUE(map.anyPointInBox(box, {0.1, 0.1, 0.05})) << c.transpose();
+    // 1.5 m beside it, at its height: nothing; the ground below it is still there.
+    const Eigen::Vector3d beside(c.x() + (c.x() < 0 ? 1.5 : -1.5), c.y(), 2.5 + de);
+    EXPECT_FALSE(map.occupant(beside)) << c.transpose();
+    EXPECT_FALSE(map.surfaceNear(beside, 0.5)) << c.transpose();
+    EXPECT_NEAR(map.surfaceNear(Eigen::Vector3d(beside.x(), beside.y(), de), 0.5).position.z(), de, 0.05);
+    EXPECT_FALSE(map.occupant(Eigen::Vector3d(c.x(), c.y(), -1.0))) << c.transpose();
+  }
+}
+
 TEST(SurfelMap, TheExactFloorsOfASimulatedBuildingAreSeparateSurfacesNotALattice) {
   // Five flat floors 3 m apart with exact heights (a simulator's scan without noise): every height a multiple of
   // 3 m, as on a voxel lattice, but far coarser than a neighbourhood. Each floor is its own level surface.

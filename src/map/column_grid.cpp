@@ -2,7 +2,9 @@
 // Copyright (c) 2026, the surfel_nav developers
 #include "map/column_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -61,6 +63,21 @@ void ColumnGrid::sortColumnsByZ() {
       }
     }
   }
+}
+
+void ColumnGrid::buildTiles() {
+  tnx_ = (nx_ + kTile - 1) / kTile;
+  const int tny = (ny_ + kTile - 1) / kTile;
+  const float inf = std::numeric_limits<float>::infinity();
+  tiles_.assign(static_cast<std::size_t>(tnx_) * tny, ZRange{inf, -inf});
+  for (int iy = 0; iy < ny_; ++iy)
+    for (int ix = 0; ix < nx_; ++ix) {
+      const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+      if (begin_[c] == begin_[c + 1]) continue;
+      ZRange& t = tiles_[static_cast<std::size_t>(iy / kTile) * tnx_ + ix / kTile];
+      t.lo = std::min(t.lo, z_[begin_[c]]);  // columns are sorted by z
+      t.hi = std::max(t.hi, z_[begin_[c + 1] - 1]);
+    }
 }
 
 }  // namespace surfel_nav::detail

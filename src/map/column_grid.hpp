@@ -60,6 +60,7 @@ public:
       }
     }
     sortColumnsByZ();
+    buildTiles();
   }
 
   /// Calls f(begin, end) with the contiguous slot range of each column that the disc of radius r around
@@ -86,12 +87,15 @@ public:
   /// memory fetched ahead: the columns of one row that the disc touches are adjacent in slot order, and
   /// unless one of them is tall (then each column is passed as in forEachRange) they are one range. The rows'
   /// column starts, then their slots, are prefetched before any is read: a query far from the last one
-  /// waits for memory twice, not twice per row.
+  /// waits for memory twice, not twice per row. For callers that drop every slot outside [zlo, zhi]: where no
+  /// slot of the tiles the columns lie in is inside it (a state far above or below the ground), it hands
+  /// over nothing.
   template <class Prefetch, class F>
   void forEachRun(float x, float y, float r, float zlo, float zhi, Prefetch&& prefetch, F&& f) const {
     if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;
     const std::pair<int, int> sx = span(x, r, nx_), sy = span(y, r, ny_);
     const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
+    if (!tilesReach(ix0, ix1, iy0, iy1, zlo, zhi)) return;
     constexpr int kRows = 4;
     if (iy1 - iy0 >= kRows) {  // a wide disc: no prefetching
       forEachRange(x, y, r, zlo, zhi, f);
@@ -236,6 +240,26 @@ private:
   }
   /// Sorts each column by z, stably (ties keep input order): the result does not depend on threads.
   void sortColumnsByZ();
+  /// Each tile's z-range, from the sorted columns.
+  void buildTiles();
+  /// Whether a slot of the tiles holding columns [ix0, ix1] x [iy0, iy1] may lie in [zlo, zhi].
+  bool tilesReach(int ix0, int ix1, int iy0, int iy1, float zlo, float zhi) const {
+    for (int ty = iy0 / kTile; ty <= iy1 / kTile; ++ty)
+      for (int tx = ix0 / kTile; tx <= ix1 / kTile; ++tx) {
+        const ZRange& t = tiles_[static_cast<std::size_t>(ty) * tnx_ + tx];
+        if (t.lo <= zhi && t.hi >= zlo) return true;
+      }
+    return false;
+  }
+
+  /// Side of a tile [columns]: the z-range of the slots of kTile x kTile columns lets a query far above or
+  /// below everything there skip them (1/64 of a float pair per column).
+  static constexpr int kTile = 8;
+  struct ZRange {
+    float lo, hi;  ///< +inf, -inf for an empty tile
+  };
+  int tnx_ = 0;
+  std::vector<ZRange> tiles_;
 
   float cell_ = 1.f, inv_cell_ = 1.f;
   int nx_ = 0, ny_ = 0;

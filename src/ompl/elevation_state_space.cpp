@@ -92,6 +92,8 @@ ElevationStateSpace::ElevationStateSpace(std::shared_ptr<const Traversability> t
   w_z_ = getSubspaceWeight(1);
   w_xy_ = se2->getSubspaceWeight(0);
   w_yaw_ = se2->getSubspaceWeight(1);
+  xy_bounds_ = &se2->getBounds();
+  z_bounds_ = &z->getBounds();
 }
 
 double ElevationStateSpace::distance(const ob::State* a, const ob::State* b) const {
@@ -177,8 +179,7 @@ bool ElevationStateSpace::satisfiesBounds(const ob::State* state) const {
     return !(v - eps > high || v + eps < low);
   };
   const auto* s = state->as<StateType>();
-  const ob::RealVectorBounds& xy = components_[0]->as<ob::SE2StateSpace>()->getBounds();
-  const ob::RealVectorBounds& z = components_[1]->as<ob::RealVectorStateSpace>()->getBounds();
+  const ob::RealVectorBounds &xy = *xy_bounds_, &z = *z_bounds_;
   const double yaw = s->getYaw();
   return within(s->getX(), xy.low[0], xy.high[0]) && within(s->getY(), xy.low[1], xy.high[1]) && yaw < M_PI &&
          yaw >= -M_PI && within(s->getZ(), z.low[0], z.high[0]);

@@ -110,6 +110,9 @@ private:
   std::shared_ptr<const SurfelDistribution> dist_;
   // Subspace weights of the compound distance, read once (the space is locked): se2, z; the SE2 part's xy, yaw.
   double w_se2_ = 1.0, w_z_ = 1.0, w_xy_ = 1.0, w_yaw_ = 0.5;
+  // The subspaces' bounds objects (setBounds() assigns to them; they live as long as the space).
+  const ompl::base::RealVectorBounds* xy_bounds_ = nullptr;
+  const ompl::base::RealVectorBounds* z_bounds_ = nullptr;
 };
 
 }  // namespace surfel_nav
