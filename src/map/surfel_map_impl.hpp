@@ -66,7 +66,8 @@ struct MapImpl {
         if (c->centre.z() >= zlo && c->centre.z() <= zhi) f(*c);
     });
   }
-  /// The same as runs of records, f(begin, end), z unchecked (ColumnGrid::forEachRun, the records prefetched).
+  /// The same as runs of records, f(begin, end), z unchecked (ColumnGrid::forEachRun, the records prefetched):
+  /// the caller drops records outside [zlo, zhi] itself (runs whose tiles lie wholly outside are not handed over).
   template <class F>
   void forEachRecordRun(float x, float y, float r, float zlo, float zhi, F&& f) const {
     const auto prefetch = [this](std::uint32_t b, std::uint32_t e) { ColumnGrid::prefetchRange(slots.data(), b, e); };
