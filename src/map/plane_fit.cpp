@@ -20,6 +20,31 @@ struct SplitMix64 {
   std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
 };
 
+/// Points per block of countInliers: after each, a plane that can no longer beat the best stops counting.
+constexpr std::size_t kInlierBlock = 64;
+
+/// The points i with |n.p_i + d| <= thr, counted block by block; once the points left cannot lift the count
+/// above `best`, it returns what it has (<= best: the caller keeps its best plane either way). Integer counts
+/// of the same per-point test: the same plane wins in any order and at any vector width, so the AVX2 copy
+/// (chosen at run time where the CPU has it; no FMA, the same rounding) changes no map.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+std::uint32_t
+countInliers(const float* x, const float* y, const float* z, std::size_t n, float nx, float ny, float nz, float d,
+             float thr, std::uint32_t best) {
+  std::uint32_t inl = 0;
+  for (std::size_t b = 0; b < n; b += kInlierBlock) {
+    const std::size_t e = std::min(n, b + kInlierBlock);
+    std::uint32_t block = 0;
+#pragma omp simd reduction(+ : block)
+    for (std::size_t i = b; i < e; ++i) block += std::abs(nx * x[i] + ny * y[i] + nz * z[i] + d) <= thr;
+    inl += block;
+    if (inl + (n - e) <= best) return inl;
+  }
+  return inl;
+}
+
 }  // namespace
 
 void orientUp(Plane& plane) {
@@ -101,9 +126,7 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
     if (!(len > 1e-9f)) continue;
     nrm /= len;
     const float nx = nrm.x(), ny = nrm.y(), nz = nrm.z(), d = -nrm.dot(pa);
-    std::uint32_t inl = 0;
-#pragma omp simd reduction(+ : inl)
-    for (std::size_t i = 0; i < n; ++i) inl += std::abs(nx * x[i] + ny * y[i] + nz * z[i] + d) <= thr;
+    const std::uint32_t inl = countInliers(x, y, z, n, nx, ny, nz, d, thr, static_cast<std::uint32_t>(best_inliers));
     if (inl > best_inliers) {
       best_inliers = inl;
       best_n = nrm;
