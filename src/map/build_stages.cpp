@@ -65,6 +65,24 @@ constexpr float kLatticeFitSteps = 9.f;
 /// Passes of the layer rule: the plane is fitted again at most this many times after dropping lower layers.
 constexpr int kMaxLayerRefits = 2;
 
+/// nb := the points of `grid` within r of c (local frame), relative to c, one point-grid column after the other
+/// (forEachRange's columns, in its order), with room made once per run of columns.
+void gatherNeighborhood(const ColumnGrid& grid, const Eigen::Vector3f& c, float r, Neighborhood& nb) {
+  nb.clear();
+  const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
+  const float zlo = c.z() - r, zhi = c.z() + r, r2 = r * r;
+  grid.forEachColumnRun(c.x(), c.y(), r, [&](const std::uint32_t* starts, int count) {
+    nb.ensure(starts[count] - starts[0], static_cast<std::size_t>(count));
+    for (int k = 0; k < count; ++k) {
+      std::uint32_t b = starts[k], e = starts[k + 1];
+      grid.cutToWindow(b, e, zlo, zhi);
+      if (b == e) continue;
+      nb.beginColumnReserved();
+      nb.appendWithinReserved(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
+    }
+  });
+}
+
 }  // namespace
 
 PreparedCloud preprocessCloud(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params) {
@@ -192,7 +210,6 @@ void fitSurfels(const ColumnGrid& grid, const std::vector<Eigen::Vector3f>& cent
   surfels.resize(centres.size());
   const float ds = static_cast<float>(params.sampling_voxel_m);
   const float rs = static_cast<float>(params.neighbor_radius_m);
-  const float r2 = rs * rs;
   const std::int64_t m = static_cast<std::int64_t>(centres.size());
   const float z_quantum = static_cast<float>(z_quantum_m);
   // A cloud stored on a height grid has terraces of one height step q. When q is coarser than the RANSAC band
@@ -229,16 +246,11 @@ void fitSurfels(const ColumnGrid& grid, const std::vector<Eigen::Vector3f>& cent
       detail::Neighborhood nb;
       std::vector<float> scratch;
       detail::LayerScratch layers;
-      const float *px = grid.xs(), *py = grid.ys(), *pz = grid.zs();
 #pragma omp for schedule(dynamic, 512)
       for (std::int64_t i = lo_i; i < hi_i; ++i) {
         const Eigen::Vector3f& c = centres[i];
-        nb.clear();
         // Surfel-local coordinates keep float precision; nb holds the point-grid columns one after the other.
-        grid.forEachRange(c.x(), c.y(), rs, c.z() - rs, c.z() + rs, [&](std::uint32_t b, std::uint32_t e) {
-          nb.beginColumn();
-          nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
-        });
+        gatherNeighborhood(grid, c, rs, nb);
         Surfel& s = surfels[i];
         s.center = c.cast<double>() + origin;
         s.headroom_m = headroom_search;

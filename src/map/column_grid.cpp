@@ -35,6 +35,8 @@ void ColumnGrid::setExtent(float xmax, float ymax, float cell, std::size_t max_c
 }
 
 void ColumnGrid::sortColumnsByZ() {
+  // Columns up to this many points are sorted by insertion (most columns of ground hold a few points).
+  constexpr std::uint32_t kShortColumn = 32;
   const std::int64_t ncols = static_cast<std::int64_t>(columns());
   const bool with_ids = !ids_.empty();
 #pragma omp parallel
@@ -48,8 +50,17 @@ void ColumnGrid::sortColumnsByZ() {
       if (k < 2 || std::is_sorted(z_.begin() + b, z_.begin() + e)) continue;
       order.resize(k);
       std::iota(order.begin(), order.end(), 0u);
-      std::stable_sort(order.begin(), order.end(),
-                       [&](std::uint32_t u, std::uint32_t v) { return z_[b + u] < z_[b + v]; });
+      const auto lower = [&](std::uint32_t u, std::uint32_t v) { return z_[b + u] < z_[b + v]; };
+      if (k <= kShortColumn) {  // insertion sort: stable, as std::stable_sort, without its buffer per column
+        for (std::uint32_t j = 1; j < k; ++j) {
+          const std::uint32_t u = order[j];
+          std::uint32_t i = j;
+          for (; i > 0 && lower(u, order[i - 1]); --i) order[i] = order[i - 1];
+          order[i] = u;
+        }
+      } else {
+        std::stable_sort(order.begin(), order.end(), lower);
+      }
       tmp.resize(k);
       for (std::vector<float>* a : {&x_, &y_, &z_}) {
         if (a->empty()) continue;  // built without x, y

@@ -68,6 +68,21 @@ public:
   /// caller tests the exact shape (and z).
   template <class F>
   void forEachRange(float x, float y, float r, float zlo, float zhi, F&& f) const {
+    forEachColumnRun(x, y, r, [&](const std::uint32_t* starts, int count) {
+      for (int k = 0; k < count; ++k) {
+        std::uint32_t b = starts[k], e = starts[k + 1];
+        cutToWindow(b, e, zlo, zhi);
+        if (e != b) f(b, e);
+      }
+    });
+  }
+
+  /// The columns forEachRange visits, in its order, as runs of adjacent columns of one row: f(starts, count),
+  /// column k of a run holding the slots [starts[k], starts[k + 1]) (k < count), uncut (cutToWindow). The
+  /// columns of one row within the disc are contiguous, as the distance to x grows away from x's column; the
+  /// border columns, always visited (a point beyond the grid was clamped into them), are runs of their own.
+  template <class F>
+  void forEachColumnRun(float x, float y, float r, F&& f) const {
     if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;  // a NaN query touches nothing
     const std::pair<int, int> sx = span(x, r, nx_), sy = span(y, r, ny_);
     const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
@@ -75,12 +90,31 @@ public:
     for (int iy = iy0; iy <= iy1; ++iy) {
       // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped.
       const float dy = gap(iy, y);
-      for (int ix = ix0; ix <= ix1; ++ix) {
+      const bool border_row = iy == 0 || iy == ny_ - 1;
+      const auto culled = [&](int ix) {
         const float dx = gap(ix, x);
-        if (dx * dx + dy * dy > r2 && ix != 0 && iy != 0 && ix != nx_ - 1 && iy != ny_ - 1) continue;
-        passColumn(static_cast<std::size_t>(iy) * nx_ + ix, zlo, zhi, f);
-      }
+        return dx * dx + dy * dy > r2 && !border_row;
+      };
+      int a = ix0, b = ix1;
+      while (a <= b && culled(a)) ++a;
+      while (b >= a && culled(b)) --b;
+      const std::uint32_t* row = begin_.data() + static_cast<std::size_t>(iy) * nx_;
+      const bool left = ix0 == 0 && a > 0;
+      const bool right = ix1 == nx_ - 1 && !(a <= b && b == nx_ - 1) && !(left && nx_ == 1);
+      if (left) f(row, 1);
+      if (a <= b) f(row + a, b - a + 1);
+      if (right) f(row + nx_ - 1, 1);
     }
+  }
+
+  /// Cuts the slots [b, e) of one column to z in [zlo, zhi] when the column is tall; short columns stay
+  /// whole (their callers test z exactly).
+  void cutToWindow(std::uint32_t& b, std::uint32_t& e, float zlo, float zhi) const {
+    if (e - b <= kTall) return;
+    const float* zb = std::lower_bound(z_.data() + b, z_.data() + e, zlo);
+    const float* ze = std::upper_bound(zb, z_.data() + e, zhi);
+    b = static_cast<std::uint32_t>(zb - z_.data());
+    e = static_cast<std::uint32_t>(ze - z_.data());
   }
 
   /// The slots forEachRange hands over, for callers that test each slot's z, in fewer calls and with the
@@ -211,13 +245,9 @@ private:
   /// Calls f(begin, end) with column c's slot range, cut to [zlo, zhi] when the column is tall.
   template <class F>
   void passColumn(std::size_t c, float zlo, float zhi, F& f) const {
-    const float* zb = z_.data() + begin_[c];
-    const float* ze = z_.data() + begin_[c + 1];
-    if (ze - zb > static_cast<std::ptrdiff_t>(kTall)) {  // tall or multi-layer column: cut it to the z-window
-      zb = std::lower_bound(zb, ze, zlo);
-      ze = std::upper_bound(zb, ze, zhi);
-    }  // short columns are handed over whole: the caller's exact test rejects the rest
-    if (ze != zb) f(static_cast<std::uint32_t>(zb - z_.data()), static_cast<std::uint32_t>(ze - z_.data()));
+    std::uint32_t b = begin_[c], e = begin_[c + 1];
+    cutToWindow(b, e, zlo, zhi);
+    if (e != b) f(b, e);
   }
 
   template <class Get>

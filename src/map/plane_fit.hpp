@@ -54,7 +54,18 @@ struct Neighborhood {
   /// columns, costs one test), branch-free compaction otherwise. The same arithmetic either way: the same points.
   void appendWithin(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e, float cx,
                     float cy, float cz, float r2) {
-    if (x.size() < n + (e - b)) reserve(2 * (n + (e - b)));
+    ensure(e - b, 0);
+    appendWithinReserved(px, py, pz, b, e, cx, cy, cz, r2);
+  }
+  /// Room for `points` more points and `cols` more columns, for the *Reserved calls.
+  void ensure(std::size_t points, std::size_t cols) {
+    if (x.size() < n + points) reserve(2 * (n + points));
+    if (column_start.size() < columns + cols) column_start.resize(2 * (columns + cols));
+  }
+  /// beginColumn() and appendWithin() after ensure().
+  void beginColumnReserved() { column_start[columns++] = static_cast<std::uint32_t>(n); }
+  void appendWithinReserved(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e,
+                            float cx, float cy, float cz, float r2) {
     float *ox = x.data(), *oy = y.data(), *oz = z.data();
     std::uint32_t k = b;
 #if defined(__SSE2__)
