@@ -30,14 +30,29 @@ std::size_t estimateBuildBytes(std::size_t n, const Eigen::Vector3d& extent, con
 /// Refuses identical or collinear clouds: no surfel plane could be fitted anywhere.
 template <class Get>
 void checkNotDegenerate(std::size_t n, Get& get) {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) mean += get(i).template cast<double>();
-  mean /= static_cast<double>(n);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d q = get(i).template cast<double>() - mean;
-    cov.noalias() += q * q.transpose();
+  // Sums over a fixed number of chunks, added in chunk order: the same verdict for any thread count.
+  constexpr std::int64_t kChunks = 16;
+  const auto chunkBegin = [n](std::int64_t k) { return n * static_cast<std::size_t>(k) / kChunks; };
+  Eigen::Vector3d sums[kChunks];
+  Eigen::Matrix3d squares[kChunks];
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < kChunks; ++k) {
+    sums[k].setZero();
+    for (std::size_t i = chunkBegin(k); i < chunkBegin(k + 1); ++i) sums[k] += get(i).template cast<double>();
   }
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& s : sums) mean += s;
+  mean /= static_cast<double>(n);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < kChunks; ++k) {
+    squares[k].setZero();
+    for (std::size_t i = chunkBegin(k); i < chunkBegin(k + 1); ++i) {
+      const Eigen::Vector3d q = get(i).template cast<double>() - mean;
+      squares[k].noalias() += q * q.transpose();
+    }
+  }
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Matrix3d& m : squares) cov += m;
   cov /= static_cast<double>(n);
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d ev = eig.eigenvalues();

@@ -34,9 +34,28 @@ public:
   void build(std::size_t n, Get&& get, float cell, std::size_t max_columns, bool keep_ids, bool keep_xy = true) {
     setExtent(n, get, cell, max_columns);
     const std::size_t ncols = columns();
-    // Counting sort by column: histogram, prefix sum, stable scatter (input order within a column).
-    for (std::size_t i = 0; i < n; ++i) ++begin_[columnOf(get(i)) + 1];
-    for (std::size_t c = 0; c < ncols; ++c) begin_[c + 1] += begin_[c];
+    // Counting sort by column over a fixed number of chunks of the input (the same slots for any thread
+    // count): each chunk's histogram, then per column the chunks' first slots in chunk order, then each chunk
+    // scatters its points in input order: a stable sort, input order within a column.
+    const std::int64_t chunks = n >= kChunkedFrom ? kChunks : 1;
+    const auto chunkBegin = [n, chunks](std::int64_t k) { return n * static_cast<std::size_t>(k) / chunks; };
+    std::vector<std::uint32_t> next(static_cast<std::size_t>(chunks) * ncols, 0);  // [chunk * ncols + column]
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < chunks; ++k) {
+      std::uint32_t* count = next.data() + static_cast<std::size_t>(k) * ncols;
+      for (std::size_t i = chunkBegin(k); i < chunkBegin(k + 1); ++i) ++count[columnOf(get(i))];
+    }
+    begin_[0] = 0;
+    for (std::size_t c = 0; c < ncols; ++c) {
+      std::uint32_t slot = begin_[c];
+      for (std::int64_t k = 0; k < chunks; ++k) {
+        std::uint32_t& v = next[static_cast<std::size_t>(k) * ncols + c];
+        const std::uint32_t count = v;
+        v = slot;
+        slot += count;
+      }
+      begin_[c + 1] = slot;
+    }
     for (std::vector<float>* a : {&x_, &y_, &z_}) {
       if (!keep_xy && a != &z_) continue;
       reserveLarge(*a, n);
@@ -46,9 +65,10 @@ public:
       reserveLarge(ids_, n);
       ids_.resize(n);
     }
-    {
-      std::vector<std::uint32_t> fill(begin_.begin(), begin_.end() - 1);
-      for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < chunks; ++k) {
+      std::uint32_t* fill = next.data() + static_cast<std::size_t>(k) * ncols;
+      for (std::size_t i = chunkBegin(k); i < chunkBegin(k + 1); ++i) {
         const Eigen::Vector3f p = get(i);
         const std::uint32_t s = fill[columnOf(p)]++;
         if (keep_xy) {
@@ -59,6 +79,7 @@ public:
         if (keep_ids) ids_[s] = static_cast<std::uint32_t>(i);
       }
     }
+    std::vector<std::uint32_t>().swap(next);
     sortColumnsByZ();
     buildTiles();
   }
@@ -222,6 +243,9 @@ public:
   }
 
 private:
+  /// build() sorts clouds of this many points and more in kChunks chunks, in parallel (the same slots).
+  static constexpr std::size_t kChunkedFrom = 65536;
+  static constexpr std::int64_t kChunks = 4;
   /// Columns longer than this are cut to a query's z-window by binary search; shorter ones are passed whole.
   static constexpr std::uint32_t kTall = 32;
   /// The columns [i0, i1] that [v - r, v + r] touches along an axis of n columns, clamped to the grid as the
@@ -253,8 +277,9 @@ private:
   template <class Get>
   void setExtent(std::size_t n, Get& get, float cell, std::size_t max_columns) {
     float xmax = 0.f, ymax = 0.f;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3f p = get(i);
+#pragma omp parallel for schedule(static) reduction(max : xmax, ymax)
+    for (std::int64_t i = 0; i < static_cast<std::int64_t>(n); ++i) {
+      const Eigen::Vector3f p = get(static_cast<std::size_t>(i));
       xmax = std::max(xmax, p.x());
       ymax = std::max(ymax, p.y());
     }

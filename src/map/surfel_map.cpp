@@ -106,32 +106,42 @@ void finalize(MapImpl& impl) {
     const Surfel& s = impl.surfels[i];
     return Eigen::Vector3f(impl.toLocal(s.center) + de * s.normal);
   };
-  for (std::size_t i = 0; i < n; ++i) {
+  const std::int64_t count = static_cast<std::int64_t>(n);
+  std::int64_t beyond = count;  // the first surfel outside the local frame
+  std::size_t traversable = 0, too_few = 0;
+#pragma omp parallel for schedule(static) reduction(min : beyond) reduction(+ : traversable, too_few)
+  for (std::int64_t i = 0; i < count; ++i) {
     const Surfel& s = impl.surfels[i];
-    const float extent = elevated(i).cwiseAbs().maxCoeff();
-    if (!(extent <= 2.0 * kMaxLocalExtent)) {
-      std::ostringstream m;
-      m << "elevated surfel " << i << " lies " << extent << " m from the map's origin, beyond the "
-        << 2.0 * kMaxLocalExtent << " m of its local frame (elevation_m " << p.elevation_m << ")";
-      throw CloudError(m.str());
-    }
-    if (s.traversable()) ++st.traversable;
-    if (s.failed & kTooFewPoints) ++st.too_few_points;
+    if (!(elevated(i).cwiseAbs().maxCoeff() <= 2.0 * kMaxLocalExtent)) beyond = std::min(beyond, i);
+    if (s.traversable()) ++traversable;
+    if (s.failed & kTooFewPoints) ++too_few;
   }
+  if (beyond < count) {
+    std::ostringstream m;
+    m << "elevated surfel " << beyond << " lies " << elevated(beyond).cwiseAbs().maxCoeff()
+      << " m from the map's origin, beyond the " << 2.0 * kMaxLocalExtent << " m of its local frame (elevation_m "
+      << p.elevation_m << ")";
+    throw CloudError(m.str());
+  }
+  st.traversable = traversable;
+  st.too_few_points = too_few;
   impl.surfel_grid.build(n, elevated, impl.reach, maxColumns(n), /*keep_ids=*/true, /*keep_xy=*/false);
   reserveLarge(impl.slots, n);
   impl.slots.resize(n);
-  for (std::uint32_t s = 0; s < n; ++s) {
-    const std::uint32_t i = impl.surfel_grid.id(s);
-    impl.slots[s] = {elevated(i), impl.surfels[i].normal, i};
-  }
-  impl.surfel_grid.releaseIds();  // the records hold them
   reserveLarge(impl.slot_of, n);
   impl.slot_of.resize(n);
-  for (std::uint32_t s = 0; s < n; ++s) impl.slot_of[impl.slots[s].id] = s;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t s = 0; s < count; ++s) {
+    const std::uint32_t i = impl.surfel_grid.id(static_cast<std::uint32_t>(s));
+    impl.slots[s] = {elevated(i), impl.surfels[i].normal, i};
+    impl.slot_of[i] = static_cast<std::uint32_t>(s);
+  }
+  impl.surfel_grid.releaseIds();  // the records hold them
   std::size_t layers_max = n > 0 ? 1 : 0;
   const detail::ColumnGrid& g = impl.surfel_grid;
-  for (std::size_t c = 0; c < g.columns(); ++c) {
+  const std::int64_t columns = static_cast<std::int64_t>(g.columns());
+#pragma omp parallel for schedule(static) reduction(max : layers_max)
+  for (std::int64_t c = 0; c < columns; ++c) {
     std::size_t layers = 0;
     float last = -std::numeric_limits<float>::infinity();
     for (std::uint32_t s = g.columnBegin(c); s < g.columnEnd(c); ++s) {
