@@ -190,26 +190,22 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
     return (qx >= 0.f && qy >= 0.f ? 1u : 0u) | (qx <= 0.f && qy >= 0.f ? 2u : 0u) |
            (qx <= 0.f && qy <= 0.f ? 4u : 0u) | (qx >= 0.f && qy <= 0.f ? 8u : 0u);
   };
-  // Two passes over the same columns: the first only tells whether every quadrant has a point more than
-  // `gap` above c (most surfels near a gapped column stop there: sloping or open ground); the second gathers.
-  const auto forEachPoint = [&](auto&& f) {
-    grid.forEachRange(c.x(), c.y(), radius, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
-      if (!(pz[e - 1] > c.z() + lift)) return;
-      for (std::uint32_t k = b; k < e; ++k) {
-        const float qx = px[k] - c.x(), qy = py[k] - c.y();
-        if (qx * qx + qy * qy > r2) continue;
-        const float h = normal.x() * qx + normal.y() * qy + normal.z() * (pz[k] - c.z());
-        if (h >= -gap && h <= search) f(h, qx, qy);
-      }
-    });
-  };
+  // One pass over the columns gathers the points and tells whether every quadrant has one more than `gap`
+  // above c (without, there is no ceiling: sloping or open ground).
   unsigned high = 0;
-  forEachPoint([&](float h, float qx, float qy) {
-    if (h > gap) high |= quadrant(qx, qy);
+  s.above.clear();
+  grid.forEachRange(c.x(), c.y(), radius, zlo, zhi, [&](std::uint32_t b, std::uint32_t e) {
+    if (!(pz[e - 1] > c.z() + lift)) return;
+    for (std::uint32_t k = b; k < e; ++k) {
+      const float qx = px[k] - c.x(), qy = py[k] - c.y();
+      if (qx * qx + qy * qy > r2) continue;
+      const float h = normal.x() * qx + normal.y() * qy + normal.z() * (pz[k] - c.z());
+      if (!(h >= -gap && h <= search)) continue;
+      if (h > gap) high |= quadrant(qx, qy);
+      s.above.push_back({h, qx, qy});
+    }
   });
   if (high != 15u) return search;
-  s.above.clear();
-  forEachPoint([&](float h, float qx, float qy) { s.above.push_back({h, qx, qy}); });
   auto& a = s.above;
   const auto lower = [](const LayerScratch::Point& u, const LayerScratch::Point& v) { return u.h < v.h; };
   if (a.size() > 32) {
