@@ -238,9 +238,6 @@ public:
   std::uint32_t id(std::uint32_t slot) const { return ids_[slot]; }  ///< needs build(..., keep_ids)
   /// Frees the ids (id() is unavailable after), for a caller that has copied them.
   void releaseIds() { std::vector<std::uint32_t>().swap(ids_); }
-  std::size_t memoryBytes() const {
-    return (x_.capacity() + y_.capacity() + z_.capacity() + ids_.capacity() + begin_.capacity()) * 4;
-  }
 
 private:
   /// build() sorts clouds of this many points and more in kChunks chunks, in parallel (the same slots).
