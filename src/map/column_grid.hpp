@@ -39,7 +39,9 @@ public:
     // scatters its points in input order: a stable sort, input order within a column.
     const std::int64_t chunks = n >= kChunkedFrom ? kChunks : 1;
     const auto chunkBegin = [n, chunks](std::int64_t k) { return n * static_cast<std::size_t>(k) / chunks; };
-    std::vector<std::uint32_t> next(static_cast<std::size_t>(chunks) * ncols, 0);  // [chunk * ncols + column]
+    std::vector<std::uint32_t> next;  // [chunk * ncols + column]
+    reserveLarge(next, static_cast<std::size_t>(chunks) * ncols);
+    next.assign(static_cast<std::size_t>(chunks) * ncols, 0);
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < chunks; ++k) {
       std::uint32_t* count = next.data() + static_cast<std::size_t>(k) * ncols;
@@ -86,22 +88,27 @@ public:
 
   /// Calls f(begin, end) with the contiguous slot range of each column that the disc of radius r around
   /// (x, y) touches; ranges of long columns are cut to z in [zlo, zhi], short ones are passed whole. The
-  /// caller tests the exact shape (and z).
+  /// caller tests the exact shape (and z). The columns of forEachColumnRun, tested one by one: written on top
+  /// of it, forEachRun's wide-disc fallback cost the motion check 3 % more instructions (callgrind).
   template <class F>
   void forEachRange(float x, float y, float r, float zlo, float zhi, F&& f) const {
-    forEachColumnRun(x, y, r, [&](const std::uint32_t* starts, int count) {
-      for (int k = 0; k < count; ++k) {
-        std::uint32_t b = starts[k], e = starts[k + 1];
-        cutToWindow(b, e, zlo, zhi);
-        if (e != b) f(b, e);
+    if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;  // a NaN query touches nothing
+    const std::pair<int, int> sx = span(x, r, nx_), sy = span(y, r, ny_);
+    const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
+    const float r2 = r * r;
+    for (int iy = iy0; iy <= iy1; ++iy) {
+      const float dy = gap(iy, y);
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        const float dx = gap(ix, x);
+        if (dx * dx + dy * dy > r2 && ix != 0 && iy != 0 && ix != nx_ - 1 && iy != ny_ - 1) continue;
+        passColumn(static_cast<std::size_t>(iy) * nx_ + ix, zlo, zhi, f);
       }
-    });
+    }
   }
 
   /// The columns forEachRange visits, in its order, as runs of adjacent columns of one row: f(starts, count),
-  /// column k of a run holding the slots [starts[k], starts[k + 1]) (k < count), uncut (cutToWindow). The
-  /// columns of one row within the disc are contiguous, as the distance to x grows away from x's column; the
-  /// border columns, always visited (a point beyond the grid was clamped into them), are runs of their own.
+  /// column k of a run holding the slots [starts[k], starts[k + 1]) (k < count), uncut (cutToWindow); a row's
+  /// border columns (rowColumns) are runs of their own.
   template <class F>
   void forEachColumnRun(float x, float y, float r, F&& f) const {
     if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;  // a NaN query touches nothing
@@ -109,22 +116,11 @@ public:
     const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
     const float r2 = r * r;
     for (int iy = iy0; iy <= iy1; ++iy) {
-      // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped.
-      const float dy = gap(iy, y);
-      const bool border_row = iy == 0 || iy == ny_ - 1;
-      const auto culled = [&](int ix) {
-        const float dx = gap(ix, x);
-        return dx * dx + dy * dy > r2 && !border_row;
-      };
-      int a = ix0, b = ix1;
-      while (a <= b && culled(a)) ++a;
-      while (b >= a && culled(b)) --b;
+      const RowColumns w = rowColumns(iy, ix0, ix1, x, y, r2);
       const std::uint32_t* row = begin_.data() + static_cast<std::size_t>(iy) * nx_;
-      const bool left = ix0 == 0 && a > 0;
-      const bool right = ix1 == nx_ - 1 && !(a <= b && b == nx_ - 1) && !(left && nx_ == 1);
-      if (left) f(row, 1);
-      if (a <= b) f(row + a, b - a + 1);
-      if (right) f(row + nx_ - 1, 1);
+      if (w.left) f(row, 1);
+      if (w.a <= w.b) f(row + w.a, w.b - w.a + 1);
+      if (w.right) f(row + nx_ - 1, 1);
     }
   }
 
@@ -152,34 +148,17 @@ public:
     const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
     if (!tilesReach(ix0, ix1, iy0, iy1, zlo, zhi)) return;
     constexpr int kRows = 4;
-    if (iy1 - iy0 >= kRows) {  // a wide disc: no prefetching
+    if (__builtin_expect(iy1 - iy0 >= kRows, 0)) {  // a wide disc: no prefetching
       forEachRange(x, y, r, zlo, zhi, f);
       return;
     }
     const float r2 = r * r;
-    struct Row {
-      int a, b;  // the columns kept (forEachRange's culling, border columns aside)
-      bool left, right;
-    } rows[kRows];
+    RowColumns rows[kRows];
     const int nrows = iy1 - iy0 + 1;
     for (int k = 0; k < nrows; ++k) {
       const int iy = iy0 + k;
-      const float dy = gap(iy, y);
-      const bool border_row = iy == 0 || iy == ny_ - 1;
-      // The columns forEachRange keeps are contiguous, as the distance to x grows away from x's column, but
-      // for the border columns it always keeps: those are added at the row's ends.
-      const auto culled = [&](int ix) {
-        const float dx = gap(ix, x);
-        return dx * dx + dy * dy > r2 && !border_row;
-      };
-      Row& w = rows[k];
-      w.a = ix0;
-      w.b = ix1;
-      while (w.a <= w.b && culled(w.a)) ++w.a;
-      while (w.b >= w.a && culled(w.b)) --w.b;
-      w.left = ix0 == 0 && w.a > 0;
-      w.right = ix1 == nx_ - 1 && !(w.a <= w.b && w.b == nx_ - 1) && !(w.left && nx_ == 1);
-      __builtin_prefetch(begin_.data() + static_cast<std::size_t>(iy) * nx_ + std::min(w.a, ix1));
+      rows[k] = rowColumns(iy, ix0, ix1, x, y, r2);
+      __builtin_prefetch(begin_.data() + static_cast<std::size_t>(iy) * nx_ + std::min(rows[k].a, ix1));
     }
     std::uint32_t rb[kRows], re[kRows];
     for (int k = 0; k < nrows; ++k) {
@@ -189,7 +168,7 @@ public:
       prefetch(rb[k], re[k]);
     }
     for (int k = 0; k < nrows; ++k) {
-      const Row& w = rows[k];
+      const RowColumns& w = rows[k];
       const std::size_t row = static_cast<std::size_t>(iy0 + k) * nx_;
       if (w.left) passColumn(row, zlo, zhi, f);
       if (w.a <= w.b) {
@@ -263,6 +242,31 @@ private:
     const float c0 = i * cell_;
     return std::max({0.f, c0 - v, v - (c0 + cell_)});
   }
+  /// The columns of row iy in the span [ix0, ix1] that the disc of radius sqrt(r2) around (x, y) visits:
+  /// [a, b] (empty when a > b), those whose cell meets the disc (in a border row: all), which are contiguous
+  /// as the distance to x grows away from x's column; and the border columns 0 (`left`) and nx - 1 (`right`),
+  /// visited wherever the span holds them (a point beyond the grid was clamped into them), when [a, b] does
+  /// not.
+  struct RowColumns {
+    int a, b;
+    bool left, right;
+  };
+  RowColumns rowColumns(int iy, int ix0, int ix1, float x, float y, float r2) const {
+    // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped.
+    const float dy = gap(iy, y);
+    const bool border_row = iy == 0 || iy == ny_ - 1;
+    const auto culled = [&](int ix) {
+      const float dx = gap(ix, x);
+      return dx * dx + dy * dy > r2 && !border_row;
+    };
+    RowColumns w{ix0, ix1, false, false};
+    while (w.a <= w.b && culled(w.a)) ++w.a;
+    while (w.b >= w.a && culled(w.b)) --w.b;
+    w.left = ix0 == 0 && w.a > 0;
+    w.right = ix1 == nx_ - 1 && !(w.a <= w.b && w.b == nx_ - 1) && !(w.left && nx_ == 1);
+    return w;
+  }
+
   /// Calls f(begin, end) with column c's slot range, cut to [zlo, zhi] when the column is tall.
   template <class F>
   void passColumn(std::size_t c, float zlo, float zhi, F& f) const {
