@@ -281,6 +281,7 @@ class Report:
                  "elevation grid against the elevation state space\nscripts/bench-map-build    # map build and scaling\n"
                  "scripts/bench-micro        # Google Benchmark micro-benchmarks\n"
                  "BASE=<commit> scripts/bench-micro-ab  # the same against an earlier commit's libraries, alternating\n"
+                 "BASE=<commit> scripts/bench-map-build-ab  # the map build against an earlier commit's, alternating\n"
                  "scripts/bench-plots && scripts/bench-report\n```")
         self.add()
         cmds = []
@@ -593,6 +594,21 @@ class Report:
             self.add()
             for l in lines:
                 self.add(l)
+            self.add()
+        ab = maybe(os.path.join(self.results, "map_build", "ab.json"))
+        if ab:
+            self.add(f"Before and after in one session (`scripts/bench-map-build-ab`): this `bench_map_build` against "
+                     f"the libraries of {ab['base']} and of {ab['head']}, {ab['rounds']} alternating rounds without the "
+                     "reference; per round the median of 3 builds, then the median of the rounds. Surfel counts "
+                     + ("the same on both sides." if ab["same_surfel_counts"] else "**differ** between the sides."))
+            self.add()
+            rows = [["synthetic" if k.startswith("synthetic") else os.path.basename(k), f"{r['points']:,}", fmt(r["base_median_s"], 3, " s"),
+                     fmt(r["head_median_s"], 3, " s"), fmt(r["speedup"], 2, "×"),
+                     f"{fmt(min(r['base_s']), 3)}–{fmt(max(r['base_s']), 3)}", f"{fmt(min(r['head_s']), 3)}–{fmt(max(r['head_s']), 3)}",
+                     f"{fmt(r['base_peak_rss_mb'], 0)} / {fmt(r['head_peak_rss_mb'], 0)} MB"]
+                    for k, r in ab["clouds"].items()]
+            self.add(table(["cloud", "points", ab["base"], ab["head"], "speed-up", f"{ab['base']}: rounds",
+                            f"{ab['head']}: rounds", "peak RSS"], rows))
             self.add()
         if os.path.exists(os.path.join(self.root, "docs", "bench_map_build.png")):
             self.add("![map build](docs/bench_map_build.png)")
