@@ -92,8 +92,8 @@ void gatherNeighborhood(const ColumnGrid& grid, const Eigen::Vector3f& c, float 
       std::uint32_t b = starts[k], e = starts[k + 1];
       grid.cutToWindow(b, e, zlo, zhi);
       if (b == e) continue;
-      nb.beginColumnReserved();
-      nb.appendWithinReserved(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
+      nb.beginColumn();
+      nb.appendWithin(px, py, pz, b, e, c.x(), c.y(), c.z(), r2);
     }
   });
 }

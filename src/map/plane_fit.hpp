@@ -34,14 +34,6 @@ struct Neighborhood {
   std::size_t columns = 0;
   std::size_t size() const { return n; }
   void clear() { n = columns = 0; }
-  /// Marks where the points of the next grid column begin.
-  void beginColumn() {
-    if (columns == column_start.size())
-      column_start.push_back(static_cast<std::uint32_t>(n));
-    else
-      column_start[columns] = static_cast<std::uint32_t>(n);
-    ++columns;
-  }
   void reserve(std::size_t cap) {
     if (x.size() < cap) {
       x.resize(cap);
@@ -49,23 +41,19 @@ struct Neighborhood {
       z.resize(cap);
     }
   }
-  /// Appends the points k in [b, e) with |p_k - c|^2 <= r2, relative to c: four at a time where SSE2 is
-  /// there (a group wholly inside or outside the sphere, the rule on ground sampled finer than the point-grid
-  /// columns, costs one test), branch-free compaction otherwise. The same arithmetic either way: the same points.
-  void appendWithin(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e, float cx,
-                    float cy, float cz, float r2) {
-    ensure(e - b, 0);
-    appendWithinReserved(px, py, pz, b, e, cx, cy, cz, r2);
-  }
-  /// Room for `points` more points and `cols` more columns, for the *Reserved calls.
+  /// Room for `points` more points and `cols` more columns (beginColumn, appendWithin).
   void ensure(std::size_t points, std::size_t cols) {
     if (x.size() < n + points) reserve(2 * (n + points));
     if (column_start.size() < columns + cols) column_start.resize(2 * (columns + cols));
   }
-  /// beginColumn() and appendWithin() after ensure().
-  void beginColumnReserved() { column_start[columns++] = static_cast<std::uint32_t>(n); }
-  void appendWithinReserved(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e,
-                            float cx, float cy, float cz, float r2) {
+  /// Marks where the points of the next grid column begin (room made by ensure()).
+  void beginColumn() { column_start[columns++] = static_cast<std::uint32_t>(n); }
+  /// Appends the points k in [b, e) with |p_k - c|^2 <= r2, relative to c (room made by ensure()): four at a
+  /// time where SSE2 is there (a group wholly inside or outside the sphere, the rule on ground sampled finer
+  /// than the point-grid columns, costs one test), branch-free compaction otherwise. The same arithmetic either
+  /// way: the same points.
+  void appendWithin(const float* px, const float* py, const float* pz, std::uint32_t b, std::uint32_t e, float cx,
+                    float cy, float cz, float r2) {
     float *ox = x.data(), *oy = y.data(), *oz = z.data();
     std::uint32_t k = b;
 #if defined(__SSE2__)
