@@ -148,7 +148,7 @@ public:
     const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
     if (!tilesReach(ix0, ix1, iy0, iy1, zlo, zhi)) return;
     constexpr int kRows = 4;
-    if (__builtin_expect(iy1 - iy0 >= kRows, 0)) {  // a wide disc: no prefetching
+    if (iy1 - iy0 >= kRows) {  // a wide disc: no prefetching
       forEachRange(x, y, r, zlo, zhi, f);
       return;
     }
