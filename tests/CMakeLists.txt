@@ -27,6 +27,11 @@ surfel_nav_test(test_cost_critics test_cost_critics.cpp)
 # The parameter table and the validators that use it.
 surfel_nav_test(test_parameters test_parameters.cpp)
 surfel_nav_test(test_surfel_map test_surfel_map.cpp)
+# White-box: the column grid's walks (a private header), its build compiled in.
+surfel_nav_test(test_column_grid test_column_grid.cpp ${PROJECT_SOURCE_DIR}/src/map/column_grid.cpp
+  ${PROJECT_SOURCE_DIR}/src/map/large_buffer.cpp)
+target_include_directories(test_column_grid PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_column_grid PRIVATE OpenMP::OpenMP_CXX)
 surfel_nav_test(test_surface_layers test_surface_layers.cpp)
 surfel_nav_test(test_bad_input test_bad_input.cpp)
 surfel_nav_test(test_cloud_readers test_cloud_readers.cpp)
