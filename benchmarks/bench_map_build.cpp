@@ -105,9 +105,11 @@ struct Row {
   std::string source = "synthetic terrain";  ///< "synthetic terrain" or the cloud file
   double voxel_m = 0.2, radius_m = 0.6;
   std::size_t points = 0;
-  double baseline_rss_mb = 0.0;        ///< Parent RSS before the cloud was generated (program and shared libraries).
-  double cloud_rss_mb = 0.0;           ///< Parent RSS right after the cloud was generated.
-  Measured library;                    ///< The run with the median build time of the --repeat runs.
+  double baseline_rss_mb = 0.0;  ///< Parent RSS before the cloud was generated (program and shared libraries).
+  double cloud_rss_mb = 0.0;     ///< Parent RSS right after the cloud was generated.
+  Measured library;              ///< The run with the median build time of the --repeat runs.
+  /// One more run that hands the cloud over (SurfelMap::build(std::move(cloud))): released once gridded.
+  std::optional<Measured> handed;
   std::vector<double> library_runs_s;  ///< Build time of every library run, in run order.
   std::optional<Measured> reference;   ///< Empty when skipped.
   std::string reference_note;          ///< Why the reference was skipped or failed.
@@ -124,10 +126,13 @@ double normalErrorDeg(const Eigen::Vector3d& fitted, const Eigen::Vector3d& cent
 // (a) The library
 // ----------------------------------------------------------------------------------------------------------
 
-PipelineResult runLibrary(const std::vector<Eigen::Vector3d>& points, int threads) {
+/// `hand_over` (null: none) is the same cloud as `points`, handed over to the build (in a child: the child's copy).
+PipelineResult runLibrary(const std::vector<Eigen::Vector3d>& points, int threads,
+                          std::vector<Eigen::Vector3d>* hand_over = nullptr) {
   PipelineResult r;
   const auto t0 = Clock::now();
-  const SurfelMap map = SurfelMap::build(points, benchParams(threads));
+  const SurfelMap map = hand_over ? SurfelMap::build(std::move(*hand_over), benchParams(threads))
+                                  : SurfelMap::build(points, benchParams(threads));
   r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
 
   double sum = 0.0;
@@ -401,6 +406,9 @@ nlohmann::json rowJson(const Row& r) {
                                   ? nlohmann::json(r.reference->result.seconds / r.library.result.seconds)
                                   : nlohmann::json(nullptr);
   j["peak_rss_mb"] = orNull(lib, [](const Measured& m) { return m.peak_rss_mb; });
+  const auto handed_ok = r.handed && r.handed->result.ok ? r.handed : std::optional<Measured>();
+  j["handed_peak_rss_mb"] = orNull(handed_ok, [](const Measured& m) { return m.peak_rss_mb; });
+  j["handed_build_s"] = orNull(handed_ok, [](const Measured& m) { return m.result.seconds; });
   j["reference_peak_rss_mb"] = orNull(r.reference, [](const Measured& m) { return m.peak_rss_mb; });
   j["normal_error_deg"] = normalErrorJson(lib);
   j["reference_normal_error_deg"] = normalErrorJson(r.reference);
@@ -431,8 +439,8 @@ std::string cell(bool present, double v, int precision) {
 }
 
 void printHeader() {
-  std::printf("%9s %8s %8s %9s %9s %8s %8s %8s %8s %9s %9s\n", "points", "surfels", "build_s", "s/Mpoint", "ref_s",
-              "speedup", "rss_MB", "ref_MB", "cloud_MB", "nerr_deg", "ref_nerr");
+  std::printf("%9s %8s %8s %9s %9s %8s %8s %8s %8s %8s %9s %9s\n", "points", "surfels", "build_s", "s/Mpoint", "ref_s",
+              "speedup", "rss_MB", "hand_MB", "ref_MB", "cloud_MB", "nerr_deg", "ref_nerr");
 }
 
 void printRow(const Row& r) {
@@ -440,12 +448,15 @@ void printRow(const Row& r) {
   const bool ref = r.reference && r.reference->result.ok;
   const PipelineResult& a = r.library.result;
   const double mpoints = static_cast<double>(r.points) / 1e6;
-  std::printf("%9zu %8s %8s %9s %9s %8s %8s %8s %8.1f %9s %9s\n", r.points,
+  const bool handed = r.handed && r.handed->result.ok;
+  std::printf("%9zu %8s %8s %9s %9s %8s %8s %8s %8s %8.1f %9s %9s\n", r.points,
               lib ? std::to_string(a.surfels).c_str() : "-", cell(lib, a.seconds, 3).c_str(),
               cell(lib, a.seconds / mpoints, 3).c_str(), cell(ref, ref ? r.reference->result.seconds : 0.0, 2).c_str(),
               cell(lib && ref, ref ? r.reference->result.seconds / a.seconds : 0.0, 1).c_str(),
-              cell(lib, r.library.peak_rss_mb, 1).c_str(), cell(ref, ref ? r.reference->peak_rss_mb : 0.0, 1).c_str(),
-              r.cloud_rss_mb, cell(hasNormalError(r.library), a.normal_error_deg, 3).c_str(),
+              cell(lib, r.library.peak_rss_mb, 1).c_str(),
+              cell(handed, handed ? r.handed->peak_rss_mb : 0.0, 1).c_str(),
+              cell(ref, ref ? r.reference->peak_rss_mb : 0.0, 1).c_str(), r.cloud_rss_mb,
+              cell(hasNormalError(r.library), a.normal_error_deg, 3).c_str(),
               cell(hasNormalError(r.reference), ref ? r.reference->result.normal_error_deg : 0.0, 3).c_str());
   std::fflush(stdout);
 }
@@ -517,6 +528,8 @@ Row benchmarkSize(std::size_t n, const Options& opt, const std::string& cloud_pa
   }
   if (!row.library.result.ok)
     std::fprintf(stderr, "library build failed at %zu points: %s\n", n, row.library.result.error);
+  // The peak when the caller hands the cloud over (the tools' file builds do): in the child, its copy is moved.
+  if (row.library.result.ok) row.handed = runInChild([&] { return runLibrary(cloud, opt.threads, &cloud); });
 
   if (!opt.reference) {
     row.reference_note = "skipped (--no-reference)";
@@ -560,6 +573,11 @@ nlohmann::json targetsJson(nlohmann::json& results) {
       const double s = r["build_s"].get<double>(), mb = r["peak_rss_mb"].get<double>();
       t["build_10m"] = {
           {"target", "<= 2 s, <= 600 MB"}, {"build_s", s}, {"peak_rss_mb", mb}, {"met", s <= 2.0 && mb <= 600.0}};
+      if (r["handed_peak_rss_mb"].is_number()) {  // the cloud handed over to the build
+        const double handed = r["handed_peak_rss_mb"].get<double>();
+        t["build_10m"]["handed_peak_rss_mb"] = handed;
+        t["build_10m"]["memory_met_handed"] = handed <= 600.0;
+      }
     }
   return t;
 }
@@ -616,7 +634,9 @@ int main(int argc, char** argv) {
   std::printf("build_s = median of %d library runs (fresh child processes); the reference runs once\n", opt.repeat);
   std::printf(
       "d_s 0.2 m, r_s 0.6 m; MB = 2^20 bytes; rss_MB, ref_MB = peak RSS (ru_maxrss) of the pipeline's own\n"
-      "child process, which inherits the cloud; cloud_MB = parent RSS after generating the cloud, shared\n"
+      "child process, which inherits the cloud; hand_MB = the same for one more build handed the cloud\n"
+      "(SurfelMap::build(std::move(cloud)): released once gridded); cloud_MB = parent RSS after generating the cloud, "
+      "shared\n"
       "library pages included (a child counts only the library pages it touches itself);\n"
       "nerr = mean angle between fitted and analytic normals [deg]\n\n");
   printHeader();

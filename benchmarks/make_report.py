@@ -559,7 +559,9 @@ class Report:
                  "JSON), each in a fresh child, the reference runs once. Synthetic terrain on a 0.1 m grid (d_s 0.2 m, r_s 0.6 m), the real clouds "
                  "(parameters from their density) and the multi-level scenes (d_s 0.2 m, r_s 0.6 m). The reference is skipped "
                  "above the configured size. *vs terrain*: the cloud's surfels per second over the 1 M-point terrain's, "
-                 "same run.")
+                 "same run. *Peak RSS* counts the cloud the child inherits and keeps (`SurfelMap::build(cloud)`); "
+                 "*cloud handed over*: one more child that hands its copy to the build "
+                 "(`SurfelMap::build(std::move(cloud))`, as the tools' file builds do), which releases it once gridded.")
         self.add()
         rows = []
         for r in d["results"]:
@@ -569,11 +571,13 @@ class Report:
             rows.append([src, f"{r['points']:,}", f"{r.get('voxel_m', 0.2):g} / {r.get('radius_m', 0.6):g}",
                          f"{r['surfels']:,}" if r["surfels"] is not None else "–", fmt(r["build_s"], 3, " s"),
                          fmt(r.get("surfels_per_s"), 0), fmt(vs, 2, "×") if vs is not None else "–",
-                         fmt(r["peak_rss_mb"], 0, " MB"), fmt(r["reference_s"], 2, " s"),
+                         fmt(r["peak_rss_mb"], 0, " MB"), fmt(r.get("handed_peak_rss_mb"), 0, " MB"),
+                         fmt(r["reference_s"], 2, " s"),
                          fmt(r["speedup_vs_reference"], 1, "×"), fmt(r["reference_peak_rss_mb"], 0, " MB"),
                          fmt(r["normal_error_deg"], 3, "°")])
         self.add(table(["cloud", "points", "d_s / r_s [m]", "surfels", "build", "surfels/s", "vs terrain", "peak RSS",
-                        "PCL reference", "speedup", "reference RSS", "normal error"], rows))
+                        "peak RSS, cloud handed over", "PCL reference", "speedup", "reference RSS", "normal error"],
+                       rows))
         self.add()
         t = d.get("targets") or {}
         lines = []
@@ -585,6 +589,9 @@ class Report:
             b = t["build_10m"]
             lines.append(f"- 10 M points in <= 2 s and <= 600 MB: {b['build_s']:.2f} s, {b['peak_rss_mb']:.0f} MB "
                          f"({'met' if b['met'] else 'not met'})")
+            if "handed_peak_rss_mb" in b:
+                lines.append(f"  - with the cloud handed over: {b['handed_peak_rss_mb']:.0f} MB "
+                             f"(memory {'met' if b['memory_met_handed'] else 'not met'}; time as above)")
         if "half_terrain_rate" in t:
             miss = [os.path.basename(c["source"]) for c in t["half_terrain_rate"]["clouds"] if not c["met"]]
             lines.append("- every real cloud and scene at >= half the terrain's surfels/s: "

@@ -366,6 +366,35 @@ TEST(SurfelMap, ReportsProgressInOrderOnTheCallingThread) {
   expectSameSurfels(with, SurfelMap::build(pts, p));
 }
 
+TEST(SurfelMap, AHandedOverCloudGivesTheSameMapAndIsReleasedOnceGridded) {
+  // The same map bit for bit as from a cloud the caller keeps, with and without preprocessing; the cloud is
+  // empty after, its memory released; while the build reads it (preprocessing and gridding) it is untouched,
+  // so a cloud the build rejects is left as it was.
+  const std::vector<Eigen::Vector3d> pts = hills(6.0);
+  for (const double leaf : {0.0, 0.15}) {
+    SurfelMapParams params;
+    params.preprocess.voxel_leaf_m = leaf;
+    std::vector<Eigen::Vector3d> handed = pts;
+    std::size_t size_while_gridding = 0;
+    const SurfelMap a = SurfelMap::build(pts, params);
+    const SurfelMap b = SurfelMap::build(std::move(handed), params, [&](const char* phase, double) {
+      if (std::string(phase) == "gridding") size_while_gridding = handed.size();
+    });
+    expectSameSurfels(a, b);
+    EXPECT_EQ(b.pointCount(), a.pointCount());
+    EXPECT_EQ(size_while_gridding, pts.size());
+    EXPECT_TRUE(handed.empty());
+    EXPECT_EQ(handed.capacity(), 0u);  // released, not only cleared
+  }
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i < 50; ++i) line.emplace_back(0.1 * i, 0.0, 0.0);  // collinear: no plane
+  EXPECT_THROW(SurfelMap::build(std::move(line)), CloudError);
+  EXPECT_EQ(line.size(), 50u);  // not taken: rejected before it was gridded
+  std::vector<Eigen::Vector3d> nan(10, Eigen::Vector3d::Constant(std::nan("")));
+  EXPECT_THROW(SurfelMap::build(std::move(nan)), CloudError);
+  EXPECT_EQ(nan.size(), 10u);
+}
+
 TEST(SurfelMap, AThrowingProgressCallbackCancelsTheBuild) {
   struct Cancelled {};
   const auto pts = test::flatPlane(20.0, 0.1);

@@ -46,12 +46,14 @@ BuiltMap buildMapFromCloud(const std::string& cloud_path, const SurfelMapParams&
   out.read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.enable(terminal && points.size() > kProgressPoints);
   std::string phase;
-  out.map = std::make_shared<const SurfelMap>(SurfelMap::build(points, params, [&](const char* name, double f) {
-    if (phase != name)
-      progress.phase(phase = name, f);  // one line per phase of the build, with its time
-    else
-      progress.fraction(f);
-  }));
+  // Handed over: the build releases the cloud once gridded (the cloud and the map are not both held).
+  out.map =
+      std::make_shared<const SurfelMap>(SurfelMap::build(std::move(points), params, [&](const char* name, double f) {
+        if (phase != name)
+          progress.phase(phase = name, f);  // one line per phase of the build, with its time
+        else
+          progress.fraction(f);
+      }));
   progress.finish();
   out.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

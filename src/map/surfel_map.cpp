@@ -28,13 +28,9 @@ private:
   int saved_;
 };
 
-}  // namespace
-
-SurfelMap::SurfelMap() : impl_(std::make_shared<Impl>()) {}
-SurfelMap::SurfelMap(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
-
-SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params,
-                           const BuildProgress& progress) {
+/// SurfelMap::build's stages; `release` (null: none) is cleared once the points are gridded.
+std::shared_ptr<detail::MapImpl> buildMap(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params,
+                                          const BuildProgress& progress, std::vector<Eigen::Vector3d>* release) {
   const auto t0 = std::chrono::steady_clock::now();
   // Fractions at the start of each stage: rough shares of a 1 M-point build's time.
   constexpr double kGridStart = 0.05, kSampleStart = 0.2, kFitStart = 0.25, kFitEnd = 0.95;
@@ -47,7 +43,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
 
   report("preprocessing", 0.0);
   detail::PreparedCloud cloud = detail::preprocessCloud(points, params);
-  auto impl = std::make_shared<Impl>();
+  auto impl = std::make_shared<detail::MapImpl>();
   impl->params = params;
   impl->origin = detail::localOrigin(cloud);
   impl->stats.points_in = points.size();
@@ -55,6 +51,7 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
 
   report("gridding", kGridStart);
   detail::gridPoints(cloud, impl->origin, params, impl->points);
+  if (release) std::vector<Eigen::Vector3d>().swap(*release);  // the grid holds what the build reads of it
 
   report("sampling", kSampleStart);
   std::vector<Eigen::Vector3f> centres =
@@ -75,7 +72,22 @@ SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const Sur
   detail::finalize(*impl);
   impl->stats.build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report("finalizing", 1.0);
-  return SurfelMap(std::move(impl));
+  return impl;
+}
+
+}  // namespace
+
+SurfelMap::SurfelMap() : impl_(std::make_shared<Impl>()) {}
+SurfelMap::SurfelMap(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+
+SurfelMap SurfelMap::build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params,
+                           const BuildProgress& progress) {
+  return SurfelMap(buildMap(points, params, progress, nullptr));
+}
+
+SurfelMap SurfelMap::build(std::vector<Eigen::Vector3d>&& points, const SurfelMapParams& params,
+                           const BuildProgress& progress) {
+  return SurfelMap(buildMap(points, params, progress, &points));
 }
 
 namespace detail {

@@ -81,6 +81,13 @@ public:
   /// Files: buildMapFromFile(), saveMap(), loadMap() and exportCostCloud() in surfel_nav/io/map_io.hpp.
   static SurfelMap build(const std::vector<Eigen::Vector3d>& points, const SurfelMapParams& params = {},
                          const BuildProgress& progress = {});
+  /// @brief The same map from a cloud handed over (std::move, or a temporary such as loadCloud()'s): `points`
+  /// is cleared, its memory released, as soon as the map's own grid holds its points, before the surfels are
+  /// fitted, so that the cloud and the map are not both held at the build's peak (24 bytes a point less). A
+  /// cloud the build rejects (the errors above) is left as it was; one whose build stops later (a throwing
+  /// `progress`) is cleared.
+  static SurfelMap build(std::vector<Eigen::Vector3d>&& points, const SurfelMapParams& params = {},
+                         const BuildProgress& progress = {});
 
   bool empty() const;
   std::size_t size() const;
