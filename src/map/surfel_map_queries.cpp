@@ -149,9 +149,11 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
   LayerCandidate cand[kCandidates];  // for surfaceNear, within r_s: a subset of `held`
   std::size_t nheld = 0, count = 0;
   float best_dz = std::numeric_limits<float>::infinity();
-  const float inf = std::numeric_limits<float>::infinity();
-  m.forEachRecordRun(p.x(), p.y(), m.reach, -inf, inf, [&](const Record* b, const Record* e) {
-    for (const Record* rec = b; rec != e; ++rec) {  // no z-window
+  // The columns as runs of one row (ColumnGrid::forEachColumnRun, the records of a run contiguous): with no
+  // z-window, no tile or tall column is skipped or cut, and a motion's next state reads what its last one did.
+  m.surfel_grid.forEachColumnRun(p.x(), p.y(), m.reach, [&](const std::uint32_t* starts, int columns) {
+    const Record* const e = m.slots.data() + starts[columns];
+    for (const Record* rec = m.slots.data() + starts[0]; rec != e; ++rec) {
       const float lat2 = lateral2(*rec, p);
       if (lat2 > held_lat2) continue;
       if (nheld < kCandidates) held[nheld] = rec;
@@ -169,7 +171,7 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
   if (std::isfinite(best_dz)) {
     NearestInLayer layer{best_dz, m.layer_gap};
     for (std::size_t k = 0; k < count; ++k) layer.consider(cand[k]);
-    on.z() = layer.result(m, line, p).position.z();
+    on.z() = m.toWorld(Eigen::Vector3f(p.x(), p.y(), layer.z)).z();  // layer.result()'s z
   }
   NearestAxis axis{m.toLocal(on), r2, m.half_thickness};
   for (std::size_t k = 0; k < nheld; ++k) axis.consider(*held[k]);
