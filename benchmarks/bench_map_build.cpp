@@ -635,9 +635,8 @@ int main(int argc, char** argv) {
   std::printf(
       "d_s 0.2 m, r_s 0.6 m; MB = 2^20 bytes; rss_MB, ref_MB = peak RSS (ru_maxrss) of the pipeline's own\n"
       "child process, which inherits the cloud; hand_MB = the same for one more build handed the cloud\n"
-      "(SurfelMap::build(std::move(cloud)): released once gridded); cloud_MB = parent RSS after generating the cloud, "
-      "shared\n"
-      "library pages included (a child counts only the library pages it touches itself);\n"
+      "(SurfelMap::build(std::move(cloud)): released once gridded); cloud_MB = parent RSS after generating\n"
+      "the cloud, shared library pages included (a child counts only the library pages it touches itself);\n"
       "nerr = mean angle between fitted and analytic normals [deg]\n\n");
   printHeader();
 
