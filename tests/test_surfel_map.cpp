@@ -393,6 +393,15 @@ TEST(SurfelMap, AHandedOverCloudGivesTheSameMapAndIsReleasedOnceGridded) {
   std::vector<Eigen::Vector3d> nan(10, Eigen::Vector3d::Constant(std::nan("")));
   EXPECT_THROW(SurfelMap::build(std::move(nan)), CloudError);
   EXPECT_EQ(nan.size(), 10u);
+  // A build that stops after gridding (here a cancelling progress callback) has released the cloud already.
+  struct Cancelled {};
+  std::vector<Eigen::Vector3d> cancelled = pts;
+  EXPECT_THROW(SurfelMap::build(std::move(cancelled), {},
+                                [](const char* phase, double) {
+                                  if (std::string(phase) == "fitting") throw Cancelled{};
+                                }),
+               Cancelled);
+  EXPECT_TRUE(cancelled.empty());
 }
 
 TEST(SurfelMap, AThrowingProgressCallbackCancelsTheBuild) {

@@ -84,8 +84,10 @@ public:
   /// @brief The same map from a cloud handed over (std::move, or a temporary such as loadCloud()'s): `points`
   /// is cleared, its memory released, as soon as the map's own grid holds its points, before the surfels are
   /// fitted, so that the cloud and the map are not both held at the build's peak (24 bytes a point less). A
-  /// cloud the build rejects (the errors above) is left as it was; one whose build stops later (a throwing
-  /// `progress`) is cleared.
+  /// cloud rejected for what it holds (empty, no finite point, fewer than 3, collinear or identical, over
+  /// `memory_limit_bytes`: all found before it is released) is left as it was; one whose build fails later (an
+  /// elevated surfel beyond the local frame, too many surfel columns, a throwing `progress`, no memory) is
+  /// cleared.
   static SurfelMap build(std::vector<Eigen::Vector3d>&& points, const SurfelMapParams& params = {},
                          const BuildProgress& progress = {});
 
