@@ -87,26 +87,20 @@ public:
   }
 
   /// Calls f(begin, end) with the contiguous slot range of each column that the disc of radius r around
-  /// (x, y) touches; ranges of long columns are cut to z in [zlo, zhi], short ones are passed whole. The
-  /// caller tests the exact shape (and z). The columns of forEachColumnRun, tested one by one: written on top
-  /// of it, forEachRun's wide-disc fallback cost the motion check 3 % more instructions (callgrind).
+  /// (x, y) touches (forEachColumnRun's columns, one by one); ranges of long columns are cut to z in [zlo, zhi],
+  /// short ones are passed whole. The caller tests the exact shape (and z).
   template <class F>
   void forEachRange(float x, float y, float r, float zlo, float zhi, F&& f) const {
-    if (nx_ == 0 || std::isnan(x) || std::isnan(y) || std::isnan(r)) return;  // a NaN query touches nothing
-    const std::pair<int, int> sx = span(x, r, nx_), sy = span(y, r, ny_);
-    const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
-    const float r2 = r * r;
-    for (int iy = iy0; iy <= iy1; ++iy) {
-      const float dy = gap(iy, y);
-      for (int ix = ix0; ix <= ix1; ++ix) {
-        const float dx = gap(ix, x);
-        if (dx * dx + dy * dy > r2 && ix != 0 && iy != 0 && ix != nx_ - 1 && iy != ny_ - 1) continue;
-        passColumn(static_cast<std::size_t>(iy) * nx_ + ix, zlo, zhi, f);
+    forEachColumnRun(x, y, r, [&](const std::uint32_t* starts, int count) {
+      for (int k = 0; k < count; ++k) {
+        std::uint32_t b = starts[k], e = starts[k + 1];
+        cutToWindow(b, e, zlo, zhi);
+        if (e != b) f(b, e);
       }
-    }
+    });
   }
 
-  /// The columns forEachRange visits, in its order, as runs of adjacent columns of one row: f(starts, count),
+  /// The columns a disc touches, as runs of adjacent columns of one row: f(starts, count),
   /// column k of a run holding the slots [starts[k], starts[k + 1]) (k < count), uncut (cutToWindow); a row's
   /// border columns (rowColumns) are runs of their own.
   template <class F>
