@@ -32,6 +32,10 @@ surfel_nav_test(test_column_grid test_column_grid.cpp ${PROJECT_SOURCE_DIR}/src/
   ${PROJECT_SOURCE_DIR}/src/map/large_buffer.cpp)
 target_include_directories(test_column_grid PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_column_grid PRIVATE OpenMP::OpenMP_CXX)
+# White-box: the plane fits (a private header), compiled in.
+surfel_nav_test(test_plane_fit test_plane_fit.cpp ${PROJECT_SOURCE_DIR}/src/map/plane_fit.cpp)
+target_include_directories(test_plane_fit PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_plane_fit PRIVATE OpenMP::OpenMP_CXX)
 surfel_nav_test(test_surface_layers test_surface_layers.cpp)
 surfel_nav_test(test_bad_input test_bad_input.cpp)
 surfel_nav_test(test_cloud_readers test_cloud_readers.cpp)

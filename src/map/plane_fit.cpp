@@ -45,6 +45,49 @@ countInliers(const float* x, const float* y, const float* z, std::size_t n, floa
   return inl;
 }
 
+/// The eigenvalues (ascending) of the symmetric 3x3 `cov` and the unit eigenvector of the smallest, as
+/// Eigen's SelfAdjointEigenSolver::computeDirect finds them (the matrix shifted by its mean eigenvalue and
+/// scaled into [-1, 1], the eigenvector as the kernel of (B - l0 I) by Eigen's cross products), but with the
+/// smallest root of the characteristic cubic found by Newton's method instead of its trigonometric solution:
+/// no atan2 / cos / sin, about a tenth of the solver's work. false when l0 is not well apart from l1 (a line or
+/// a sphere of points, where the kernel is ill-posed): the caller then asks Eigen.
+bool smallestEigenvector(const Eigen::Matrix3d& cov, Eigen::Vector3d& ev, Eigen::Vector3d& normal) {
+  const double shift = cov.trace() / 3.0;
+  Eigen::Matrix3d b = cov;
+  b.diagonal().array() -= shift;
+  const double scale = b.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) return false;
+  b /= scale;
+  // B is traceless: det(B - x I) = 0 is the depressed cubic x^3 - p x - q = 0, p = tr(B^2) / 2, q = det(B),
+  // whose three real roots lie in [-2 sqrt(p/3), 2 sqrt(p/3)]. From that lower bound f = x^3 - p x - q is
+  // negative, increasing and concave up to the smallest root, so Newton's steps rise to it without passing it.
+  const double p = 0.5 * (b(0, 0) * b(0, 0) + b(1, 1) * b(1, 1) + b(2, 2) * b(2, 2)) + b(0, 1) * b(0, 1) +
+                   b(0, 2) * b(0, 2) + b(1, 2) * b(1, 2);
+  const double q = b.determinant();
+  double x = -2.0 * std::sqrt(p / 3.0);
+  for (int it = 0; it < 64; ++it) {
+    const double f = (x * x - p) * x - q, df = 3.0 * x * x - p;
+    if (!(f < 0.0) || !(df > 0.0)) break;
+    const double next = x - f / df;
+    if (!(next > x)) break;
+    x = next;
+  }
+  // The other two roots from the quadratic left once (x - l0) is divided out.
+  const double r = std::sqrt(std::max(0.0, 4.0 * p - 3.0 * x * x));
+  const double l1 = 0.5 * (-x - r), l2 = 0.5 * (-x + r);
+  if (!(l1 - x > 1e-6 * (l2 - x))) return false;
+  Eigen::Matrix3d k = b;
+  k.diagonal().array() -= x;
+  Eigen::Index i0;
+  k.diagonal().cwiseAbs().maxCoeff(&i0);
+  const Eigen::Vector3d rep = k.col(i0);
+  const Eigen::Vector3d c0 = rep.cross(k.col((i0 + 1) % 3)), c1 = rep.cross(k.col((i0 + 2) % 3));
+  const double n0 = c0.squaredNorm(), n1 = c1.squaredNorm();
+  normal = n0 > n1 ? Eigen::Vector3d(c0 / std::sqrt(n0)) : Eigen::Vector3d(c1 / std::sqrt(n1));
+  ev = Eigen::Vector3d(x, l1, l2) * scale + Eigen::Vector3d::Constant(shift);
+  return true;
+}
+
 }  // namespace
 
 void orientUp(Plane& plane) {
@@ -90,12 +133,19 @@ Plane fitPlanePca(const Neighborhood& nb, const float* use) {
   Eigen::Matrix3d cov;
   cov << sxx / m, sxy / m, sxz / m, sxy / m, syy / m, syz / m, sxz / m, syz / m, szz / m;
   cov -= mean * mean.transpose();
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
-  eig.computeDirect(cov);
-  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
-  // Degenerate: identical or collinear points give no plane (second eigenvalue vanishes).
-  if (!(ev(2) > 0.0) || ev(1) <= 1e-10 * ev(2) || ev(1) < 1e-12) return plane;
-  Eigen::Vector3d normal = eig.eigenvectors().col(0).normalized();
+  Eigen::Vector3d ev, normal;  // eigenvalues ascending; eigenvector of the smallest
+  if (!smallestEigenvector(cov, ev, normal)) {
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+    eig.computeDirect(cov);
+    ev = eig.eigenvalues();
+    normal = eig.eigenvectors().col(0);
+  }
+  // Degenerate: identical or collinear points give no plane (second eigenvalue vanishes). The float moments
+  // leave rounding of ~1e-7 of the points' mean square distance from the frame's origin (the surfel centre)
+  // in the covariance: a second eigenvalue below 1e-5 of it is that rounding (e.g. duplicates of one point).
+  const double rounding = 1e-5 * (sxx + syy + szz) / m;
+  if (!(ev(2) > 0.0) || ev(1) <= 1e-10 * ev(2) || ev(1) < 1e-12 || ev(1) <= rounding) return plane;
+  normal.normalize();
   if (!normal.allFinite()) return plane;
   plane.ok = true;
   plane.normal = normal.cast<float>();
