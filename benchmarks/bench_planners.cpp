@@ -79,8 +79,9 @@ struct RunResult {
 };
 
 /// Times the first exact solution of a run: the planner's intermediate-solution callback when it reports one,
-/// else the first moment its "best cost" progress property becomes finite (polled every millisecond), else
-/// (planners that stop at their first solution) the run's time.
+/// else the first moment its "best cost" progress property becomes finite (polled every 0.1 ms for the first
+/// kFinePollS, every millisecond after: PRM* often solves within a millisecond, where a 1 ms poll would report
+/// the poll's period), else (planners that stop at their first solution) the run's time.
 class FirstSolutionTimer {
 public:
   void start(const ob::PlannerPtr& planner, const ob::ProblemDefinitionPtr& pdef) {
@@ -101,7 +102,8 @@ public:
           mark();
           return;
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const bool early = std::chrono::duration<double>(Clock::now() - t0_).count() < kFinePollS;
+        std::this_thread::sleep_for(early ? std::chrono::microseconds(100) : std::chrono::microseconds(1000));
       }
     });
   }
@@ -115,6 +117,7 @@ public:
   ~FirstSolutionTimer() { stop(); }
 
 private:
+  static constexpr double kFinePollS = 0.02;
   void mark() {
     std::lock_guard<std::mutex> lock(mutex_);
     if (first_ < 0.0) first_ = std::chrono::duration<double>(Clock::now() - t0_).count();

@@ -306,6 +306,32 @@ class Report:
             self.add()
 
     # ------------------------------------------------------------------------------------------------------
+    def planner_configs(self, name, runs):
+        """The configurations of a map's runs, a "rerun" tag's (scripts/bench-planners) in place of the same planner,
+        sampler, model and budget of the other tags; and a sentence saying which rows were rerun, or ''."""
+        key = lambda c: (c["planner"], c["sampler"], c["model"], c["time_budget_s"])
+        reruns = [d for d in runs if d.get("tag") == "rerun"]
+        newer = {key(c): c for d in reruns for c in d["configurations"]}
+        configs, used = [], set()
+        for d in runs:
+            if d.get("tag") == "rerun":
+                continue
+            for c in d["configurations"]:
+                configs.append(newer.get(key(c), c))
+                used.add(key(c))
+        configs += [c for k, c in newer.items() if k not in used]
+        if not reruns:
+            return configs, ""
+        prov = [p for p in self.provenances("planners") if p.get("experiment") == f"planners {name} rerun"]
+        when = f" at commit {prov[0]['commit']} ({prov[0]['date']})" if prov else ""
+        cpus = sorted({d["machine"].get("cpu") for d in runs if d.get("tag") == "rerun"})
+        others = sorted({d["machine"].get("cpu") for d in runs if d.get("tag") != "rerun"})
+        machine = (f" on {', '.join(cpus)}, where the other rows ran on {', '.join(others)}: compare times only "
+                   "within the rerun rows" if cpus != others else "")
+        planners = sorted({c["planner"] for c in newer.values()})
+        return configs, (f"The {', '.join(planners)} rows are a later rerun of the same problems (`scripts/bench-planners` "
+                         f"tag `rerun`){when}{machine}; the other rows are from the runs before it.")
+
     def planners(self):
         files = sorted(glob.glob(os.path.join(self.results, "planners", "planners_*.json")))
         self.add("## 1. Planner success rates (paper Sec. IV-C, Fig. \"benchmark_result\")")
@@ -319,8 +345,9 @@ class Report:
                  "from `benchmarks/results/problems/`. *Exact*: the path ends less than 0.2 m from the goal; "
                  "*approximate*: less than 10 m (exact ones included). Time: median time to the first exact solution "
                  "over the exactly solved problems (the planner's intermediate-solution report or its `best cost` "
-                 "progress property, polled every millisecond; the run's time for planners that stop at their first "
-                 "solution). Length and cost: medians over the exactly solved problems, of the path after OMPL's "
+                 "progress property, polled every 0.1 ms for the first 20 ms and every millisecond after, every millisecond "
+                 "throughout in runs made before the rerun tag existed; the run's time for planners that stop at their "
+                 "first solution). Length and cost: medians over the exactly solved problems, of the path after OMPL's "
                  "Benchmark simplified it, densified along the terrain (3-D length; integrated surfel cost, cost × m).")
         self.add()
         maps = {}
@@ -350,7 +377,10 @@ class Report:
                      f"{p['requested']['verify_time_s']:g} s verification.")
             self.add()
             rows = []
-            configs = [c for d in runs for c in d["configurations"]]
+            configs, rerun_note = self.planner_configs(name, runs)
+            if rerun_note:
+                self.add(rerun_note)
+                self.add()
             for c in configs:
                 n = c["problems"]
                 rows.append([c["planner"], c["sampler"], c["model"], f"{c['time_budget_s']:g} s",
@@ -752,7 +782,7 @@ class Report:
         pd = getattr(self, "planner_data", {})
         ratios = []
         for name, runs in pd.items():
-            configs = [c for d in runs for c in d["configurations"]]
+            configs = self.planner_configs(name, runs)[0]
             for c in configs:
                 if c["sampler"] != "surfel":
                     continue
@@ -780,7 +810,7 @@ class Report:
         cells = []
         all_ok = True
         for name, runs in pd.items():
-            configs = [c for d in runs for c in d["configurations"]
+            configs = [c for c in self.planner_configs(name, runs)[0]
                        if c["planner"] == "PRMstar" and c["sampler"] == "surfel" and c["model"] == "se2"]
             if configs:
                 c = max(configs, key=lambda c: c["time_budget_s"])
@@ -867,7 +897,7 @@ class Report:
         if rows:
             self.add("Notes on reading these verdicts:")
             self.add()
-            uni = [c for runs in getattr(self, "planner_data", {}).values() for d in runs for c in d["configurations"]
+            uni = [c for name, runs in getattr(self, "planner_data", {}).items() for c in self.planner_configs(name, runs)[0]
                    if c["model"] == "se2" and c["sampler"] == "uniform" and c["problems"]]
             if uni:
                 worst = min(c["exact"] / c["problems"] for c in uni)
