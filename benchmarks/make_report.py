@@ -40,6 +40,13 @@ def fmt(v, digits=2, unit=""):
     return f"{v:.{digits}f}{unit}"
 
 
+def fmt_time(seconds):
+    """A planning time: milliseconds with two decimals below 10 ms (PRM*'s first solutions), else seconds."""
+    if seconds is not None and math.isfinite(seconds) and seconds < 0.01:
+        return f"{1000 * seconds:.2f} ms"
+    return fmt(seconds, 3, " s")
+
+
 def pct(n, d):
     return "–" if not d else f"{100.0 * n / d:.0f} %"
 
@@ -385,7 +392,7 @@ class Report:
                 n = c["problems"]
                 rows.append([c["planner"], c["sampler"], c["model"], f"{c['time_budget_s']:g} s",
                              f"{c['exact']}/{n} ({pct(c['exact'], n)})", f"{c['approximate']}/{n} ({pct(c['approximate'], n)})",
-                             c.get("crashed", 0), fmt(c["median_time_s"], 3, " s"), fmt(c["median_length_m"], 1, " m"),
+                             c.get("crashed", 0), fmt_time(c["median_time_s"]), fmt(c["median_length_m"], 1, " m"),
                              fmt(c["median_cost"], 0)])
             self.add(table(["planner", "sampler", "model", "budget", "exact", "approximate", "crashed",
                             "time to first", "length", "cost"], rows))
@@ -406,7 +413,7 @@ class Report:
                 ratio = (c["exact"] / u["exact"]) if u["exact"] else (math.inf if c["exact"] else None)
                 rows.append([c["planner"], c["model"], f"{c['time_budget_s']:g} s", c["exact"], u["exact"],
                              "∞" if ratio == math.inf else fmt(ratio, 2),
-                             fmt(c["median_time_s"], 3, " s"), fmt(u["median_time_s"], 3, " s")])
+                             fmt_time(c["median_time_s"]), fmt_time(u["median_time_s"])])
             self.add("Surfel sampling against uniform sampling (exact solutions, and median time to the first one):")
             self.add()
             self.add(table(["planner", "model", "budget", "exact, surfel", "exact, uniform", "surfel / uniform",
