@@ -35,12 +35,12 @@ def planner_configs(results):
     """Map name -> configurations (all tags merged; a "rerun" tag's replace the same planner, sampler, model and
     budget of the others, as in make_report.py) and the map's description."""
     maps = {}
+    key = lambda c: (c["planner"], c["sampler"], c["model"], c["time_budget_s"])
     paths = sorted(glob.glob(os.path.join(results, "planners", "planners_*.json")))
     runs = sorted((load(p) for p in paths), key=lambda d: d.get("tag") == "rerun")  # reruns last
     for d in runs:
         name = d["map"]["name"]
         entry = maps.setdefault(name, {"configs": [], "problems": d["problems"]["count"], "map": d["map"]})
-        key = lambda c: (c["planner"], c["sampler"], c["model"], c["time_budget_s"])
         new = {key(c): c for c in d["configurations"]} if d.get("tag") == "rerun" else {}
         entry["configs"] = [new.pop(key(c), c) for c in entry["configs"]] + \
             [c for c in d["configurations"] if d.get("tag") != "rerun" or key(c) in new]

@@ -49,8 +49,9 @@ countInliers(const float* x, const float* y, const float* z, std::size_t n, floa
 /// Eigen's SelfAdjointEigenSolver::computeDirect finds them (the matrix shifted by its mean eigenvalue and
 /// scaled into [-1, 1], the eigenvector as the kernel of (B - l0 I) by Eigen's cross products), but with the
 /// smallest root of the characteristic cubic found by Newton's method instead of its trigonometric solution:
-/// no atan2 / cos / sin, about a tenth of the solver's work. false when l0 is not well apart from l1 (a line or
-/// a sphere of points, where the kernel is ill-posed): the caller then asks Eigen.
+/// no atan2 / cos / sin, half the solver's instructions (callgrind: ~330 against ~690 a fit). false when l0 is
+/// not well apart from l1 (a line or a sphere of points, where the kernel is ill-posed): the caller then asks
+/// Eigen.
 bool smallestEigenvector(const Eigen::Matrix3d& cov, Eigen::Vector3d& ev, Eigen::Vector3d& normal) {
   const double shift = cov.trace() / 3.0;
   Eigen::Matrix3d b = cov;
