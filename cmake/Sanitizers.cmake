@@ -5,7 +5,8 @@
 #   SURFEL_NAV_SANITIZE="thread"             TSan. Use Clang: its OpenMP runtime (libomp) tells TSan about
 #                                            its barriers through the Archer tool (OMP_TOOL_LIBRARIES), which
 #                                            GCC's libgomp cannot; scripts/test does this.
-#   SURFEL_NAV_BUILD_FUZZERS=ON              Clang only: adds -fsanitize=fuzzer-no-link (coverage) and, unless
+#   SURFEL_NAV_BUILD_FUZZERS=ON              Clang only: adds -fsanitize=fuzzer-no-link (coverage, except the
+#                                            hot loops in fuzz-coverage-ignorelist.txt) and, unless
 #                                            SURFEL_NAV_SANITIZE says otherwise, address,undefined.
 set(SURFEL_NAV_SANITIZE "" CACHE STRING "Sanitizers for the library and tests: \"address,undefined\", \"thread\" or empty")
 # Appended after the sanitizer flags, e.g. -fno-sanitize=float-cast-overflow to fuzz past a known open bug.
@@ -45,7 +46,8 @@ if(SURFEL_NAV_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SURFEL_NAV_BUILD_FUZZERS needs Clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  set(SURFEL_NAV_FUZZER_COMPILE_FLAGS -fsanitize=fuzzer-no-link)
+  set(SURFEL_NAV_FUZZER_COMPILE_FLAGS -fsanitize=fuzzer-no-link
+      -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_LIST_DIR}/fuzz-coverage-ignorelist.txt)
 endif()
 
 # Debian's GCC links with --as-needed, its Clang does not: without it a Clang-built library would load every

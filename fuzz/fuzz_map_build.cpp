@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
 // Arbitrary bytes as a cloud and map parameters: SurfelMap::build. The bytes choose the parameters (within
-// their valid ranges, or raw values that must give a ParameterError) and a cloud of at most 20 000 points:
+// their valid ranges, or raw values that must give a ParameterError) and a cloud of at most 8 000 points:
 // raw coordinates (NaN, Inf, huge, denormal), a height field with an offset of up to UTM size and beyond,
 // stacks of duplicates, or dense int16 clusters. Checks: only ParameterError / CloudError; valid parameters
 // are never refused; a built map has finite critics and costs in [0, M], unit upward normals, answers
@@ -23,7 +23,10 @@
 namespace {
 
 using surfel_nav::fuzz::fail;
-constexpr std::size_t kMaxPoints = 20000;
+// The instrumented build runs the map build 50-100x slower than a release build; at 20 000 points a dense
+// neighbourhood or the outlier filter on wild coordinates took over libFuzzer's 10 s per input (CI, 2 cores).
+// 8 000 points keep the slowest inputs found near 1-2 s here; logic needs no bigger clouds.
+constexpr std::size_t kMaxPoints = 8000;
 
 double specialValue(FuzzedDataProvider& in) {
   static const double kValues[] = {0.0,
@@ -56,8 +59,8 @@ surfel_nav::SurfelMapParams makeParams(FuzzedDataProvider& in, bool raw) {
   surfel_nav::SurfelMapParams p;
   p.num_threads = 1;
   // Within the fuzzer's RSS limit, and it bounds the work of a sparse cloud over a large area (the dense
-  // column grid costs area / d_s^2).
-  p.memory_limit_bytes = std::size_t{64} << 20;
+  // column grid costs area / d_s^2; its passes run ~100x slower instrumented: 16 MB, not the 64 MB it was).
+  p.memory_limit_bytes = std::size_t{16} << 20;
   if (in.ConsumeProbability<float>() < 0.1f) p.memory_limit_bytes = in.ConsumeIntegralInRange<std::size_t>(1, 1 << 22);
   p.sampling_voxel_m = param(in, raw, 0.05, 1.0);
   p.neighbor_radius_m = raw ? param(in, raw, 0.05, 4.0) : p.sampling_voxel_m * in.ConsumeFloatingPointInRange(1.0, 4.0);
@@ -268,6 +271,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (param_error && !raw) fail("valid parameters refused");
   if (!built) return 0;
   checkMap(map, params, pts.size());
+  if (std::getenv("SURFEL_NAV_FUZZ_VERBOSE")) {
+    double nb = 0;
+    for (const surfel_nav::Surfel& s : map.surfels()) nb += s.num_neighbors;
+    std::fprintf(stderr, "  surfels %zu neighbours %.0f\n", map.size(), nb);
+  }
   if (twice && pts.size() <= 5000) {
     params.num_threads = 2;
     SurfelMap other;

@@ -11,8 +11,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -406,6 +409,57 @@ TEST(Robustness, OutlierRemovalDropsAPointWhoseDistancesOverflow) {
     EXPECT_LE(map.stats().points_used, plane);
     expectFiniteMap(map, "outlier x = " + std::to_string(x));
   }
+}
+
+TEST(Robustness, OutlierRemovalKeepsAPointFarBeyondAnyMapOutOfItsStatistics) {
+  // A point 1e151 m out has finite squared distances (~1e302) and so a finite mean distance ~1e151: in the
+  // statistics it made the limit ~1e149 m, and the filter kept a real outlier 20 m above the plane. Beyond
+  // 1e150 m a point is an outlier without entering them.
+  SurfelMapParams p;
+  p.preprocess.sor_k = 8;
+  p.preprocess.sor_stddev = 1.0;
+  for (const double x : {1e151, -1e153}) {
+    SCOPED_TRACE(x);
+    auto pts = test::flatPlane(2.0, 0.05);
+    const std::size_t plane = pts.size();
+    pts.emplace_back(0.0, 0.0, 20.0);
+    pts.emplace_back(x, 0.0, 0.0);
+    const SurfelMap map = SurfelMap::build(pts, p);
+    EXPECT_LE(map.stats().points_used, plane);
+    EXPECT_GE(map.stats().points_used, plane * 9 / 10);
+    for (const Surfel& s : map.surfels()) EXPECT_LT(s.center.z(), 1.0) << "the point 20 m up made a surfel";
+  }
+}
+
+TEST(Robustness, OutlierRemovalOnACloudOfRandomDoublesIsNotQuadratic) {
+  // Random bit patterns as coordinates (a binary file read with the wrong field types). Queries from points
+  // whose squared distances to the rest overflow (a coordinate beyond ~1e154) visited most of the k-d tree:
+  // 160 000 such doubles took 43 s in a release build before the cloud was refused for its extent. Those
+  // points are outliers without a search now, so the whole cloud costs about what its points within 1e150 m
+  // cost alone (both refused for their extent).
+  std::mt19937_64 rng(7);
+  std::vector<Eigen::Vector3d> wild, near;
+  while (wild.size() < 30000) {
+    Eigen::Vector3d q;
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t bits = rng();
+      std::memcpy(&q[k], &bits, sizeof(double));
+    }
+    if (!q.allFinite()) continue;
+    wild.push_back(q);
+    if (q.cwiseAbs().maxCoeff() <= 1e150) near.push_back(q);
+  }
+  SurfelMapParams p;
+  p.preprocess.sor_k = 8;
+  p.num_threads = 1;
+  const auto seconds = [&](const std::vector<Eigen::Vector3d>& pts) {
+    const auto t0 = std::chrono::steady_clock::now();
+    test::expectThrowsWith<CloudError>("random doubles", [&] { SurfelMap::build(pts, p); }, {"spans"});
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const double t_near = seconds(near), t_wild = seconds(wild);
+  EXPECT_LT(t_wild, 2.0 * t_near + 0.05) << near.size() << " points within 1e150 m: " << t_near << " s; all "
+                                         << wild.size() << ": " << t_wild << " s";
 }
 
 }  // namespace

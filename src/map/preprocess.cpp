@@ -77,37 +77,52 @@ std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& 
     ++count.back();
     unique_of[order[s]] = static_cast<std::uint32_t>(unique.size() - 1);
   }
-  CloudAdaptor adaptor{unique};
+  // A point with a coordinate beyond kFarM is an outlier without a search: its squared distances to the
+  // cloud may overflow, and a k-d tree whose distances are infinite cannot prune, so every query from such a
+  // point (a cloud of random doubles: every query) would visit the whole tree, O(n^2). Within kFarM every
+  // squared distance is finite (3 (2 kFarM)^2 < DBL_MAX). Such a point lies 1e150 m out, far beyond the
+  // extent any map may span, so the rule drops nothing a map could keep.
+  constexpr double kFarM = 1e150;
+  std::vector<Eigen::Vector3d> near;          // the unique points within kFarM: the k-d tree's points
+  std::vector<std::uint32_t> unique_of_near;  // near index -> unique index
+  for (std::size_t u = 0; u < unique.size(); ++u)
+    if (unique[u].cwiseAbs().maxCoeff() <= kFarM) {
+      near.push_back(unique[u]);
+      unique_of_near.push_back(static_cast<std::uint32_t>(u));
+    }
+  CloudAdaptor adaptor{near};
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>, CloudAdaptor, 3,
                                                    std::size_t>;
   Tree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  tree.buildIndex();
-  const std::size_t q = std::min<std::size_t>(unique.size(), static_cast<std::size_t>(k) + 1);
-  std::vector<double> mean_u(unique.size());
+  if (!near.empty()) tree.buildIndex();
+  const std::size_t q = std::min<std::size_t>(near.size(), static_cast<std::size_t>(k) + 1);
+  std::vector<double> mean_u(unique.size(), std::numeric_limits<double>::infinity());
 #pragma omp parallel
   {
     std::vector<std::size_t> idx(q);
     std::vector<double> d2(q);
 #pragma omp for schedule(static)
-    for (std::int64_t u = 0; u < static_cast<std::int64_t>(unique.size()); ++u) {
-      const std::size_t found = tree.knnSearch(unique[u].data(), q, idx.data(), d2.data());
+    for (std::int64_t v = 0; v < static_cast<std::int64_t>(near.size()); ++v) {
+      const std::size_t u = unique_of_near[static_cast<std::size_t>(v)];
+      const std::size_t found = tree.knnSearch(near[static_cast<std::size_t>(v)].data(), q, idx.data(), d2.data());
       // The point's own copies first (distance 0), then the other unique points with their multiplicities.
       std::size_t taken = std::min<std::size_t>(count[u] - 1, static_cast<std::size_t>(k));
       double sum = 0.0;
       for (std::size_t j = 0; j < found && taken < static_cast<std::size_t>(k); ++j) {
-        if (idx[j] == static_cast<std::size_t>(u)) continue;
-        const std::size_t use = std::min<std::size_t>(count[idx[j]], static_cast<std::size_t>(k) - taken);
+        if (idx[j] == static_cast<std::size_t>(v)) continue;
+        const std::size_t use =
+            std::min<std::size_t>(count[unique_of_near[idx[j]]], static_cast<std::size_t>(k) - taken);
         sum += static_cast<double>(use) * std::sqrt(d2[j]);
         taken += use;
       }
-      // Fewer than k neighbours found (the cloud has more than k points): the others are so far away that the
-      // k-d tree's squared distances overflowed, so the mean distance is infinite.
-      mean_u[u] = taken == static_cast<std::size_t>(k) ? sum / static_cast<double>(taken)
-                                                       : std::numeric_limits<double>::infinity();
+      // Fewer than k neighbours (the cloud has more than k points, the others beyond kFarM): the mean distance
+      // is infinite.
+      if (taken == static_cast<std::size_t>(k)) mean_u[u] = sum / static_cast<double>(taken);
     }
   }
-  // A point so far away that its distances overflow (a coordinate near 1e300) has an infinite mean distance:
-  // it is an outlier and stays out of the statistics, which would otherwise be Inf/NaN and drop every point.
+  // A point with an infinite mean distance (beyond kFarM, or without k neighbours within it) is an outlier
+  // and stays out of the statistics, which would otherwise be Inf/NaN (or ~1e150) and drop (or keep) every
+  // point.
   // Squares of finite doubles fit long double (x87 extended: exponent up to 16383).
   long double mu = 0.0L, var = 0.0L;
   std::size_t n_finite = 0;
