@@ -93,6 +93,8 @@ surfel_nav_library(surfel_nav_core core map
   src/io/ply_reader.cpp
 )
 target_link_libraries(surfel_nav_core PUBLIC Eigen3::Eigen PRIVATE OpenMP::OpenMP_CXX nanoflann::nanoflann)
+surfel_nav_fuzz_numeric_sources(src/map/build_stages.cpp src/map/column_grid.cpp src/map/cost_critics.cpp
+  src/map/plane_fit.cpp src/map/preprocess.cpp src/map/surface_layers.cpp)
 
 # The synthetic scenes (the tools' and the tests' clouds).
 surfel_nav_library(surfel_nav_scenes scenes scenes src/scenes/scenes.cpp)

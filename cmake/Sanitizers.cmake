@@ -5,9 +5,10 @@
 #   SURFEL_NAV_SANITIZE="thread"             TSan. Use Clang: its OpenMP runtime (libomp) tells TSan about
 #                                            its barriers through the Archer tool (OMP_TOOL_LIBRARIES), which
 #                                            GCC's libgomp cannot; scripts/test does this.
-#   SURFEL_NAV_BUILD_FUZZERS=ON              Clang only: adds -fsanitize=fuzzer-no-link (coverage, except the
-#                                            hot loops in fuzz-coverage-ignorelist.txt) and, unless
-#                                            SURFEL_NAV_SANITIZE says otherwise, address,undefined.
+#   SURFEL_NAV_BUILD_FUZZERS=ON              Clang only: adds -fsanitize=fuzzer-no-link (coverage; no
+#                                            comparison tracing in the numeric sources, see
+#                                            surfel_nav_fuzz_numeric_sources) and, unless SURFEL_NAV_SANITIZE
+#                                            says otherwise, address,undefined.
 set(SURFEL_NAV_SANITIZE "" CACHE STRING "Sanitizers for the library and tests: \"address,undefined\", \"thread\" or empty")
 # Appended after the sanitizer flags, e.g. -fno-sanitize=float-cast-overflow to fuzz past a known open bug.
 set(SURFEL_NAV_SANITIZE_EXTRA_FLAGS "" CACHE STRING "Extra flags after the sanitizer flags (a ;-list)")
@@ -46,8 +47,7 @@ if(SURFEL_NAV_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "SURFEL_NAV_BUILD_FUZZERS needs Clang (libFuzzer); configure with -DCMAKE_CXX_COMPILER=clang++")
   endif()
-  set(SURFEL_NAV_FUZZER_COMPILE_FLAGS -fsanitize=fuzzer-no-link
-      -fsanitize-coverage-ignorelist=${CMAKE_CURRENT_LIST_DIR}/fuzz-coverage-ignorelist.txt)
+  set(SURFEL_NAV_FUZZER_COMPILE_FLAGS -fsanitize=fuzzer-no-link)
 endif()
 
 # Debian's GCC links with --as-needed, its Clang does not: without it a Clang-built library would load every
@@ -64,5 +64,15 @@ function(surfel_nav_instrument target)
     target_compile_options(${target} PUBLIC
       "$<BUILD_INTERFACE:${SURFEL_NAV_SANITIZER_FLAGS};${SURFEL_NAV_FUZZER_COMPILE_FLAGS}>")
     target_link_options(${target} PUBLIC "$<BUILD_INTERFACE:${SURFEL_NAV_SANITIZER_LINK_FLAGS}>")
+  endif()
+endfunction()
+
+# The map build's numeric stages (k-d tree, RANSAC, least squares, critics, column passes) keep their coverage
+# counters but lose libFuzzer's comparison tracing: it tells the fuzzer nothing in a loop over points, and it
+# ran those loops 50-100x slower than a release build, so inputs of a few thousand points took over
+# libFuzzer's 10 s per input. The parsers and validators keep it (it finds their magic values).
+function(surfel_nav_fuzz_numeric_sources)
+  if(SURFEL_NAV_BUILD_FUZZERS)
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
   endif()
 endfunction()
