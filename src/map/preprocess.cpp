@@ -78,10 +78,10 @@ std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& 
     unique_of[order[s]] = static_cast<std::uint32_t>(unique.size() - 1);
   }
   // A point with a coordinate beyond kFarM is an outlier without a search: its squared distances to the
-  // cloud may overflow, and a k-d tree whose distances are infinite cannot prune, so every query from such a
-  // point (a cloud of random doubles: every query) would visit the whole tree, O(n^2). Within kFarM every
-  // squared distance is finite (3 (2 kFarM)^2 < DBL_MAX). Such a point lies 1e150 m out, far beyond the
-  // extent any map may span, so the rule drops nothing a map could keep.
+  // cloud may overflow, and the k-d tree prunes badly on them; queries from such points visited most of the
+  // tree (a cloud of random doubles: 160 000 points took 43 s). Within kFarM every squared distance is finite
+  // (3 (2 kFarM)^2 < DBL_MAX). Such a point lies 1e150 m out, far beyond the extent any map may span, so the
+  // rule drops nothing a map could keep.
   constexpr double kFarM = 1e150;
   std::vector<Eigen::Vector3d> near;          // the unique points within kFarM: the k-d tree's points
   std::vector<std::uint32_t> unique_of_near;  // near index -> unique index
@@ -121,8 +121,8 @@ std::vector<Eigen::Vector3d> removeOutliers(const std::vector<Eigen::Vector3d>& 
     }
   }
   // A point with an infinite mean distance (beyond kFarM, or without k neighbours within it) is an outlier
-  // and stays out of the statistics, which would otherwise be Inf/NaN (or ~1e150) and drop (or keep) every
-  // point.
+  // and stays out of the statistics: an infinite value would make them NaN (dropping every point), a mean
+  // distance of ~1e151 m would stretch the limit until every real outlier stays.
   // Squares of finite doubles fit long double (x87 extended: exponent up to 16383).
   long double mu = 0.0L, var = 0.0L;
   std::size_t n_finite = 0;
