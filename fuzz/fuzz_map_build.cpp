@@ -23,9 +23,10 @@
 namespace {
 
 using surfel_nav::fuzz::fail;
-// The instrumented build runs the map build 50-100x slower than a release build; at 20 000 points a dense
-// neighbourhood or the outlier filter on wild coordinates took over libFuzzer's 10 s per input (CI, 2 cores).
-// 8 000 points keep the slowest inputs found near 1-2 s here; logic needs no bigger clouds.
+// The instrumented map build is many times slower than a release build (45-130x while its numeric sources had
+// comparison tracing, see cmake/Sanitizers.cmake); at 20 000 points a dense neighbourhood or the outlier
+// filter on wild coordinates took over libFuzzer's 10 s per input (CI, 2 cores). With 8 000 points and that
+// tracing off, no input of 18 seeds x 4 000 took 2 s here; logic needs no bigger clouds.
 constexpr std::size_t kMaxPoints = 8000;
 
 double specialValue(FuzzedDataProvider& in) {
@@ -59,7 +60,8 @@ surfel_nav::SurfelMapParams makeParams(FuzzedDataProvider& in, bool raw) {
   surfel_nav::SurfelMapParams p;
   p.num_threads = 1;
   // Within the fuzzer's RSS limit, and it bounds the work of a sparse cloud over a large area (the dense
-  // column grid costs area / d_s^2; its passes run ~100x slower instrumented: 16 MB, not the 64 MB it was).
+  // column grid costs area / d_s^2, and its passes were the slow part of sparse wide clouds instrumented:
+  // 16 MB, not the 64 MB it was).
   p.memory_limit_bytes = std::size_t{16} << 20;
   if (in.ConsumeProbability<float>() < 0.1f) p.memory_limit_bytes = in.ConsumeIntegralInRange<std::size_t>(1, 1 << 22);
   p.sampling_voxel_m = param(in, raw, 0.05, 1.0);
