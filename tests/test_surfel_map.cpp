@@ -151,6 +151,51 @@ TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   EXPECT_TRUE(std::isnan(on.x()));
 }
 
+TEST(SurfelMap, OccupantIsTheNearestAxisAmongEveryVolumeThatHoldsThePoint) {
+  // occupant() against its definition over every surfel (inCylinder), on a bridge and a voxelised car park
+  // (ramps, slabs scanned on both faces): the result holds p, and no other volume that holds p has its axis
+  // nearer. The grid reads the columns the r_s disc touches, so a volume whose centre lies farther than r_s
+  // horizontally (a tilted surfel's axis) may be missed: points with such a volume are not compared.
+  const std::vector<SurfelMap> maps = {SurfelMap::build(roadUnderDeck()),
+                                       SurfelMap::build(voxelDownsample(makeScene("car_park").points, 0.2))};
+  std::mt19937_64 rng(11);
+  int compared = 0, held = 0;
+  for (const SurfelMap& map : maps) {
+    const double r = map.params().surfaceReach();
+    for (int k = 0; k < 1500; ++k) {
+      const Eigen::Vector3d& e = map.elevatedPosition(static_cast<std::size_t>(rng() % map.size()));
+      const Eigen::Vector3d p =
+          e + Eigen::Vector3d(0.3 * ((rng() % 21) - 10.0) / 10.0, 0.3 * ((rng() % 21) - 10.0) / 10.0,
+                              0.2 * ((rng() % 21) - 10.0) / 10.0);
+      // The axis distance of p from surfel i's volume, for every volume that holds it.
+      std::vector<std::pair<double, std::uint32_t>> holders;
+      bool beyond_reach = false;
+      for (std::uint32_t i = 0; i < map.size(); ++i) {
+        if (!map.inCylinder(i, p)) continue;
+        const Eigen::Vector3d q = p - map.elevatedPosition(i);
+        const Eigen::Vector3d n = map.surfel(i).normal.cast<double>();
+        holders.emplace_back((q - q.dot(n) * n).norm(), i);
+        beyond_reach = beyond_reach || q.head<2>().norm() > 0.95 * r;
+      }
+      if (beyond_reach) continue;
+      ++compared;
+      const SurfacePoint got = map.occupant(p);
+      ASSERT_EQ(static_cast<bool>(got), !holders.empty()) << p.transpose();
+      if (holders.empty()) continue;
+      ++held;
+      ASSERT_TRUE(map.inCylinder(got.surfel, p)) << p.transpose();
+      const double best = std::min_element(holders.begin(), holders.end())->first;
+      const auto mine =
+          std::find_if(holders.begin(), holders.end(), [&](const auto& h) { return h.second == got.surfel; });
+      ASSERT_NE(mine, holders.end());
+      EXPECT_LE(mine->first, best + 1e-5) << p.transpose();
+      EXPECT_NEAR(got.lateral_m, mine->first, 1e-5);
+    }
+  }
+  EXPECT_GT(compared, 2000);
+  EXPECT_GT(held, 1000);
+}
+
 TEST(SurfelMap, SmallLedgesHighAboveTheGroundAreFoundWhereverTheyStand) {
   // A long strip of ground (24 m x 6 m: more columns along x than y) with 0.6 m ledges 2.5 m up, at the grid's
   // corners, across its tile borders (8 columns) and in between. Queries skip the parts of the grid whose

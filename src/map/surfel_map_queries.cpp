@@ -4,6 +4,7 @@
 // z-window, so surfaces stacked over one x, y (a deck and the road under it) are found and kept apart.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "map/surfel_map_impl.hpp"
 
@@ -15,6 +16,19 @@ namespace {
 float slopeMargin(float reach) { return 2.f * reach; }
 
 using Record = detail::MapImpl::SlotSurfel;
+
+/// c ? a : b without a branch (compilers branch on a float select): the choices below depend on the data,
+/// a coin toss to the branch predictor per record.
+inline float pick(bool c, float a, float b) {
+  std::uint32_t ia, ib;
+  std::memcpy(&ia, &a, sizeof ia);
+  std::memcpy(&ib, &b, sizeof ib);
+  const std::uint32_t mask = 0u - static_cast<std::uint32_t>(c);
+  const std::uint32_t r = (ia & mask) | (ib & ~mask);
+  float out;
+  std::memcpy(&out, &r, sizeof out);
+  return out;
+}
 
 /// Squared horizontal distance of p from rec's elevated centre.
 inline float lateral2(const Record& rec, const Eigen::Vector3f& p) {
@@ -40,13 +54,12 @@ struct NearestInLayer {
   float best_dz, layer_gap;
   float lat2 = std::numeric_limits<float>::infinity(), z = 0.f;
   std::uint32_t surfel = SurfacePoint::kNone;
+  /// Without branches on the data (pick; `&` and `|` on bools evaluate both sides).
   void consider(const LayerCandidate& c) {
-    if (c.dz > best_dz + layer_gap) return;
-    if (c.lat2 < lat2 || (c.lat2 == lat2 && c.i < surfel)) {
-      lat2 = c.lat2;
-      z = c.z;
-      surfel = c.i;
-    }
+    const bool better = (!(c.dz > best_dz + layer_gap)) & ((c.lat2 < lat2) | ((c.lat2 == lat2) & (c.i < surfel)));
+    lat2 = pick(better, c.lat2, lat2);
+    z = pick(better, c.z, z);
+    surfel = better ? c.i : surfel;
   }
   /// The SurfacePoint for query pw (p: local).
   SurfacePoint result(const detail::MapImpl& m, const Eigen::Vector3d& pw, const Eigen::Vector3f& p) const {
@@ -75,15 +88,16 @@ struct NearestAxis {
   float r2, half;
   float rho2 = std::numeric_limits<float>::infinity(), h = 0.f;
   const Record* best = nullptr;
+  std::uint32_t best_id = SurfacePoint::kNone;
+  /// Without branches on the data, as NearestInLayer::consider.
   void consider(const Record& rec) {
     float hr, rr;
     axial(p - rec.centre, rec.normal, hr, rr);
-    if (rr > r2 || std::abs(hr) > half) return;
-    if (rr < rho2 || (rr == rho2 && rec.id < best->id)) {
-      rho2 = rr;
-      h = hr;
-      best = &rec;
-    }
+    const bool better = (!((rr > r2) | (std::abs(hr) > half))) & ((rr < rho2) | ((rr == rho2) & (rec.id < best_id)));
+    rho2 = pick(better, rr, rho2);
+    h = pick(better, hr, h);
+    best = better ? &rec : best;
+    best_id = better ? rec.id : best_id;
   }
   SurfacePoint result(const detail::MapImpl& m, const Eigen::Vector3d& pw) const {
     SurfacePoint out;
@@ -145,28 +159,34 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
   // farther (1 % margin for rounding) are not kept for it.
   const float held_lat2 = 1.01f * (r2 + m.half_thickness * m.half_thickness);
   constexpr std::size_t kCandidates = 64;
-  const Record* held[kCandidates];   // for occupant
+  const Record* held[kCandidates + 1];  // for occupant (the last entry: where the ones beyond are written)
+  float held_lat[kCandidates + 1];
   LayerCandidate cand[kCandidates];  // for surfaceNear, within r_s: a subset of `held`
   std::size_t nheld = 0, count = 0;
   float best_dz = std::numeric_limits<float>::infinity();
   // The columns as runs of one row (ColumnGrid::forEachColumnRun, the records of a run contiguous): with no
   // z-window, no tile or tall column is skipped or cut, and a motion's next state reads what its last one did.
+  // Without branches on the data: each record is written, and counted if held.
   m.surfel_grid.forEachColumnRun(p.x(), p.y(), m.reach, [&](const std::uint32_t* starts, int columns) {
     const Record* const e = m.slots.data() + starts[columns];
     for (const Record* rec = m.slots.data() + starts[0]; rec != e; ++rec) {
       const float lat2 = lateral2(*rec, p);
-      if (lat2 > held_lat2) continue;
-      if (nheld < kCandidates) held[nheld] = rec;
-      ++nheld;
-      if (lat2 > r2 || count == kCandidates) continue;
-      cand[count] = LayerCandidate(*rec, p, lat2);
-      best_dz = std::min(best_dz, cand[count++].dz);
+      const std::size_t at = std::min(nheld, kCandidates);
+      held[at] = rec;
+      held_lat[at] = lat2;
+      nheld += !(lat2 > held_lat2);
     }
   });
   if (nheld > kCandidates) {  // a tall stack of layers: the two queries
     const SurfacePoint s = surfaceNear(line, std::numeric_limits<double>::infinity());
     if (s) on.z() = s.position.z();
     return occupant(on);
+  }
+  for (std::size_t k = 0; k < nheld; ++k) {  // surfaceNear's candidates: within r_s
+    const bool within = !(held_lat[k] > r2);
+    cand[count] = LayerCandidate(*held[k], p, held_lat[k]);
+    best_dz = pick(within, std::min(best_dz, cand[count].dz), best_dz);
+    count += within;
   }
   if (std::isfinite(best_dz)) {
     NearestInLayer layer{best_dz, m.layer_gap};
@@ -314,7 +334,11 @@ SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) c
   NearestAxis axis{m.toLocal(pw), m.reach * m.reach, half};
   const float win = half + slopeMargin(m.reach);
   const Eigen::Vector3f& p = axis.p;
-  m.forEachSurfelNear(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const Record& rec) { axis.consider(rec); });
+  // forEachSurfelNear's records, without its z test: a record that fails it fails consider()'s, which holds
+  // only within sqrt(r_s^2 + half^2) < win of the centre.
+  m.forEachRecordRun(p.x(), p.y(), m.reach, p.z() - win, p.z() + win, [&](const Record* b, const Record* e) {
+    for (const Record* rec = b; rec != e; ++rec) axis.consider(*rec);
+  });
   return axis.result(m, pw);
 }
 
