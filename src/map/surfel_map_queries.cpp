@@ -35,16 +35,35 @@ inline float lateral2(const Record& rec, const Eigen::Vector3f& p) {
   return (rec.centre.head<2>() - p.head<2>()).squaredNorm();
 }
 
+/// A choice's rank: squared distance d2 (>= 0, not NaN: its float bits order as its values do), then surfel
+/// index, as one integer, all ones when not eligible; the lowest wins (the nearer, the lower index on a tie).
+/// Taking the minimum of ranks is a compare and a conditional move: a chain of one cycle or two per candidate,
+/// where comparing the floats, then the indices, then selecting each field is several.
+inline std::uint64_t rank(float d2, std::uint32_t i, bool eligible) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &d2, sizeof bits);
+  return ((static_cast<std::uint64_t>(bits) << 32) | i) | (std::uint64_t{0} - static_cast<std::uint64_t>(!eligible));
+}
+constexpr std::uint64_t kNoRank = ~std::uint64_t{0};
+inline float rankDistance2(std::uint64_t r) {
+  const std::uint32_t bits = static_cast<std::uint32_t>(r >> 32);
+  float d2;
+  std::memcpy(&d2, &bits, sizeof d2);
+  return d2;
+}
+
 /// surfaceNear's pass 1 for one record: a surfel within r_s of p horizontally (lat2, lateral2() <= r_s^2), its
 /// layer's height at p's x, y.
 struct LayerCandidate {
+  const Record* rec;
   std::uint32_t i;
   float lat2, z, dz;
   LayerCandidate() = default;
-  LayerCandidate(const Record& rec, const Eigen::Vector3f& p, float lat2_)
-      : i(rec.id),
+  LayerCandidate(const Record& rec_, const Eigen::Vector3f& p, float lat2_)
+      : rec(&rec_),
+        i(rec_.id),
         lat2(lat2_),
-        z(detail::MapImpl::layerZ(rec.centre, rec.normal, p.x(), p.y())),
+        z(detail::MapImpl::layerZ(rec_.centre, rec_.normal, p.x(), p.y())),
         dz(std::abs(z - p.z())) {}
 };
 
@@ -52,23 +71,28 @@ struct LayerCandidate {
 /// (the lower index on a tie) gives the plane.
 struct NearestInLayer {
   float best_dz, layer_gap;
-  float lat2 = std::numeric_limits<float>::infinity(), z = 0.f;
-  std::uint32_t surfel = SurfacePoint::kNone;
-  /// Without branches on the data (pick; `&` and `|` on bools evaluate both sides).
+  std::uint64_t best = kNoRank;  // rank(lat2, surfel) of the best so far
+  const Record* best_rec = nullptr;
+  /// Without branches on the data: ranks and conditional moves.
   void consider(const LayerCandidate& c) {
-    const bool better = (!(c.dz > best_dz + layer_gap)) & ((c.lat2 < lat2) | ((c.lat2 == lat2) & (c.i < surfel)));
-    lat2 = pick(better, c.lat2, lat2);
-    z = pick(better, c.z, z);
-    surfel = better ? c.i : surfel;
+    const std::uint64_t r = rank(c.lat2, c.i, !(c.dz > best_dz + layer_gap));
+    const bool better = r < best;
+    best = better ? r : best;
+    best_rec = better ? c.rec : best_rec;
+  }
+  std::uint32_t surfel() const { return static_cast<std::uint32_t>(best); }  // kNone if none
+  /// The chosen surfel's layer height at p (LayerCandidate::z, the same arithmetic; needs a choice).
+  float z(const Eigen::Vector3f& p) const {
+    return detail::MapImpl::layerZ(best_rec->centre, best_rec->normal, p.x(), p.y());
   }
   /// The SurfacePoint for query pw (p: local).
   SurfacePoint result(const detail::MapImpl& m, const Eigen::Vector3d& pw, const Eigen::Vector3f& p) const {
     SurfacePoint out;
-    if (surfel == SurfacePoint::kNone) return out;
-    out.surfel = surfel;
-    out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), z));
+    if (best == kNoRank) return out;
+    out.surfel = surfel();
+    out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), z(p)));
     out.position.head<2>() = pw.head<2>();
-    out.lateral_m = std::sqrt(lat2);
+    out.lateral_m = std::sqrt(rankDistance2(best));
     out.offset_m = pw.z() - out.position.z();
     return out;
   }
@@ -86,22 +110,22 @@ inline void axial(const Eigen::Vector3f& q, const Eigen::Vector3f& n, float& h, 
 struct NearestAxis {
   Eigen::Vector3f p;
   float r2, half;
-  float rho2 = std::numeric_limits<float>::infinity(), h = 0.f;
+  std::uint64_t best_rank = kNoRank;  // rank(rho2, surfel) of the best so far
   const Record* best = nullptr;
-  std::uint32_t best_id = SurfacePoint::kNone;
-  /// Without branches on the data, as NearestInLayer::consider.
+  /// Without branches on the data: ranks and conditional moves.
   void consider(const Record& rec) {
     float hr, rr;
     axial(p - rec.centre, rec.normal, hr, rr);
-    const bool better = (!((rr > r2) | (std::abs(hr) > half))) & ((rr < rho2) | ((rr == rho2) & (rec.id < best_id)));
-    rho2 = pick(better, rr, rho2);
-    h = pick(better, hr, h);
+    const std::uint64_t r = rank(rr, rec.id, !((rr > r2) | (std::abs(hr) > half)));
+    const bool better = r < best_rank;
+    best_rank = better ? r : best_rank;
     best = better ? &rec : best;
-    best_id = better ? rec.id : best_id;
   }
   SurfacePoint result(const detail::MapImpl& m, const Eigen::Vector3d& pw) const {
     SurfacePoint out;
     if (!best) return out;
+    float h, rho2;
+    axial(p - best->centre, best->normal, h, rho2);  // what consider() computed for it
     out.surfel = best->id;
     out.position =
         m.toWorld(Eigen::Vector3f(p.x(), p.y(), detail::MapImpl::layerZ(best->centre, best->normal, p.x(), p.y())));
@@ -185,13 +209,13 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
   for (std::size_t k = 0; k < nheld; ++k) {  // surfaceNear's candidates: within r_s
     const bool within = !(held_lat[k] > r2);
     cand[count] = LayerCandidate(*held[k], p, held_lat[k]);
-    best_dz = pick(within, std::min(best_dz, cand[count].dz), best_dz);
+    best_dz = std::min(best_dz, pick(within, cand[count].dz, std::numeric_limits<float>::infinity()));
     count += within;
   }
   if (std::isfinite(best_dz)) {
     NearestInLayer layer{best_dz, m.layer_gap};
     for (std::size_t k = 0; k < count; ++k) layer.consider(cand[k]);
-    on.z() = m.toWorld(Eigen::Vector3f(p.x(), p.y(), layer.z)).z();  // layer.result()'s z
+    on.z() = m.toWorld(Eigen::Vector3f(p.x(), p.y(), layer.z(p))).z();  // layer.result()'s z
   }
   NearestAxis axis{m.toLocal(on), r2, m.half_thickness};
   for (std::size_t k = 0; k < nheld; ++k) axis.consider(*held[k]);
