@@ -7,13 +7,16 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
 #include "map/plane_fit.hpp"
 
 using surfel_nav::detail::fitPlanePca;
+using surfel_nav::detail::fitPlaneRansac;
 using surfel_nav::detail::Neighborhood;
 using surfel_nav::detail::Plane;
 
@@ -135,6 +138,132 @@ TEST(PlaneFit, RefusesIdenticalAndCollinearPointsAndSolvesIllPosedOnes) {
   }
   const Plane ring_plane = fitPlanePca(neighborhood(ring));
   EXPECT_LT(std::abs(ring_plane.normal.x()), 1e-3f);  // the ring's normal is across its axis
+}
+
+/// fitPlaneRansac as written before its hypotheses were computed in batches: one hypothesis at a time with
+/// Eigen's cross(), norm() and dot(), every inlier counted; the same generator and refinement.
+Plane ransacOneAtATime(const Neighborhood& nb, const surfel_nav::SurfelMapParams& params, std::uint64_t seed) {
+  const std::size_t n = nb.size();
+  const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
+  std::uint64_t s = seed * 0x2545F4914F6CDD1Dull + 1;
+  const auto below = [&s](std::size_t m) {  // splitmix64
+    std::uint64_t v = (s += 0x9E3779B97F4A7C15ull);
+    v = (v ^ (v >> 30)) * 0xBF58476D1CE4E5B9ull;
+    v = (v ^ (v >> 27)) * 0x94D049BB133111EBull;
+    return static_cast<std::size_t>((v ^ (v >> 31)) % m);
+  };
+  const float thr = static_cast<float>(params.ransac_threshold_m);
+  const double log_fail = std::log(1.0 - params.ransac_confidence);
+  std::size_t best_inliers = 0, needed = static_cast<std::size_t>(params.ransac_max_iterations);
+  Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
+  float best_d = 0.f;
+  for (std::size_t it = 0; it < needed; ++it) {
+    const std::size_t a = below(n), b = below(n), c = below(n);
+    if (a == b || b == c || a == c) continue;
+    const Eigen::Vector3f pa(x[a], y[a], z[a]);
+    Eigen::Vector3f nrm = (Eigen::Vector3f(x[b], y[b], z[b]) - pa).cross(Eigen::Vector3f(x[c], y[c], z[c]) - pa);
+    const float len = nrm.norm();
+    if (!(len > 1e-9f)) continue;
+    nrm /= len;
+    const float d = -nrm.dot(pa);
+    std::size_t inl = 0;
+    for (std::size_t i = 0; i < n; ++i) inl += std::abs(nrm.x() * x[i] + nrm.y() * y[i] + nrm.z() * z[i] + d) <= thr;
+    if (inl <= best_inliers) continue;
+    best_inliers = inl;
+    best_n = nrm;
+    best_d = d;
+    const double w = static_cast<double>(inl) / static_cast<double>(n), p_good = w * w * w;
+    if (p_good >= 1.0 - 1e-12) {
+      needed = it + 1;
+    } else {
+      const double k = log_fail / std::log(1.0 - p_good);
+      if (std::isfinite(k)) needed = std::min<std::size_t>(needed, static_cast<std::size_t>(std::ceil(k)));
+    }
+  }
+  if (best_inliers < 3) return fitPlanePca(nb);
+  std::vector<float> use(n);
+  for (std::size_t i = 0; i < n; ++i)
+    use[i] = std::abs(best_n.x() * x[i] + best_n.y() * y[i] + best_n.z() * z[i] + best_d) <= thr ? 1.f : 0.f;
+  Plane refined = fitPlanePca(nb, use.data());
+  if (!refined.ok) {
+    refined.ok = true;
+    refined.normal = best_n;
+    refined.d = best_d;
+    surfel_nav::detail::orientUp(refined);
+  }
+  return refined;
+}
+
+TEST(PlaneFit, RansacInBatchesFindsTheSamePlaneBitForBitAsOneHypothesisAtATime) {
+  // Neighbourhoods that take RANSAC from one iteration to its cap: a clean plane, a floor with a wall and
+  // clutter, a thin slab's two faces, few points (repeated draws), at tilts up to 60 deg.
+  surfel_nav::SurfelMapParams params;
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::vector<float> scratch;
+  int iterations_capped = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const Eigen::Vector3d n = tilted(60.0 * (k % 7) / 6.0, 37.0 * k);
+    const int count = 4 + static_cast<int>(rng() % 90);
+    std::vector<Eigen::Vector3f> pts = patch(n, 0.6, 0.6, 0.02 * (k % 3), count, rng);
+    if (k % 2 == 0) {  // ground on a 0.1 m grid (a gridded or voxelised cloud), seen from a surfel 0.6 m round
+      pts.clear();
+      std::normal_distribution<double> noise(0.0, 0.02);
+      const double ox = 0.1 * unit(rng), oy = 0.1 * unit(rng);
+      for (int i = -6; i <= 6; ++i)
+        for (int j = -6; j <= 6; ++j) {
+          const double px = 0.1 * i + ox, py = 0.1 * j + oy;
+          if (px * px + py * py > 0.36) continue;
+          pts.emplace_back(static_cast<float>(px), static_cast<float>(py),
+                           static_cast<float>(0.2 * px - 0.1 * py + 0.05 * std::sin(7.0 * px) + noise(rng)));
+        }
+    }
+    const int outliers = static_cast<int>(rng() % (count + 1)) * (k % 4) / 4;
+    for (int i = 0; i < outliers; ++i) {
+      if (k % 5 == 0)  // the face beneath, 0.25 m down
+        pts.push_back((pts[static_cast<std::size_t>(i) % pts.size()].cast<double>() - 0.25 * n).cast<float>());
+      else if (k % 5 == 1)  // a wall
+        pts.push_back(Eigen::Vector3f(0.3f, static_cast<float>(0.6 * unit(rng)), static_cast<float>(0.6 * unit(rng))));
+      else
+        pts.push_back(Eigen::Vector3d(0.6 * unit(rng), 0.6 * unit(rng), 0.6 * unit(rng)).cast<float>());
+    }
+    const Neighborhood nb = neighborhood(pts);
+    const Plane got = fitPlaneRansac(nb, params, static_cast<std::uint64_t>(k), scratch);
+    const Plane want = ransacOneAtATime(nb, params, static_cast<std::uint64_t>(k));
+    ASSERT_EQ(got.ok, want.ok) << k;
+    ASSERT_EQ(got.normal, want.normal) << k << ": " << got.normal.transpose() << " vs " << want.normal.transpose();
+    ASSERT_EQ(got.d, want.d) << k;
+    iterations_capped += outliers > count / 2;
+  }
+  EXPECT_GT(iterations_capped, 100);
+}
+
+TEST(PlaneFit, RansacHypothesesAreEigensCrossNormAndDotBitForBit) {
+  // planeThrough (the batched RANSAC's per-lane arithmetic) against Eigen's cross(), norm() and dot(), whose
+  // sums of three terms pair the last two first: random triples, triples of a 0.1 m grid (gridded clouds) and
+  // nearly collinear ones.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> unit(-0.6f, 0.6f);
+  int compared = 0;
+  for (int k = 0; k < 300000; ++k) {
+    Eigen::Vector3f p[3];
+    for (Eigen::Vector3f& q : p) {
+      q = Eigen::Vector3f(unit(rng), unit(rng), 0.2f * unit(rng));
+      if (k % 3 == 1) q.head<2>() = (q.head<2>() * 10.f).array().round().matrix() * 0.1f;
+    }
+    if (k % 3 == 2) p[2] = p[0] + 0.5f * (p[1] - p[0]) + Eigen::Vector3f(1e-4f * unit(rng), 0.f, 0.f);
+    Eigen::Vector3f n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const float len = n.norm();
+    if (!(len > 1e-9f)) continue;
+    n /= len;
+    const float d = -n.dot(p[0]);
+    float nx, ny, nz, dd;
+    ASSERT_EQ(surfel_nav::detail::planeThrough(p[0], p[1], p[2], nx, ny, nz, dd), len) << k;
+    ASSERT_EQ(Eigen::Vector3f(nx, ny, nz), n) << k;
+    ASSERT_EQ(dd, d) << k;
+    ++compared;
+  }
+  EXPECT_GT(compared, 290000);
 }
 
 }  // namespace

@@ -168,28 +168,37 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
   float best_d = 0.f;
   const std::size_t max_it = static_cast<std::size_t>(params.ransac_max_iterations);
   std::size_t needed = max_it;
-  for (std::size_t it = 0; it < needed; ++it) {
-    const std::size_t a = rng.below(n), b = rng.below(n), c = rng.below(n);
-    if (a == b || b == c || a == c) continue;
-    const Eigen::Vector3f pa(x[a], y[a], z[a]);
-    Eigen::Vector3f nrm = (Eigen::Vector3f(x[b], y[b], z[b]) - pa).cross(Eigen::Vector3f(x[c], y[c], z[c]) - pa);
-    const float len = nrm.norm();
-    if (!(len > 1e-9f)) continue;
-    nrm /= len;
-    const float nx = nrm.x(), ny = nrm.y(), nz = nrm.z(), d = -nrm.dot(pa);
-    const std::uint32_t inl = countInliers(x, y, z, n, nx, ny, nz, d, thr, static_cast<std::uint32_t>(best_inliers));
-    if (inl > best_inliers) {
-      best_inliers = inl;
-      best_n = nrm;
-      best_d = d;
-      // Adaptive stop: iterations that find an all-inlier triple with the requested confidence.
-      const double w = static_cast<double>(inl) / static_cast<double>(n);
-      const double p_good = w * w * w;
-      if (p_good >= 1.0 - 1e-12) {
-        needed = it + 1;
-      } else {
-        const double k = log_fail / std::log(1.0 - p_good);
-        if (std::isfinite(k)) needed = std::min<std::size_t>(needed, static_cast<std::size_t>(std::ceil(k)));
+  // Hypotheses kBatch at a time: their triples drawn in the same order, their planes computed side by side
+  // (each with the same arithmetic as alone: the same planes), then counted one after the other. A plane's
+  // chain (cross product, square root, division) is long and the counting short, so one at a time the core
+  // mostly waits on it. The draws past the last iteration are not used.
+  constexpr std::size_t kBatch = 4;
+  for (std::size_t it = 0; it < needed; it += kBatch) {
+    float hx[kBatch], hy[kBatch], hz[kBatch], hd[kBatch];
+    bool usable[kBatch];
+    for (std::size_t k = 0; k < kBatch; ++k) {
+      const std::size_t a = rng.below(n), b = rng.below(n), c = rng.below(n);
+      const Eigen::Vector3f pa(x[a], y[a], z[a]);
+      const float len = planeThrough(pa, {x[b], y[b], z[b]}, {x[c], y[c], z[c]}, hx[k], hy[k], hz[k], hd[k]);
+      usable[k] = !(a == b || b == c || a == c) && len > 1e-9f;
+    }
+    for (std::size_t k = 0; k < kBatch && it + k < needed; ++k) {
+      if (!usable[k]) continue;
+      const std::uint32_t inl =
+          countInliers(x, y, z, n, hx[k], hy[k], hz[k], hd[k], thr, static_cast<std::uint32_t>(best_inliers));
+      if (inl > best_inliers) {
+        best_inliers = inl;
+        best_n = Eigen::Vector3f(hx[k], hy[k], hz[k]);
+        best_d = hd[k];
+        // Adaptive stop: iterations that find an all-inlier triple with the requested confidence.
+        const double w = static_cast<double>(inl) / static_cast<double>(n);
+        const double p_good = w * w * w;
+        if (p_good >= 1.0 - 1e-12) {
+          needed = it + k + 1;
+        } else {
+          const double q = log_fail / std::log(1.0 - p_good);
+          if (std::isfinite(q)) needed = std::min<std::size_t>(needed, static_cast<std::size_t>(std::ceil(q)));
+        }
       }
     }
   }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -91,6 +92,24 @@ struct Neighborhood {
     }
   }
 };
+
+/// RANSAC's hypothesis, the plane through a, b, c: n = (b - a) x (c - a) / |(b - a) x (c - a)|, d = -n.a, with
+/// the arithmetic of Eigen's cross(), norm() and dot() on 3-vectors (whose unrolled sums pair the last two terms
+/// first). Returns the cross product's length (n is not finite when it is 0).
+inline float planeThrough(const Eigen::Vector3f& a, const Eigen::Vector3f& b, const Eigen::Vector3f& c, float& nx,
+                          float& ny, float& nz, float& d) {
+  const float ux = b.x() - a.x(), uy = b.y() - a.y(), uz = b.z() - a.z();
+  const float vx = c.x() - a.x(), vy = c.y() - a.y(), vz = c.z() - a.z();
+  nx = uy * vz - uz * vy;
+  ny = uz * vx - ux * vz;
+  nz = ux * vy - uy * vx;
+  const float len = std::sqrt(nx * nx + (ny * ny + nz * nz));
+  nx /= len;
+  ny /= len;
+  nz /= len;
+  d = -(nx * a.x() + (ny * a.y() + nz * a.z()));
+  return len;
+}
 
 /// Least squares (PCA) plane of the points i for which use[i] != 0 (all when `use` is null).
 Plane fitPlanePca(const Neighborhood& nb, const float* use = nullptr);
