@@ -303,10 +303,13 @@ int main(int argc, char** argv) {
   app.allow_extras();
   CLI11_PARSE(app, argc, argv);
 
-  // Google Benchmark's own arguments: ours translated, --benchmark_* passed through.
+  // Google Benchmark's own arguments: ours translated, --benchmark_* passed through. The repetitions of all
+  // benchmarks run in random interleaved order, so that a ratio of two medians (surfel_nav's and a reference's)
+  // compares times taken across the same stretch of a shared machine's load, not one after the other.
   std::vector<std::string> gargs = {argv[0], "--benchmark_repetitions=" + std::to_string(repetitions),
                                     "--benchmark_min_time=" + std::to_string(min_time),
-                                    "--benchmark_report_aggregates_only=true"};
+                                    "--benchmark_report_aggregates_only=true",
+                                    "--benchmark_enable_random_interleaving=true"};
   const std::string gbench_json = json_path.empty() ? std::string() : json_path + ".gbench.json";
   if (!gbench_json.empty()) {
     gargs.push_back("--benchmark_out=" + gbench_json);
