@@ -172,17 +172,19 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
   // (each with the same arithmetic as alone: the same planes), then counted one after the other. A plane's
   // chain (cross product, square root, division) is long and the counting short, so one at a time the core
   // mostly waits on it. The draws past the last iteration are not used.
+  // The first hypothesis alone: on a clean surface it is all inliers and needs one or two more, which a batch
+  // of four would draw and compute in vain (each draw a 64-bit division).
   constexpr std::size_t kBatch = 4;
-  for (std::size_t it = 0; it < needed; it += kBatch) {
+  for (std::size_t it = 0, batch = 1; it < needed; it += batch, batch = std::min(kBatch, needed - it)) {
     float hx[kBatch], hy[kBatch], hz[kBatch], hd[kBatch];
     bool usable[kBatch];
-    for (std::size_t k = 0; k < kBatch; ++k) {
+    for (std::size_t k = 0; k < batch; ++k) {
       const std::size_t a = rng.below(n), b = rng.below(n), c = rng.below(n);
       const Eigen::Vector3f pa(x[a], y[a], z[a]);
       const float len = planeThrough(pa, {x[b], y[b], z[b]}, {x[c], y[c], z[c]}, hx[k], hy[k], hz[k], hd[k]);
       usable[k] = !(a == b || b == c || a == c) && len > 1e-9f;
     }
-    for (std::size_t k = 0; k < kBatch && it + k < needed; ++k) {
+    for (std::size_t k = 0; k < batch && it + k < needed; ++k) {
       if (!usable[k]) continue;
       const std::uint32_t inl =
           countInliers(x, y, z, n, hx[k], hy[k], hz[k], hd[k], thr, static_cast<std::uint32_t>(best_inliers));
