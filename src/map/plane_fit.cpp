@@ -168,12 +168,12 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
   float best_d = 0.f;
   const std::size_t max_it = static_cast<std::size_t>(params.ransac_max_iterations);
   std::size_t needed = max_it;
-  // Hypotheses kBatch at a time: their triples drawn in the same order, their planes computed side by side
-  // (each with the same arithmetic as alone: the same planes), then counted one after the other. A plane's
+  // Hypotheses up to kBatch at a time: their triples drawn in the same order, their planes computed side by
+  // side (each with the same arithmetic as alone: the same planes), then counted one after the other. A plane's
   // chain (cross product, square root, division) is long and the counting short, so one at a time the core
-  // mostly waits on it. The draws past the last iteration are not used.
-  // The first hypothesis alone: on a clean surface it is all inliers and needs one or two more, which a batch
-  // of four would draw and compute in vain (each draw a 64-bit division).
+  // mostly waits on it. The draws past the last iteration are not used. The first hypothesis goes alone: on a
+  // clean surface it is all inliers and needs one or two more, which a batch of four would draw (each draw a
+  // 64-bit division) and compute in vain.
   constexpr std::size_t kBatch = 4;
   for (std::size_t it = 0, batch = 1; it < needed; it += batch, batch = std::min(kBatch, needed - it)) {
     float hx[kBatch], hy[kBatch], hz[kBatch], hd[kBatch];

@@ -56,12 +56,10 @@ inline float rankDistance2(std::uint64_t r) {
 /// layer's height at p's x, y.
 struct LayerCandidate {
   const Record* rec;
-  std::uint32_t i;
   float lat2, z, dz;
   LayerCandidate() = default;
   LayerCandidate(const Record& rec_, const Eigen::Vector3f& p, float lat2_)
       : rec(&rec_),
-        i(rec_.id),
         lat2(lat2_),
         z(detail::MapImpl::layerZ(rec_.centre, rec_.normal, p.x(), p.y())),
         dz(std::abs(z - p.z())) {}
@@ -75,7 +73,7 @@ struct NearestInLayer {
   const Record* best_rec = nullptr;
   /// Without branches on the data: ranks and conditional moves.
   void consider(const LayerCandidate& c) {
-    const std::uint64_t r = rank(c.lat2, c.i, !(c.dz > best_dz + layer_gap));
+    const std::uint64_t r = rank(c.lat2, c.rec->id, !(c.dz > best_dz + layer_gap));
     const bool better = r < best;
     best = better ? r : best;
     best_rec = better ? c.rec : best_rec;
