@@ -195,13 +195,14 @@ Plane ransacOneAtATime(const Neighborhood& nb, const surfel_nav::SurfelMapParams
 }
 
 TEST(PlaneFit, RansacInBatchesFindsTheSamePlaneBitForBitAsOneHypothesisAtATime) {
-  // Neighbourhoods that take RANSAC from one iteration to its cap: a clean plane, a floor with a wall and
-  // clutter, a thin slab's two faces, few points (repeated draws), at tilts up to 60 deg.
+  // Neighbourhoods that take RANSAC from one iteration to its cap: a clean plane at tilts up to 60 deg, ground
+  // on a 0.1 m grid, either with a thin slab's other face, a wall or clutter added, and few points (repeated
+  // draws).
   surfel_nav::SurfelMapParams params;
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::vector<float> scratch;
-  int iterations_capped = 0;
+  int mostly_outliers = 0;
   for (int k = 0; k < 5000; ++k) {
     const Eigen::Vector3d n = tilted(60.0 * (k % 7) / 6.0, 37.0 * k);
     const int count = 4 + static_cast<int>(rng() % 90);
@@ -233,9 +234,9 @@ TEST(PlaneFit, RansacInBatchesFindsTheSamePlaneBitForBitAsOneHypothesisAtATime) 
     ASSERT_EQ(got.ok, want.ok) << k;
     ASSERT_EQ(got.normal, want.normal) << k << ": " << got.normal.transpose() << " vs " << want.normal.transpose();
     ASSERT_EQ(got.d, want.d) << k;
-    iterations_capped += outliers > count / 2;
+    mostly_outliers += outliers > count / 2;
   }
-  EXPECT_GT(iterations_capped, 100);
+  EXPECT_GT(mostly_outliers, 100);
 }
 
 TEST(PlaneFit, RansacHypothesesAreEigensCrossNormAndDotBitForBit) {
