@@ -37,6 +37,12 @@ surfel_nav_test(test_plane_fit test_plane_fit.cpp ${PROJECT_SOURCE_DIR}/src/map/
 target_include_directories(test_plane_fit PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_plane_fit PRIVATE OpenMP::OpenMP_CXX)
 surfel_nav_test(test_surface_layers test_surface_layers.cpp)
+# White-box: the layer rules (a private header), compiled in.
+surfel_nav_test(test_layer_rules test_layer_rules.cpp ${PROJECT_SOURCE_DIR}/src/map/surface_layers.cpp
+  ${PROJECT_SOURCE_DIR}/src/map/plane_fit.cpp ${PROJECT_SOURCE_DIR}/src/map/column_grid.cpp
+  ${PROJECT_SOURCE_DIR}/src/map/large_buffer.cpp)
+target_include_directories(test_layer_rules PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_layer_rules PRIVATE OpenMP::OpenMP_CXX)
 surfel_nav_test(test_bad_input test_bad_input.cpp)
 surfel_nav_test(test_cloud_readers test_cloud_readers.cpp)
 # The scenes' geometry, the public voxel filter / z quantisation, and surfel_nav_scene --voxel / --quantize-z.

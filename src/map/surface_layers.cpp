@@ -176,6 +176,14 @@ bool GappedColumns::near(float x, float y) const {
   return (near_[static_cast<std::size_t>(iy) * grid_.nx() + ix] >> (hx + 2 * hy) & 1u) != 0;
 }
 
+namespace {
+/// Bit q of the quadrants around the centre that (x, y) touches (on an axis: both sides).
+unsigned quadrantsOf(float x, float y) {
+  return (x >= 0.f && y >= 0.f ? 1u : 0u) | (x <= 0.f && y >= 0.f ? 2u : 0u) | (x <= 0.f && y <= 0.f ? 4u : 0u) |
+         (x >= 0.f && y <= 0.f ? 8u : 0u);
+}
+}  // namespace
+
 float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Eigen::Vector3f& normal, float radius,
                       float gap, float search, LayerScratch& s) {
   // Steep faces (over 60 deg) have no "above": their tilt already rules them out.
@@ -185,11 +193,6 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
   // above c. Columns are z-sorted: open ground costs one comparison per column.
   const float lift = (gap - radius * normal.head<2>().norm()) / normal.z();
   const float zlo = c.z() - gap - radius, zhi = c.z() + search + radius, r2 = radius * radius;
-  // The quadrants in which some point lies more than `gap` above c: a ceiling needs all four (below).
-  const auto quadrant = [](float qx, float qy) {  // bits of the quadrants (qx, qy) touches (axes: both)
-    return (qx >= 0.f && qy >= 0.f ? 1u : 0u) | (qx <= 0.f && qy >= 0.f ? 2u : 0u) |
-           (qx <= 0.f && qy <= 0.f ? 4u : 0u) | (qx >= 0.f && qy <= 0.f ? 8u : 0u);
-  };
   // One pass over the columns gathers the points and tells whether every quadrant has one more than `gap`
   // above c (without, there is no ceiling: sloping or open ground).
   unsigned high = 0;
@@ -201,12 +204,48 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
       if (qx * qx + qy * qy > r2) continue;
       const float h = normal.x() * qx + normal.y() * qy + normal.z() * (pz[k] - c.z());
       if (!(h >= -gap && h <= search)) continue;
-      if (h > gap) high |= quadrant(qx, qy);
+      if (h > gap) high |= quadrantsOf(qx, qy);  // a ceiling needs all four (below)
       s.above.push_back({h, qx, qy});
     }
   });
   if (high != 15u) return search;
-  auto& a = s.above;
+  return lowestCeiling(s.above, gap, search, s);
+}
+
+float lowestCeiling(std::vector<LayerScratch::Point>& a, float gap, float search, LayerScratch& s) {
+  // Bins of a third of the gap from -gap: a bin spans gap / 3 plus rounding, so steps within one are <= gap.
+  constexpr std::size_t kMaxBins = 1024;
+  const float width = gap / 3.f, inv = 1.f / width;
+  const float span = (search + gap) * inv;
+  if (a.size() > 32 && span >= 0.f && span < static_cast<float>(kMaxBins - 1)) {
+    const std::size_t bins = static_cast<std::size_t>(span) + 1;
+    s.bins.assign(bins, {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0u});
+    for (const LayerScratch::Point& p : a) {  // floor((h + gap) / width), monotone in h: bins in h order
+      const float g = (p.h + gap) * inv;
+      LayerScratch::HeightBin& b = s.bins[std::min(bins - 1, static_cast<std::size_t>(std::max(g, 0.f)))];
+      b.lo = p.h < b.lo ? p.h : b.lo;
+      b.hi = p.h > b.hi ? p.h : b.hi;
+      b.quadrants |= quadrantsOf(p.x, p.y);
+    }
+    bool started = false, first_run = true;
+    float last = 0.f, run_lo = 0.f;
+    unsigned run_quadrants = 0;
+    for (const LayerScratch::HeightBin& b : s.bins) {
+      if (!(b.lo <= b.hi)) continue;       // empty
+      if (started && b.lo - last > gap) {  // a run ends: the one before is a ceiling, or the next may be
+        if (!first_run && run_lo > gap && run_quadrants == 15u) return run_lo;
+        first_run = false;
+        run_lo = b.lo;
+        run_quadrants = 0;
+      } else if (!started) {
+        run_lo = b.lo;
+      }
+      started = true;
+      run_quadrants |= b.quadrants;
+      last = b.hi;
+    }
+    return !first_run && run_lo > gap && run_quadrants == 15u ? run_lo : search;
+  }
   const auto lower = [](const LayerScratch::Point& u, const LayerScratch::Point& v) { return u.h < v.h; };
   if (a.size() > 32) {
     std::sort(a.begin(), a.end(), lower);
@@ -226,7 +265,7 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
     std::size_t e = b + 1;
     while (e < a.size() && a[e].h - a[e - 1].h <= gap) ++e;
     unsigned quadrants = 0;
-    for (std::size_t j = b; j < e; ++j) quadrants |= quadrant(a[j].x, a[j].y);
+    for (std::size_t j = b; j < e; ++j) quadrants |= quadrantsOf(a[j].x, a[j].y);
     if (a[b].h > gap && quadrants == 15u) return a[b].h;
     b = e - 1;
   }

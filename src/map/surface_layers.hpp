@@ -21,6 +21,11 @@ struct LayerScratch {
     float h, x, y;  ///< height along the normal above the centre, horizontal offset from it
   };
   std::vector<Point> above;
+  struct HeightBin {
+    float lo, hi;        ///< the lowest and highest h in the bin
+    unsigned quadrants;  ///< the quadrants its points touch (lowestCeiling)
+  };
+  std::vector<HeightBin> bins;
   Neighborhood wide;          ///< fitOnLattice's neighbourhood
   std::vector<float> taper;   ///< its points' weights by horizontal distance
   std::vector<float> weight;  ///< taper x (within the pass's band): the last fit's
@@ -59,6 +64,14 @@ private:
   const ColumnGrid& grid_;
   std::vector<std::uint8_t> near_;  ///< per column, per half of its cell in x and y: a gapped column near
 };
+
+/// measureHeadroom's rule on the points `a` (h in [-gap, search], x and y round the centre): sorted by h, the
+/// runs with steps <= gap; the first run after the lowest that starts more than `gap` up and has points in
+/// all four quadrants is the ceiling: its lowest h, or `search` for none. The points' order does not matter.
+/// Without sorting: in bins of h a third of gap wide (by h, in order; within one every step is <= gap),
+/// the runs split only between bins, where the step is the next bin's lowest h minus the last one's highest,
+/// the same difference the sorted points have there. Sorts where the bins would be too many for the range.
+float lowestCeiling(std::vector<LayerScratch::Point>& a, float gap, float search, LayerScratch& scratch);
 
 /// Free height above the surfel centre c (local frame) on `plane`'s orientation: the points of `grid` within
 /// `radius` of c horizontally are sorted by height along the normal above c; the surface's own points are the

@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Copyright (c) 2026, the surfel_nav developers
+// White-box test of the layer rules (src/map/surface_layers.hpp, compiled in): the ceiling rule of
+// measureHeadroom finds its runs of heights in bins instead of sorting them; it must give the sorted rule's
+// answer, bit for bit, on every kind of column: open ground, a slab overhead, a step's upper level (on one side
+// only), stacked decks, and heights whose steps fall on the gap itself.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "map/surface_layers.hpp"
+
+using surfel_nav::detail::LayerScratch;
+using surfel_nav::detail::lowestCeiling;
+
+namespace {
+
+unsigned quadrantsOf(float x, float y) {
+  return (x >= 0.f && y >= 0.f ? 1u : 0u) | (x <= 0.f && y >= 0.f ? 2u : 0u) | (x <= 0.f && y <= 0.f ? 4u : 0u) |
+         (x >= 0.f && y <= 0.f ? 8u : 0u);
+}
+
+/// The rule as measureHeadroom stated it before the bins: sort by h, split at steps > gap, the first run after
+/// the lowest that starts above `gap` with points in all four quadrants.
+float sortedCeiling(std::vector<LayerScratch::Point> a, float gap, float search) {
+  std::sort(a.begin(), a.end(), [](const LayerScratch::Point& u, const LayerScratch::Point& v) { return u.h < v.h; });
+  for (std::size_t b = 1; b < a.size(); ++b) {
+    if (!(a[b].h - a[b - 1].h > gap)) continue;
+    std::size_t e = b + 1;
+    while (e < a.size() && a[e].h - a[e - 1].h <= gap) ++e;
+    unsigned quadrants = 0;
+    for (std::size_t j = b; j < e; ++j) quadrants |= quadrantsOf(a[j].x, a[j].y);
+    if (a[b].h > gap && quadrants == 15u) return a[b].h;
+    b = e - 1;
+  }
+  return search;
+}
+
+}  // namespace
+
+TEST(LayerRules, CeilingFromBinsIsTheSortedRulesCeilingBitForBit) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> unit(-1.f, 1.f);
+  LayerScratch scratch;
+  int ceilings = 0, open = 0, on_the_gap = 0, sorted_path = 0;
+  for (int k = 0; k < 20000; ++k) {
+    // The tools' gap (layer_gap_m 0.08, plus a height quantum on gridded clouds: 0.18), one whose lattice steps
+    // subtract exactly (0.125), and a tiny one (too many bins: the sorting path).
+    const float gap = k % 50 == 0 ? 1e-4f : (k % 3 == 0 ? 0.08f : (k % 3 == 1 ? 0.125f : 0.18f));
+    const float search = 2.0f, radius = 0.3f;
+    std::vector<LayerScratch::Point> pts;
+    const auto add = [&](float h, float x, float y) {
+      if (h >= -gap && h <= search) pts.push_back({h, x, y});
+    };
+    const auto around = [&] { return std::pair<float, float>(radius * unit(rng), radius * unit(rng)); };
+    // The surface itself: rough ground within the gap round 0.
+    const int ground = 4 + static_cast<int>(rng() % 60);
+    for (int i = 0; i < ground; ++i) {
+      const auto [x, y] = around();
+      add(0.5f * gap * unit(rng), x, y);
+    }
+    // Up to three levels above: a slab over the centre (all quadrants), a step's upper level (x > 0 only), or
+    // levels on a lattice of step `gap` (steps of the gap itself, the rule's boundary: no split).
+    const int levels = static_cast<int>(rng() % 4);
+    for (int l = 0; l < levels; ++l) {
+      const int kind = static_cast<int>(rng() % 3);
+      const float base = 0.05f + 1.9f * 0.5f * (1.f + unit(rng));
+      const int count = 1 + static_cast<int>(rng() % 40);
+      for (int i = 0; i < count; ++i) {
+        auto [x, y] = around();
+        if (kind == 1) x = std::abs(x);
+        const float h = kind == 2 ? gap * static_cast<float>(static_cast<int>(base / gap) + i % 4)
+                                  : base + 0.02f * unit(rng);
+        add(h, x, y);
+      }
+    }
+    std::shuffle(pts.begin(), pts.end(), rng);
+    const float want = sortedCeiling(pts, gap, search);
+    const float got = lowestCeiling(pts, gap, search, scratch);
+    ASSERT_EQ(got, want) << "trial " << k << ", " << pts.size() << " points, gap " << gap;
+    (want < search ? ceilings : open)++;
+    sorted_path += pts.size() <= 32 || gap < 1e-3f;
+    std::vector<float> h;
+    for (const auto& p : pts) h.push_back(p.h);
+    std::sort(h.begin(), h.end());
+    for (std::size_t i = 1; i < h.size(); ++i) on_the_gap += h[i] - h[i - 1] == gap;
+  }
+  // Every outcome was met, on both paths, and steps of exactly the gap (no split) occurred.
+  EXPECT_GT(ceilings, 2000);
+  EXPECT_GT(open, 2000);
+  EXPECT_GT(sorted_path, 1000);
+  EXPECT_GT(20000 - sorted_path, 5000);
+  EXPECT_GT(on_the_gap, 100);
+}
