@@ -1,14 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
 // White-box test of the layer rules (src/map/surface_layers.hpp, compiled in): the ceiling rule of
-// measureHeadroom finds its runs of heights in bins instead of sorting them; it must give the sorted rule's
-// answer, bit for bit, on every kind of column: open ground, a slab overhead, a step's upper level (on one side
-// only), stacked decks, and heights whose steps fall on the gap itself.
+// measureHeadroom and dropLowerLayers' rule per column find their runs of heights in bins instead of sorting
+// them; they must give the sorted rules' answers, bit for bit, on every kind of column: open ground, a slab
+// overhead or underneath, a step's upper level (on one side only), stacked decks, and heights whose steps fall
+// on the gap itself.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -16,6 +18,7 @@
 
 using surfel_nav::detail::LayerScratch;
 using surfel_nav::detail::lowestCeiling;
+using surfel_nav::detail::surfaceClusterBottom;
 
 namespace {
 
@@ -38,6 +41,26 @@ float sortedCeiling(std::vector<LayerScratch::Point> a, float gap, float search)
     b = e - 1;
   }
   return search;
+}
+
+/// dropLowerLayers' rule as it was stated before the bins: the column's distances sorted top down, clusters
+/// split at steps > gap, the one nearest `own` (ties: the upper) is the surface's; its lowest distance.
+float sortedClusterBottom(std::vector<float> d, float own, float gap, bool* tie) {
+  std::sort(d.begin(), d.end(), [](float a, float b) { return a > b; });
+  float best = std::numeric_limits<float>::infinity(), cut = -std::numeric_limits<float>::infinity();
+  std::size_t first = 0;
+  for (std::size_t j = 1; j <= d.size(); ++j) {
+    if (j < d.size() && d[j - 1] - d[j] <= gap) continue;
+    const float top = d[first], bottom = d[j - 1];
+    const float off = own > top ? own - top : (own < bottom ? bottom - own : 0.f);
+    *tie = *tie || off == best;
+    if (off < best) {
+      best = off;
+      cut = bottom;
+    }
+    first = j;
+  }
+  return cut;
 }
 
 }  // namespace
@@ -73,8 +96,8 @@ TEST(LayerRules, CeilingFromBinsIsTheSortedRulesCeilingBitForBit) {
       for (int i = 0; i < count; ++i) {
         auto [x, y] = around();
         if (kind == 1) x = std::abs(x);
-        const float h = kind == 2 ? gap * static_cast<float>(static_cast<int>(base / gap) + i % 4)
-                                  : base + 0.02f * unit(rng);
+        const float h =
+            kind == 2 ? gap * static_cast<float>(static_cast<int>(base / gap) + i % 4) : base + 0.02f * unit(rng);
         add(h, x, y);
       }
     }
@@ -95,4 +118,53 @@ TEST(LayerRules, CeilingFromBinsIsTheSortedRulesCeilingBitForBit) {
   EXPECT_GT(sorted_path, 1000);
   EXPECT_GT(20000 - sorted_path, 5000);
   EXPECT_GT(on_the_gap, 100);
+}
+
+TEST(LayerRules, SurfaceClusterFromBinsIsTheSortedRulesClusterBitForBit) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<float> unit(-1.f, 1.f);
+  LayerScratch scratch;
+  int below_dropped = 0, lowest_kept = 0, sorted_path = 0, on_the_gap = 0, ties = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const float gap = k % 50 == 0 ? 1e-4f : (k % 3 == 0 ? 0.08f : (k % 3 == 1 ? 0.125f : 0.18f));
+    // One column's signed distances to a surfel's plane: its own surface round `own`, and up to three other
+    // layers (a slab's other face 0.2-0.4 m down, the road under a deck, a kerb's top), some on a lattice of
+    // step `gap` (steps of the gap itself: no split) and some exactly as far above `own` as others below (ties).
+    std::vector<float> d;
+    // Some columns hold none of the surface (at the neighbourhood's rim): then two layers can be equally near.
+    const float own = k % 4 == 0 ? 0.f : 0.1f * unit(rng);
+    const int surface = k % 3 == 0 ? 0 : 1 + static_cast<int>(rng() % 20);
+    for (int i = 0; i < surface; ++i) d.push_back(own + 0.3f * gap * unit(rng));
+    const int layers = static_cast<int>(rng() % 4);
+    for (int l = 0; l < layers; ++l) {
+      const int kind = static_cast<int>(rng() % 3);
+      const float at = own + 2.5f * unit(rng);
+      const int count = 1 + static_cast<int>(rng() % 30);
+      for (int i = 0; i < count; ++i) {
+        if (kind == 0)
+          d.push_back(at + 0.02f * unit(rng));
+        else if (kind == 1)
+          d.push_back(gap * static_cast<float>(static_cast<int>(at / gap) + i % 4));
+        else
+          d.push_back(i % 2 ? own + std::abs(at - own) : own - std::abs(at - own));
+      }
+    }
+    while (d.size() < 2) d.push_back(own - 1.f + 0.01f * static_cast<float>(d.size()));
+    std::shuffle(d.begin(), d.end(), rng);
+    const float lo = *std::min_element(d.begin(), d.end()), hi = *std::max_element(d.begin(), d.end());
+    bool tie = false;
+    const float want = sortedClusterBottom(d, own, gap, &tie);
+    const float got = surfaceClusterBottom(d.data(), d.size(), lo, hi, own, gap, scratch);
+    ASSERT_EQ(got, want) << "trial " << k << ", " << d.size() << " distances, gap " << gap;
+    (want > lo ? below_dropped : lowest_kept)++;
+    sorted_path += (hi - lo) * (3.f / gap) >= 1023.f;
+    std::sort(d.begin(), d.end());
+    for (std::size_t i = 1; i < d.size(); ++i) on_the_gap += d[i] - d[i - 1] == gap;
+    ties += tie;
+  }
+  EXPECT_GT(below_dropped, 2000);
+  EXPECT_GT(lowest_kept, 2000);
+  EXPECT_GT(sorted_path, 100);
+  EXPECT_GT(on_the_gap, 100);
+  EXPECT_GT(ties, 200);
 }

@@ -25,7 +25,65 @@ bool hasEmptyBin(const float* b, const float* e, float lo, float hi, float gap) 
   return mask != full;
 }
 
+/// Bins of a third of the gap at most per column (dropLowerLayers) or range of heights (lowestCeiling); taller
+/// ones are sorted.
+constexpr std::size_t kMaxDistanceBins = 1024;
+
 }  // namespace
+
+float surfaceClusterBottom(const float* dist, std::size_t m, float lo, float hi, float own, float gap,
+                           LayerScratch& s) {
+  float best = std::numeric_limits<float>::infinity(), cut = -std::numeric_limits<float>::infinity();
+  const auto consider = [&](float top, float bottom) {
+    const float off = own > top ? own - top : (own < bottom ? bottom - own : 0.f);
+    if (off < best) {  // strict: of two equally near clusters the upper one is the surface
+      best = off;
+      cut = bottom;
+    }
+  };
+  const float inv = 3.f / gap, span = (hi - lo) * inv;
+  if (span < static_cast<float>(kMaxDistanceBins - 1)) {
+    // In bins a third of the gap wide (in order of distance; within one every step is <= gap), a cluster
+    // ends only where the next bin's highest distance is more than `gap` below the last one's lowest: the
+    // difference the sorted distances have there. No sorting.
+    const std::size_t bins = static_cast<std::size_t>(span) + 1;
+    s.bins.assign(bins, {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0u});
+    for (std::size_t i = 0; i < m; ++i) {
+      LayerScratch::HeightBin& bin = s.bins[std::min(bins - 1, static_cast<std::size_t>((dist[i] - lo) * inv))];
+      bin.lo = dist[i] < bin.lo ? dist[i] : bin.lo;
+      bin.hi = dist[i] > bin.hi ? dist[i] : bin.hi;
+    }
+    float top = hi, bottom = hi;
+    for (std::size_t j = bins; j-- > 0;) {
+      const LayerScratch::HeightBin& bin = s.bins[j];
+      if (!(bin.lo <= bin.hi)) continue;  // empty
+      if (bottom - bin.hi > gap) {
+        consider(top, bottom);
+        top = bin.hi;
+      }
+      bottom = bin.lo;
+    }
+    consider(top, bottom);
+  } else {
+    // The column is z-sorted, so its distances are nearly sorted too: insertion sort, top down, in about
+    // linear time.
+    s.sorted.resize(m);
+    float* sorted = s.sorted.data();
+    for (std::size_t i = 0; i < m; ++i) {
+      const float v = dist[m - 1 - i];
+      std::size_t j = i;
+      for (; j > 0 && sorted[j - 1] < v; --j) sorted[j] = sorted[j - 1];
+      sorted[j] = v;
+    }
+    std::size_t first = 0;
+    for (std::size_t j = 1; j <= m; ++j) {
+      if (j < m && s.sorted[j - 1] - s.sorted[j] <= gap) continue;
+      consider(s.sorted[first], s.sorted[j - 1]);
+      first = j;
+    }
+  }
+  return cut;
+}
 
 LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float inlier_band, LayerScratch& s) {
   LayerDrop r;
@@ -63,31 +121,7 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
     }
     if (hi - lo <= gap || !(lo < own - gap)) continue;            // one cluster, or nothing a gap below the centre
     if (!hasEmptyBin(dist + b, dist + e, lo, hi, gap)) continue;  // no gap wider than `gap`: one cluster
-    // The column's distances, top down; clusters split at gaps wider than `gap`; the surface's is the
-    // nearest to `own`, and everything below its lowest point goes.
-    // The column is z-sorted, so its distances are nearly sorted too: insertion sort, top down, in about
-    // linear time.
-    s.sorted.resize(e - b);
-    float* sorted = s.sorted.data();
-    for (std::uint32_t i = 0; i < e - b; ++i) {
-      const float v = dist[e - 1 - i];
-      std::uint32_t j = i;
-      for (; j > 0 && sorted[j - 1] < v; --j) sorted[j] = sorted[j - 1];
-      sorted[j] = v;
-    }
-    const std::size_t m = s.sorted.size();
-    std::size_t first = 0;
-    float best = std::numeric_limits<float>::infinity(), cut = kKeepAll;
-    for (std::size_t j = 1; j <= m; ++j) {
-      if (j < m && s.sorted[j - 1] - s.sorted[j] <= gap) continue;
-      const float top = s.sorted[first], bottom = s.sorted[j - 1];
-      const float off = own > top ? own - top : (own < bottom ? bottom - own : 0.f);
-      if (off < best) {  // strict: of two equally near clusters the upper one is the surface
-        best = off;
-        cut = bottom;
-      }
-      first = j;
-    }
+    const float cut = surfaceClusterBottom(dist + b, e - b, lo, hi, own, gap, s);
     if (!(cut > lo)) continue;  // the surface is the lowest cluster: nothing below it
     s.cuts[k] = cut;
     any_cut = true;
@@ -214,10 +248,9 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
 
 float lowestCeiling(std::vector<LayerScratch::Point>& a, float gap, float search, LayerScratch& s) {
   // Bins of a third of the gap from -gap: a bin spans gap / 3 plus rounding, so steps within one are <= gap.
-  constexpr std::size_t kMaxBins = 1024;
   const float width = gap / 3.f, inv = 1.f / width;
   const float span = (search + gap) * inv;
-  if (a.size() > 32 && span >= 0.f && span < static_cast<float>(kMaxBins - 1)) {
+  if (a.size() > 32 && span >= 0.f && span < static_cast<float>(kMaxDistanceBins - 1)) {
     const std::size_t bins = static_cast<std::size_t>(span) + 1;
     s.bins.assign(bins, {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0u});
     for (const LayerScratch::Point& p : a) {  // floor((h + gap) / width), monotone in h: bins in h order

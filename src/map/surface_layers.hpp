@@ -50,6 +50,12 @@ struct LayerDrop {
 /// points that shaped the fit: a plane none of whose inliers went is still the fit of what is left).
 LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float inlier_band, LayerScratch& scratch);
 
+/// dropLowerLayers' rule in one column: the distances dist[0, m) (within [lo, hi]) sorted, split into clusters
+/// at steps > gap; the cluster nearest `own` (of two as near, the upper) is the surface's: its lowest distance.
+/// Without sorting where the range holds few enough bins of a third of the gap (as lowestCeiling).
+float surfaceClusterBottom(const float* dist, std::size_t m, float lo, float hi, float own, float gap,
+                           LayerScratch& scratch);
+
 /// The point-grid columns with an empty vertical gap of more than `min_gap` between two of their points: only
 /// near such a column can a surfel have a ceiling, so the headroom is measured there alone.
 class GappedColumns {
