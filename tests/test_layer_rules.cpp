@@ -106,7 +106,8 @@ TEST(LayerRules, CeilingFromBinsIsTheSortedRulesCeilingBitForBit) {
     const float got = lowestCeiling(pts, gap, search, scratch);
     ASSERT_EQ(got, want) << "trial " << k << ", " << pts.size() << " points, gap " << gap;
     (want < search ? ceilings : open)++;
-    sorted_path += pts.size() <= 32 || gap < 1e-3f;
+    sorted_path += pts.size() <= 32 ||
+                   (search + gap) * (3.f / gap) >= static_cast<float>(std::min<std::size_t>(4 * pts.size(), 1024) - 1);
     std::vector<float> h;
     for (const auto& p : pts) h.push_back(p.h);
     std::sort(h.begin(), h.end());
@@ -157,14 +158,16 @@ TEST(LayerRules, SurfaceClusterFromBinsIsTheSortedRulesClusterBitForBit) {
     const float got = surfaceClusterBottom(d.data(), d.size(), lo, hi, own, gap, scratch);
     ASSERT_EQ(got, want) << "trial " << k << ", " << d.size() << " distances, gap " << gap;
     (want > lo ? below_dropped : lowest_kept)++;
-    sorted_path += (hi - lo) * (3.f / gap) >= 1023.f;
+    sorted_path +=
+        d.size() <= 32 || (hi - lo) * (3.f / gap) >= static_cast<float>(std::min<std::size_t>(4 * d.size(), 1024) - 1);
     std::sort(d.begin(), d.end());
     for (std::size_t i = 1; i < d.size(); ++i) on_the_gap += d[i] - d[i - 1] == gap;
     ties += tie;
   }
   EXPECT_GT(below_dropped, 2000);
   EXPECT_GT(lowest_kept, 2000);
-  EXPECT_GT(sorted_path, 100);
+  EXPECT_GT(sorted_path, 2000);
+  EXPECT_GT(20000 - sorted_path, 5000);
   EXPECT_GT(on_the_gap, 100);
   EXPECT_GT(ties, 200);
 }

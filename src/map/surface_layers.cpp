@@ -25,9 +25,12 @@ bool hasEmptyBin(const float* b, const float* e, float lo, float hi, float gap) 
   return mask != full;
 }
 
-/// Bins of a third of the gap at most per column (dropLowerLayers) or range of heights (lowestCeiling); taller
-/// ones are sorted.
-constexpr std::size_t kMaxDistanceBins = 1024;
+/// The span (in bins of a third of the gap) up to which m heights are binned rather than sorted: bins cost
+/// about as much as points, and a few points sort faster than they fill bins.
+float binsFor(std::size_t m) {
+  constexpr std::size_t kFewPoints = 32, kBinsPerPoint = 4, kMaxBins = 1024;
+  return m <= kFewPoints ? 0.f : static_cast<float>(std::min(kBinsPerPoint * m, kMaxBins) - 1);
+}
 
 }  // namespace
 
@@ -42,7 +45,7 @@ float surfaceClusterBottom(const float* dist, std::size_t m, float lo, float hi,
     }
   };
   const float inv = 3.f / gap, span = (hi - lo) * inv;
-  if (span < static_cast<float>(kMaxDistanceBins - 1)) {
+  if (span < binsFor(m)) {
     // In bins a third of the gap wide (in order of distance; within one every step is <= gap), a cluster
     // ends only where the next bin's highest distance is more than `gap` below the last one's lowest: the
     // difference the sorted distances have there. No sorting.
@@ -250,7 +253,7 @@ float lowestCeiling(std::vector<LayerScratch::Point>& a, float gap, float search
   // Bins of a third of the gap from -gap: a bin spans gap / 3 plus rounding, so steps within one are <= gap.
   const float width = gap / 3.f, inv = 1.f / width;
   const float span = (search + gap) * inv;
-  if (a.size() > 32 && span >= 0.f && span < static_cast<float>(kMaxDistanceBins - 1)) {
+  if (span >= 0.f && span < binsFor(a.size())) {
     const std::size_t bins = static_cast<std::size_t>(span) + 1;
     s.bins.assign(bins, {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0u});
     for (const LayerScratch::Point& p : a) {  // floor((h + gap) / width), monotone in h: bins in h order

@@ -52,7 +52,7 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
 
 /// dropLowerLayers' rule in one column: the distances dist[0, m) (within [lo, hi]) sorted, split into clusters
 /// at steps > gap; the cluster nearest `own` (of two as near, the upper) is the surface's: its lowest distance.
-/// Without sorting where the range holds few enough bins of a third of the gap (as lowestCeiling).
+/// Without sorting where enough points span few enough bins of a third of the gap (as lowestCeiling).
 float surfaceClusterBottom(const float* dist, std::size_t m, float lo, float hi, float own, float gap,
                            LayerScratch& scratch);
 
@@ -76,7 +76,7 @@ private:
 /// all four quadrants is the ceiling: its lowest h, or `search` for none. The points' order does not matter.
 /// Without sorting: in bins of h a third of gap wide (by h, in order; within one every step is <= gap),
 /// the runs split only between bins, where the step is the next bin's lowest h minus the last one's highest,
-/// the same difference the sorted points have there. Sorts where the bins would be too many for the range.
+/// the same difference the sorted points have there. Sorts a few points, or where the bins would be many more.
 float lowestCeiling(std::vector<LayerScratch::Point>& a, float gap, float search, LayerScratch& scratch);
 
 /// Free height above the surfel centre c (local frame) on `plane`'s orientation: the points of `grid` within
