@@ -651,7 +651,9 @@ class Report:
         if ab:
             self.add(f"Before and after in one session (`scripts/bench-map-build-ab`): this `bench_map_build` against "
                      f"the libraries of {ab['base']} and of {ab['head']}, {ab['rounds']} alternating rounds without the "
-                     "reference; per round the median of 3 builds, then the median of the rounds. Surfel counts "
+                     "reference"
+                     + (f", {ab['threads']} worker thread{'s' if ab['threads'] > 1 else ''}" if ab.get("threads") else "")
+                     + "; per round the median of 3 builds, then the median of the rounds. Surfel counts "
                      + ("the same on both sides." if ab["same_surfel_counts"] else "**differ** between the sides."))
             self.add()
             rows = [["synthetic" if k.startswith("synthetic") else os.path.basename(k), f"{r['points']:,}", fmt(r["base_median_s"], 3, " s"),
