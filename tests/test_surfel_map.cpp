@@ -337,6 +337,56 @@ TEST(SurfelMap, BoxQueryFindsCloudPoints) {
   EXPECT_TRUE(map.anyPointInBox(pose, {6.0, 0.3, 0.3}));  // tilted 0.5 rad: its ends reach the deck/road
 }
 
+TEST(SurfelMap, BoxQueryAgreesWithEveryPointOfTheCloudForAnyPoseAndShape) {
+  // Rough ground on a 10 % slope and a 0.3 m deck scanned on both faces over part of it; bodies just above the
+  // ground (the robot's box starts a clearance over it), grazing it at a tilt, under and through the deck, and
+  // arbitrary turns: whatever the query's candidate window, its answer is that of testing every point.
+  std::vector<Eigen::Vector3d> cloud = test::heightField(
+      -6, 6, -6, 6, 0.1, [](double x, double y) { return 0.1 * x + 0.03 * std::sin(3 * y); }, 0.01, 7);
+  for (const double face : {2.0, 2.3}) {
+    const auto deck = test::heightField(
+        -2, 3, -1.5, 1.5, 0.1, [face](double x, double) { return 0.1 * x + face; }, 0.005, face > 2.1 ? 8 : 9);
+    cloud.insert(cloud.end(), deck.begin(), deck.end());
+  }
+  const SurfelMap map = SurfelMap::build(cloud);
+  ASSERT_EQ(map.pointCount(), cloud.size());
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int hits = 0, misses = 0, near_ground_misses = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const Eigen::Vector3d half(0.05 + 0.6 * std::abs(unit(rng)), 0.05 + 0.4 * std::abs(unit(rng)),
+                               0.02 + 0.5 * std::abs(unit(rng)));
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    const double x = 4.5 * unit(rng), y = 4.5 * unit(rng), ground = 0.1 * x;
+    if (k % 3 == 2) {  // any turn, anywhere from the ground to above the deck
+      pose.linear() = Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized().toRotationMatrix();
+      pose.translation() = Eigen::Vector3d(x, y, ground + 3.0 * std::abs(unit(rng)));
+    } else {  // a body over the ground: yaw, tilted with the slope and up to 20 deg more, 0-0.3 m clear of it
+      pose.linear() = (Eigen::AngleAxisd(3.2 * unit(rng), Eigen::Vector3d::UnitZ()) *
+                       Eigen::AngleAxisd(std::atan(0.1) + 0.35 * unit(rng), Eigen::Vector3d::UnitY()))
+                          .toRotationMatrix();
+      pose.translation() = Eigen::Vector3d(x, y, ground + half.z() + 0.3 * std::abs(unit(rng)));
+    }
+    // Every point: inside by more than 0.1 mm (a hit), or outside every face by more (a miss); a point within
+    // rounding of a face leaves the pose out.
+    bool inside = false, boundary = false;
+    for (const Eigen::Vector3d& p : cloud) {
+      const Eigen::Vector3d q = pose.inverse() * p;
+      const double out = (q.cwiseAbs() - half).maxCoeff();
+      inside = inside || out < -1e-4;
+      boundary = boundary || std::abs(out) <= 1e-4;
+    }
+    if (boundary && !inside) continue;
+    ASSERT_EQ(map.anyPointInBox(pose, half), inside) << "pose " << k;
+    (inside ? hits : misses)++;
+    // A miss whose bounding sphere (radius |half|) took in ground points: what the candidate window must skip.
+    near_ground_misses += !inside && k % 3 != 2 && pose.translation().z() - half.norm() < ground;
+  }
+  EXPECT_GT(hits, 500);
+  EXPECT_GT(misses, 500);
+  EXPECT_GT(near_ground_misses, 300);
+}
+
 TEST(SurfelMap, TooFewNeighboursAreMarkedNeverNaN) {
   auto pts = test::flatPlane(2.0, 0.05);
   pts.emplace_back(10.0, 10.0, 0.0);  // isolated points far away

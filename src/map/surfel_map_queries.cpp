@@ -370,10 +370,23 @@ bool SurfelMap::anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector
   const Eigen::Vector3f c = m.toLocal(pose.translation());
   const Eigen::Matrix3f rt = pose.linear().transpose().cast<float>();
   const Eigen::Vector3f hf = half.cast<float>();
+  // Candidates: the points within the box's reach horizontally (its farthest corner) and within its extent
+  // in z (|R_z| . half), both no more than the bounding sphere's radius |half|; the exact test is in the box
+  // frame. A body box over the ground starts a clearance above it, so on open ground the window holds few or
+  // no points, where the sphere took in every ground point under the footprint. The margin (0.1 mm) keeps
+  // every point the float test can accept: its rounding is ~1e-7 m.
+  constexpr float kMargin = 1e-4f;
   const float r = hf.norm();
+  const Eigen::Matrix3f rot = rt.transpose();
+  float reach2 = 0.f;
+  for (int k = 0; k < 4; ++k) {  // the corners (+-hx, +-hy, +-hz) pair up: (x, y) and (-x, -y) are as far
+    const Eigen::Vector3f corner(hf.x(), k & 1 ? hf.y() : -hf.y(), k & 2 ? hf.z() : -hf.z());
+    reach2 = std::max(reach2, (rot * corner).head<2>().squaredNorm());
+  }
+  const float reach = std::min(r, std::sqrt(reach2) + kMargin);
+  const float extent_z = std::min(r, rot.row(2).cwiseAbs().dot(hf) + kMargin);
   bool hit = false;
-  // A bounding sphere selects candidate columns; the exact test is in the box frame.
-  m.points.forEachNear(c.x(), c.y(), r, c.z() - r, c.z() + r, [&](std::uint32_t slot) {
+  m.points.forEachNear(c.x(), c.y(), reach, c.z() - extent_z, c.z() + extent_z, [&](std::uint32_t slot) {
     if (hit) return;
     const Eigen::Vector3f q = rt * (m.points.point(slot) - c);
     hit = std::abs(q.x()) <= hf.x() && std::abs(q.y()) <= hf.y() && std::abs(q.z()) <= hf.z();
