@@ -80,8 +80,9 @@ TEST(LayerRules, CeilingFromBinsIsTheSortedRulesCeilingBitForBit) {
       if (h >= -gap && h <= search) pts.push_back({h, x, y});
     };
     const auto around = [&] { return std::pair<float, float>(radius * unit(rng), radius * unit(rng)); };
-    // The surface itself: rough ground within the gap round 0.
-    const int ground = 4 + static_cast<int>(rng() % 60);
+    // The surface itself: rough ground within the gap round 0 (none in some: then the lowest run, whatever its
+    // height, is still the surface's own, never a ceiling).
+    const int ground = k % 5 == 0 ? 0 : 4 + static_cast<int>(rng() % 60);
     for (int i = 0; i < ground; ++i) {
       const auto [x, y] = around();
       add(0.5f * gap * unit(rng), x, y);

@@ -68,8 +68,8 @@ float surfaceClusterBottom(const float* dist, std::size_t m, float lo, float hi,
     }
     consider(top, bottom);
   } else {
-    // The column is z-sorted, so its distances are nearly sorted too: insertion sort, top down, in about
-    // linear time.
+    // A column's points are z-sorted, so its distances are nearly sorted too: insertion sort, top down, in
+    // about linear time.
     s.sorted.resize(m);
     float* sorted = s.sorted.data();
     for (std::size_t i = 0; i < m; ++i) {
@@ -251,36 +251,33 @@ float measureHeadroom(const ColumnGrid& grid, const Eigen::Vector3f& c, const Ei
 
 float lowestCeiling(std::vector<LayerScratch::Point>& a, float gap, float search, LayerScratch& s) {
   // Bins of a third of the gap from -gap: a bin spans gap / 3 plus rounding, so steps within one are <= gap.
-  const float width = gap / 3.f, inv = 1.f / width;
-  const float span = (search + gap) * inv;
+  const float inv = 3.f / gap, span = (search + gap) * inv;
   if (span >= 0.f && span < binsFor(a.size())) {
     const std::size_t bins = static_cast<std::size_t>(span) + 1;
     s.bins.assign(bins, {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0u});
-    for (const LayerScratch::Point& p : a) {  // floor((h + gap) / width), monotone in h: bins in h order
-      const float g = (p.h + gap) * inv;
-      LayerScratch::HeightBin& b = s.bins[std::min(bins - 1, static_cast<std::size_t>(std::max(g, 0.f)))];
+    for (const LayerScratch::Point& p : a) {  // floor((h + gap) * inv), monotone in h: bins in h order
+      LayerScratch::HeightBin& b =
+          s.bins[std::min(bins - 1, static_cast<std::size_t>(std::max((p.h + gap) * inv, 0.f)))];
       b.lo = p.h < b.lo ? p.h : b.lo;
       b.hi = p.h > b.hi ? p.h : b.hi;
       b.quadrants |= quadrantsOf(p.x, p.y);
     }
-    bool started = false, first_run = true;
-    float last = 0.f, run_lo = 0.f;
+    std::size_t runs = 0;  // begun so far; the first is the surface's own
+    float last = -std::numeric_limits<float>::infinity(), run_lo = 0.f;
     unsigned run_quadrants = 0;
+    const auto ceiling = [&] { return runs > 1 && run_lo > gap && run_quadrants == 15u; };
     for (const LayerScratch::HeightBin& b : s.bins) {
-      if (!(b.lo <= b.hi)) continue;       // empty
-      if (started && b.lo - last > gap) {  // a run ends: the one before is a ceiling, or the next may be
-        if (!first_run && run_lo > gap && run_quadrants == 15u) return run_lo;
-        first_run = false;
+      if (!(b.lo <= b.hi)) continue;  // empty
+      if (b.lo - last > gap) {        // a run begins (always at the first bin): is the one before a ceiling?
+        if (ceiling()) return run_lo;
+        ++runs;
         run_lo = b.lo;
         run_quadrants = 0;
-      } else if (!started) {
-        run_lo = b.lo;
       }
-      started = true;
       run_quadrants |= b.quadrants;
       last = b.hi;
     }
-    return !first_run && run_lo > gap && run_quadrants == 15u ? run_lo : search;
+    return ceiling() ? run_lo : search;
   }
   const auto lower = [](const LayerScratch::Point& u, const LayerScratch::Point& v) { return u.h < v.h; };
   if (a.size() > 32) {

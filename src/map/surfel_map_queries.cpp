@@ -368,7 +368,7 @@ bool SurfelMap::anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector
   const Impl& m = *impl_;
   if (m.points.size() == 0) return false;
   const Eigen::Vector3f c = m.toLocal(pose.translation());
-  const Eigen::Matrix3f rt = pose.linear().transpose().cast<float>();
+  const Eigen::Matrix3f rot = pose.linear().cast<float>(), rt = rot.transpose();
   const Eigen::Vector3f hf = half.cast<float>();
   // Candidates: the points within the box's reach horizontally (its farthest corner) and within its extent
   // in z (|R_z| . half), both no more than the bounding sphere's radius |half|; the exact test is in the box
@@ -377,7 +377,6 @@ bool SurfelMap::anyPointInBox(const Eigen::Isometry3d& pose, const Eigen::Vector
   // every point the float test can accept: its rounding is ~1e-7 m.
   constexpr float kMargin = 1e-4f;
   const float r = hf.norm();
-  const Eigen::Matrix3f rot = rt.transpose();
   float reach2 = 0.f;
   for (int k = 0; k < 4; ++k) {  // the corners (+-hx, +-hy, +-hz) pair up: (x, y) and (-x, -y) are as far
     const Eigen::Vector3f corner(hf.x(), k & 1 ? hf.y() : -hf.y(), k & 2 ? hf.z() : -hf.z());
