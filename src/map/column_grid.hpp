@@ -109,8 +109,9 @@ public:
     const std::pair<int, int> sx = span(x, r, nx_), sy = span(y, r, ny_);
     const int ix0 = sx.first, ix1 = sx.second, iy0 = sy.first, iy1 = sy.second;
     const float r2 = r * r;
+    const ColumnGaps g = columnGaps(ix0, ix1, x);
     for (int iy = iy0; iy <= iy1; ++iy) {
-      const RowColumns w = rowColumns(iy, ix0, ix1, x, y, r2);
+      const RowColumns w = rowColumns(iy, ix0, ix1, g, x, y, r2);
       const std::uint32_t* row = begin_.data() + static_cast<std::size_t>(iy) * nx_;
       if (w.left) f(row, 1);
       if (w.a <= w.b) f(row + w.a, w.b - w.a + 1);
@@ -147,11 +148,12 @@ public:
       return;
     }
     const float r2 = r * r;
+    const ColumnGaps g = columnGaps(ix0, ix1, x);
     RowColumns rows[kRows];
     const int nrows = iy1 - iy0 + 1;
     for (int k = 0; k < nrows; ++k) {
       const int iy = iy0 + k;
-      rows[k] = rowColumns(iy, ix0, ix1, x, y, r2);
+      rows[k] = rowColumns(iy, ix0, ix1, g, x, y, r2);
       __builtin_prefetch(begin_.data() + static_cast<std::size_t>(iy) * nx_ + std::min(rows[k].a, ix1));
     }
     std::uint32_t rb[kRows], re[kRows];
@@ -245,17 +247,39 @@ private:
     int a, b;
     bool left, right;
   };
-  RowColumns rowColumns(int iy, int ix0, int ix1, float x, float y, float r2) const {
-    // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped.
-    const float dy = gap(iy, y);
-    const bool border_row = iy == 0 || iy == ny_ - 1;
-    const auto culled = [&](int ix) {
-      const float dx = gap(ix, x);
-      return dx * dx + dy * dy > r2 && !border_row;
-    };
+  /// The squared distances along x from x to the cells of the span's columns [ix0, ix1], gap(ix, x)^2: the same
+  /// for every row, so computed once a query (spans of more than kMax columns: row by row).
+  struct ColumnGaps {
+    static constexpr int kMax = 8;
+    int ix0;
+    bool cached;
+    float dx2[kMax];
+  };
+  ColumnGaps columnGaps(int ix0, int ix1, float x) const {
+    ColumnGaps g;
+    g.ix0 = ix0;
+    g.cached = ix1 - ix0 < ColumnGaps::kMax;
+    if (g.cached)
+      for (int ix = ix0; ix <= ix1; ++ix) {
+        const float dx = gap(ix, x);
+        g.dx2[ix - ix0] = dx * dx;
+      }
+    return g;
+  }
+  RowColumns rowColumns(int iy, int ix0, int ix1, const ColumnGaps& g, float x, float y, float r2) const {
+    // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped (in a
+    // border row, none).
     RowColumns w{ix0, ix1, false, false};
-    while (w.a <= w.b && culled(w.a)) ++w.a;
-    while (w.b >= w.a && culled(w.b)) --w.b;
+    if (iy != 0 && iy != ny_ - 1) {
+      const float dy = gap(iy, y), dy2 = dy * dy;
+      const auto culled = [&](int ix) {
+        if (g.cached) return g.dx2[ix - g.ix0] + dy2 > r2;
+        const float dx = gap(ix, x);
+        return dx * dx + dy2 > r2;
+      };
+      while (w.a <= w.b && culled(w.a)) ++w.a;
+      while (w.b >= w.a && culled(w.b)) --w.b;
+    }
     w.left = ix0 == 0 && w.a > 0;
     w.right = ix1 == nx_ - 1 && !(w.a <= w.b && w.b == nx_ - 1) && !(w.left && nx_ == 1);
     return w;
