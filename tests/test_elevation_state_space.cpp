@@ -124,6 +124,34 @@ TEST_P(EveryModel, SerializationRoundTrips) {
   EXPECT_TRUE(f.planner.space()->equalStates(a.get(), b.get()));
 }
 
+TEST_P(EveryModel, StatesInOneAllocationReadAndCopyAsOmplsOwn) {
+  // allocState() puts a state's parts in one block and copyState() copies its four values directly: OMPL's
+  // own ways to a state's values (the compound copy, copyToReals, value addresses) must see the same doubles.
+  RobotModel robot;
+  robot.motion_model = GetParam();
+  Fixture f(hillMap(), robot);
+  const auto& space = f.planner.space();
+  ob::State *a = space->allocState(), *b = space->allocState(), *c = space->allocState();
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> coord(-3.0, 3.0), yaw(-M_PI, M_PI);
+  std::vector<double> reals;
+  for (int k = 0; k < 200; ++k) {
+    a->as<ElevationStateSpace::StateType>()->setXYZYaw(coord(rng), coord(rng), coord(rng), yaw(rng));
+    space->copyState(b, a);
+    space->CompoundStateSpace::copyState(c, a);
+    const auto* sa = a->as<ElevationStateSpace::StateType>();
+    const std::vector<double> want{sa->getX(), sa->getY(), sa->getYaw(), sa->getZ()};
+    for (const ob::State* s : {b, c}) {
+      space->copyToReals(reals, s);
+      ASSERT_EQ(reals, want) << k;
+      for (unsigned int i = 0; i < 4; ++i)
+        ASSERT_EQ(*space->getValueAddressAtIndex(const_cast<ob::State*>(s), i), want[i]);
+    }
+    ASSERT_TRUE(space->equalStates(b, c));
+  }
+  for (ob::State* s : {a, b, c}) space->freeState(s);
+}
+
 INSTANTIATE_TEST_SUITE_P(Models, EveryModel,
                          ::testing::Values(MotionModel::SE2, MotionModel::Dubins, MotionModel::ReedsShepp));
 

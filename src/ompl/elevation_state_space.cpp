@@ -4,6 +4,7 @@
 
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/base/spaces/SO2StateSpace.h>
 #include <ompl/base/spaces/ReedsSheppStateSpace.h>
 
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <sstream>
 
 #include "ompl/dubins_space.hpp"
+#include "ompl/se2_values.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/ompl/surfel_samplers.hpp"
 
@@ -33,6 +35,31 @@ public:
     const auto* s = state->as<ElevationStateSpace::StateType>();
     out[0] = s->getX();
     out[1] = s->getY();
+  }
+};
+
+/// A state of the space with its parts in one allocation, where OMPL allocates each part on its own (nine
+/// allocations a state; a motion check allocates two states): the compound state, its component array, the
+/// SE2 state with its components (the x, y values, the yaw), the z state and its value. Every motion model's
+/// SE2 subspace (SE2, Dubins, Reeds-Shepp) has SE2StateSpace's state.
+struct PackedState : ElevationStateSpace::StateType {
+  ob::State* parts[2];
+  ob::SE2StateSpace::StateType se2;
+  ob::State* se2_parts[2];
+  ob::RealVectorStateSpace::StateType xy;
+  ob::SO2StateSpace::StateType yaw;
+  ob::RealVectorStateSpace::StateType z;
+  double xy_values[2];
+  double z_value[1];
+  PackedState() {
+    components = parts;
+    parts[0] = &se2;
+    parts[1] = &z;
+    se2.components = se2_parts;
+    se2_parts[0] = &xy;
+    se2_parts[1] = &yaw;
+    xy.values = xy_values;
+    z.values = z_value;
   }
 };
 
@@ -115,13 +142,22 @@ double ElevationStateSpace::distance(const ob::State* a, const ob::State* b) con
   return d;
 }
 
-ob::State* ElevationStateSpace::allocState() const {
-  auto* state = new StateType();
-  allocStateComponents(state);
-  return state;
+ob::State* ElevationStateSpace::allocState() const { return new PackedState(); }
+
+void ElevationStateSpace::freeState(ob::State* state) const {
+  delete static_cast<PackedState*>(state->as<StateType>());
 }
 
-void ElevationStateSpace::freeState(ob::State* state) const { CompoundStateSpace::freeState(state); }
+void ElevationStateSpace::copyState(ob::State* destination, const ob::State* source) const {
+  // CompoundStateSpace::copyState's values (SE2's x, y and yaw, then z), without a virtual call per part.
+  auto* d = destination->as<StateType>();
+  const auto* s = source->as<StateType>();
+  auto* dse2 = d->as<ob::SE2StateSpace::StateType>(0);
+  const auto* sse2 = s->as<ob::SE2StateSpace::StateType>(0);
+  dse2->setXY(sse2->getX(), sse2->getY());
+  dse2->setYaw(sse2->getYaw());
+  d->setZ(s->getZ());
+}
 
 double ElevationStateSpace::se2Distance(const ob::State* a, const ob::State* b) const {
   return components_[0]->distance(a->as<StateType>()->components[0], b->as<StateType>()->components[0]);
@@ -151,38 +187,30 @@ double ElevationStateSpace::interpolatePlanar(const ob::State* from, const ob::S
     return z0 + t * (z1 - z0);
   }
   // The operations of OMPL 1.5's RealVectorStateSpace and SO2StateSpace::interpolate, in their order.
-  const auto* a = from->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
-  const auto* b = to->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
-  const double ax = a->getX(), ay = a->getY(), ayaw = a->getYaw(), bx = b->getX(), by = b->getY(), byaw = b->getYaw();
-  auto* out = state->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
-  out->setXY(ax + (bx - ax) * t, ay + (by - ay) * t);
-  double diff = byaw - ayaw, yaw;
-  if (std::fabs(diff) <= M_PI) {
-    yaw = ayaw + diff * t;
-  } else {
-    diff = diff > 0.0 ? 2.0 * M_PI - diff : -2.0 * M_PI - diff;
-    yaw = ayaw - diff * t;
-    if (yaw > M_PI)
-      yaw -= 2.0 * M_PI;
-    else if (yaw < -M_PI)
-      yaw += 2.0 * M_PI;
-  }
-  out->setYaw(yaw);
+  const detail::StateValues a = detail::valuesOf(from), b = detail::valuesOf(to);
+  detail::StateValues out;
+  detail::interpolateSE2(a, b, t, out);
+  auto* se2 = state->as<StateType>()->as<ob::SE2StateSpace::StateType>(0);
+  se2->setXY(out.x, out.y);
+  se2->setYaw(out.yaw);
   return z0 + t * (z1 - z0);
 }
 
 bool ElevationStateSpace::satisfiesBounds(const ob::State* state) const {
   if (model_ != MotionModel::SE2) return CompoundStateSpace::satisfiesBounds(state);
+  const auto* s = state->as<StateType>();
+  return withinBounds(s->getX(), s->getY(), s->getYaw(), s->getZ());
+}
+
+bool ElevationStateSpace::withinBounds(double x, double y, double yaw, double z) const {
   // RealVectorStateSpace's test (to within epsilon) for x, y and z, SO2StateSpace's for the yaw.
   const auto within = [](double v, double low, double high) {
     constexpr double eps = std::numeric_limits<double>::epsilon();
     return !(v - eps > high || v + eps < low);
   };
-  const auto* s = state->as<StateType>();
-  const ob::RealVectorBounds &xy = *xy_bounds_, &z = *z_bounds_;
-  const double yaw = s->getYaw();
-  return within(s->getX(), xy.low[0], xy.high[0]) && within(s->getY(), xy.low[1], xy.high[1]) && yaw < M_PI &&
-         yaw >= -M_PI && within(s->getZ(), z.low[0], z.high[0]);
+  const ob::RealVectorBounds &xy = *xy_bounds_, &zb = *z_bounds_;
+  return within(x, xy.low[0], xy.high[0]) && within(y, xy.low[1], xy.high[1]) && yaw < M_PI && yaw >= -M_PI &&
+         within(z, zb.low[0], zb.high[0]);
 }
 
 void ElevationStateSpace::sanityChecks() const {

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <typeinfo>
 
+#include "ompl/se2_values.hpp"
 #include "surfel_nav/errors.hpp"
 
 namespace ob = ompl::base;
@@ -150,16 +151,54 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
   double t_prev = 0.0;  // prev's place on the motion
   bool ok = true;
   const bool own = ownStateChecks();
-  for (unsigned int k = 1; k <= n; ++k) {
-    const double t = static_cast<double>(k) / n;
-    if (t <= t_prev) continue;  // passed already by crossing a seam
-    if (validStep(s1, s2, t, prev, cur, own)) {
-      t_prev = t;
-    } else if (!crossSeam(s1, s2, seam, prev, t_prev, t, cur)) {
-      ok = false;
-      break;
+  if (own && space_->motionModel() == MotionModel::SE2) {
+    // validStep's states inside the motion as values (the same doubles: detail::interpolateSE2 is
+    // interpolatePlanar's): `prev` and `cur` are written only where crossSeam or the caller reads them.
+    const detail::StateValues a = detail::valuesOf(s1), b = detail::valuesOf(s2);
+    const double max_step = trav_->maxStepBetweenChecks();
+    detail::StateValues p = a, c;
+    bool prev_written = true;
+    for (unsigned int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      if (t <= t_prev) continue;  // passed already by crossing a seam
+      bool valid;
+      if (t < 1.0) {
+        detail::interpolateSE2(a, b, t, c);
+        const double z_line = a.z + t * (b.z - a.z);
+        const Validity v = trav_->followedStateValidity(c.x, c.y, z_line, c.yaw, c.z);
+        valid = std::abs(p.z - c.z) <= max_step && space_->withinBounds(c.x, c.y, c.yaw, c.z) && v;
+        if (!valid) detail::write(cur, c);
+      } else {  // the end: s2 itself (interpolate() at t = 1)
+        c = b;
+        si_->copyState(cur, s2);
+        valid = std::abs(p.z - c.z) <= max_step && si_->isValid(cur);
+      }
+      if (valid) {
+        t_prev = t;
+        p = c;
+        prev_written = false;
+        continue;
+      }
+      if (!prev_written) detail::write(prev, p);
+      if (!crossSeam(s1, s2, seam, prev, t_prev, t, cur)) {
+        ok = false;
+        break;
+      }
+      std::swap(prev, cur);
+      p = detail::valuesOf(prev);
     }
-    std::swap(prev, cur);
+  } else {
+    for (unsigned int k = 1; k <= n; ++k) {
+      const double t = static_cast<double>(k) / n;
+      if (t <= t_prev) continue;  // passed already by crossing a seam
+      if (validStep(s1, s2, t, prev, cur, own)) {
+        t_prev = t;
+      } else if (!crossSeam(s1, s2, seam, prev, t_prev, t, cur)) {
+        ok = false;
+        break;
+      }
+      std::swap(prev, cur);
+    }
   }
   if (ok && guide_)  // both ends: planners check a new edge either way round (from the tree or towards it)
     for (const ob::State* end : {s1, s2}) {

@@ -67,6 +67,8 @@ public:
   /// yaw in [-pi, pi)), the same answer; for the SE2 model read from the state directly (every checked state of a
   /// motion asks). Dubins and Reeds-Shepp: OMPL's.
   bool satisfiesBounds(const ompl::base::State* state) const override;
+  /// The same test for the SE2 model on a state's values (x, y, yaw, z).
+  bool withinBounds(double x, double y, double yaw, double z) const;
 
   /// As the SE2 model's: Dubins is neither a metric nor symmetric (OMPL then avoids GNAT, which can loop
   /// forever on a non-metric distance).
@@ -98,8 +100,12 @@ public:
   /// Default projection: (x, y), cells of 1/20 of the map's extent (KPIECE, SBL, ProjEST, ...).
   void registerProjections() override;
 
+  /// A state and its parts (SE2's x, y and yaw, z) in one allocation; freeState() frees it whole, and
+  /// copyState() copies the four values. The parts are OMPL's state types, reached as OMPL reaches them
+  /// (`components`), but no part may be freed on its own.
   ompl::base::State* allocState() const override;
   void freeState(ompl::base::State* state) const override;
+  void copyState(ompl::base::State* destination, const ompl::base::State* source) const override;
 
   /// The default sampler's distribution: every traversable surfel, uniformly (built with the space).
   const std::shared_ptr<const SurfelDistribution>& surfelDistribution() const { return dist_; }
