@@ -313,31 +313,49 @@ class Report:
             self.add()
 
     # ------------------------------------------------------------------------------------------------------
+    # Rerun tags of scripts/bench-planners, oldest first: a later one's rows replace an earlier one's.
+    RERUN_TAGS = ("rerun", "rerun2")
+
     def planner_configs(self, name, runs):
-        """The configurations of a map's runs, a "rerun" tag's (scripts/bench-planners) in place of the same planner,
-        sampler, model and budget of the other tags; and a sentence saying which rows were rerun, or ''."""
+        """The configurations of a map's runs, a rerun tag's (scripts/bench-planners: "rerun", then "rerun2") in
+        place of the same planner, sampler, model and budget of the tags before it; and sentences saying which rows
+        were rerun, or ''."""
         key = lambda c: (c["planner"], c["sampler"], c["model"], c["time_budget_s"])
-        reruns = [d for d in runs if d.get("tag") == "rerun"]
-        newer = {key(c): c for d in reruns for c in d["configurations"]}
+        newer, by_tag = {}, {}
+        for tag in self.RERUN_TAGS:
+            for d in runs:
+                if d.get("tag") != tag:
+                    continue
+                for c in d["configurations"]:
+                    newer[key(c)] = c
+                    by_tag.setdefault(tag, {})[key(c)] = d
         configs, used = [], set()
         for d in runs:
-            if d.get("tag") == "rerun":
+            if d.get("tag") in self.RERUN_TAGS:
                 continue
             for c in d["configurations"]:
                 configs.append(newer.get(key(c), c))
                 used.add(key(c))
         configs += [c for k, c in newer.items() if k not in used]
-        if not reruns:
+        if not newer:
             return configs, ""
-        prov = [p for p in self.provenances("planners") if p.get("experiment") == f"planners {name} rerun"]
-        when = f" at commit {prov[0]['commit']} ({prov[0]['date']})" if prov else ""
-        cpus = sorted({d["machine"].get("cpu") for d in runs if d.get("tag") == "rerun"})
-        others = sorted({d["machine"].get("cpu") for d in runs if d.get("tag") != "rerun"})
-        machine = (f" on {', '.join(cpus)}, where the other rows ran on {', '.join(others)}: compare times only "
-                   "within the rerun rows" if cpus != others else "")
-        planners = sorted({c["planner"] for c in newer.values()})
-        return configs, (f"The {', '.join(planners)} rows are a later rerun of the same problems (`scripts/bench-planners` "
-                         f"tag `rerun`){when}{machine}; the other rows are from the runs before it.")
+        others = sorted({d["machine"].get("cpu") for d in runs if d.get("tag") not in self.RERUN_TAGS})
+        notes = []
+        for tag in self.RERUN_TAGS:
+            # the rows this tag still supplies (a later rerun may have replaced some)
+            rows = [k for k, d in by_tag.get(tag, {}).items() if newer[k] in d["configurations"]]
+            if not rows:
+                continue
+            prov = [p for p in self.provenances("planners") if p.get("experiment") == f"planners {name} {tag}"]
+            when = f" at commit {prov[0]['commit']} ({prov[0]['date']})" if prov else ""
+            cpus = sorted({d["machine"].get("cpu") for d in runs if d.get("tag") == tag})
+            machine = (f" on {', '.join(cpus)}, where the rows before it ran on {', '.join(others)}: compare times "
+                       "only within one rerun's rows" if cpus != others else "")
+            planners = sorted({k[0] for k in rows})
+            budgets = sorted({k[3] for k in rows})
+            notes.append(f"The {', '.join(planners)} rows at {', '.join(f'{b:g} s' for b in budgets)} are a later "
+                         f"rerun of the same problems (`scripts/bench-planners` tag `{tag}`){when}{machine}.")
+        return configs, " ".join(notes) + " The other rows are from the runs before them."
 
     def planners(self):
         files = sorted(glob.glob(os.path.join(self.results, "planners", "planners_*.json")))
