@@ -150,13 +150,7 @@ void ElevationStateSpace::freeState(ob::State* state) const {
 
 void ElevationStateSpace::copyState(ob::State* destination, const ob::State* source) const {
   // CompoundStateSpace::copyState's values (SE2's x, y and yaw, then z), without a virtual call per part.
-  auto* d = destination->as<StateType>();
-  const auto* s = source->as<StateType>();
-  auto* dse2 = d->as<ob::SE2StateSpace::StateType>(0);
-  const auto* sse2 = s->as<ob::SE2StateSpace::StateType>(0);
-  dse2->setXY(sse2->getX(), sse2->getY());
-  dse2->setYaw(sse2->getYaw());
-  d->setZ(s->getZ());
+  detail::setValues(destination, detail::valuesOf(source));
 }
 
 double ElevationStateSpace::se2Distance(const ob::State* a, const ob::State* b) const {

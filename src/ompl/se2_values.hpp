@@ -21,7 +21,7 @@ inline StateValues valuesOf(const ompl::base::State* s) {
   return {se2->getX(), se2->getY(), se2->getYaw(), e->getZ()};
 }
 
-inline void write(ompl::base::State* s, const StateValues& v) {
+inline void setValues(ompl::base::State* s, const StateValues& v) {
   auto* e = s->as<ElevationStateSpace::StateType>();
   auto* se2 = e->as<ompl::base::SE2StateSpace::StateType>(0);
   se2->setXY(v.x, v.y);

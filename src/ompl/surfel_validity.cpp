@@ -167,7 +167,7 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
         const double z_line = a.z + t * (b.z - a.z);
         const Validity v = trav_->followedStateValidity(c.x, c.y, z_line, c.yaw, c.z);
         valid = std::abs(p.z - c.z) <= max_step && space_->withinBounds(c.x, c.y, c.yaw, c.z) && v;
-        if (!valid) detail::write(cur, c);
+        if (!valid) detail::setValues(cur, c);
       } else {  // the end: s2 itself (interpolate() at t = 1)
         c = b;
         si_->copyState(cur, s2);
@@ -179,13 +179,14 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
         prev_written = false;
         continue;
       }
-      if (!prev_written) detail::write(prev, p);
+      if (!prev_written) detail::setValues(prev, p);
       if (!crossSeam(s1, s2, seam, prev, t_prev, t, cur)) {
         ok = false;
         break;
       }
-      std::swap(prev, cur);
+      std::swap(prev, cur);  // crossSeam wrote the state after the seam
       p = detail::valuesOf(prev);
+      prev_written = true;
     }
   } else {
     for (unsigned int k = 1; k <= n; ++k) {
