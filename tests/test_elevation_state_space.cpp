@@ -435,6 +435,22 @@ TEST(SurfelSampling, CanBeRestrictedToTheStartRegion) {
   }
 }
 
+TEST(SurfelSampling, AGuidedCopySharesItsMembersAndDrawsAlike) {
+  // withGuide() copies a distribution for every problem: the members and weights are shared, not copied (a
+  // region of a large map holds millions of surfels), and an unguided copy draws exactly as the original.
+  Fixture f(hillMap());
+  for (const bool weighted : {false, true}) {
+    const auto dist = std::make_shared<const SurfelDistribution>(f.planner.traversability(), weighted, -1);
+    const auto copy = dist->withGuide(nullptr, 0.5);
+    EXPECT_EQ(&copy->members(), &dist->members());
+    EXPECT_EQ(copy->guide(), nullptr);
+    for (int k = 0; k < 1000; ++k) {
+      const double u = (k + 0.5) / 1000.0;
+      ASSERT_EQ(copy->draw(u), dist->draw(u)) << u;
+    }
+  }
+}
+
 TEST(Validity, ExplainsWhyAStateIsInvalid) {
   auto pts = test::heightField(-6, 6, -6, 6, 0.05,
                                [](double x, double) { return x > 2 ? std::tan(test::rad(30)) * (x - 2) : 0.0; });

@@ -267,9 +267,13 @@ void SurfelPlanner::useSampling(std::int32_t region, const std::vector<std::uint
     unrestricted_ = options_.cost_weighted_sampling
                         ? std::make_shared<const SurfelDistribution>(*trav_, /*cost_weighted=*/true, /*region=*/-1)
                         : space_->surfelDistribution();
-  std::shared_ptr<const SurfelDistribution> dist =
-      region < 0 ? unrestricted_
-                 : std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
+  std::shared_ptr<const SurfelDistribution> dist = unrestricted_;
+  if (region >= 0) {
+    std::shared_ptr<const SurfelDistribution>& restricted = region_distributions_[region];
+    if (!restricted)
+      restricted = std::make_shared<const SurfelDistribution>(*trav_, options_.cost_weighted_sampling, region);
+    dist = restricted;
+  }
   std::shared_ptr<const RouteGuide> route_guide;
   const GuideUse use = routeGuideUse(options_.planner);
   if (!guide.empty() && options_.guide_sampling_fraction > 0.0 && use != GuideUse::none) {

@@ -17,16 +17,20 @@ namespace surfel_nav {
 
 SurfelDistribution::SurfelDistribution(const Traversability& trav, bool cost_weighted, std::int32_t region)
     : trav_(&trav), region_(region) {
-  members_ = region < 0 ? trav.traversableIndices() : trav.regionMembers(region);
-  if (!cost_weighted || members_.empty()) return;
+  auto members =
+      std::make_shared<std::vector<std::uint32_t>>(region < 0 ? trav.traversableIndices() : trav.regionMembers(region));
+  members_ = members;
+  auto cdf = std::make_shared<std::vector<double>>();
+  cdf_ = cdf;
+  if (!cost_weighted || members->empty()) return;
   // Eq. 8: P(i) proportional to M / J_i; J is clamped at 1 so that zero-cost surfels stay finite.
-  cdf_.resize(members_.size());
+  cdf->resize(members->size());
   double acc = 0.0;
-  for (std::size_t k = 0; k < members_.size(); ++k) {
-    acc += trav.maxCost() / std::max(1.0, static_cast<double>(trav.cost(members_[k])));
-    cdf_[k] = acc;
+  for (std::size_t k = 0; k < members->size(); ++k) {
+    acc += trav.maxCost() / std::max(1.0, static_cast<double>(trav.cost((*members)[k])));
+    (*cdf)[k] = acc;
   }
-  for (double& c : cdf_) c /= acc;
+  for (double& c : *cdf) c /= acc;
 }
 
 std::shared_ptr<const SurfelDistribution> SurfelDistribution::withGuide(std::shared_ptr<const RouteGuide> guide,
@@ -42,13 +46,15 @@ std::uint32_t SurfelDistribution::draw(double u, double* heading) const {
   if (heading) *heading = std::numeric_limits<double>::quiet_NaN();
   if (u < guide_fraction_) return guide_->draw(u / guide_fraction_, heading);  // u / fraction: uniform in [0, 1)
   if (guide_fraction_ > 0.0) u = (u - guide_fraction_) / (1.0 - guide_fraction_);
-  if (cdf_.empty()) {
+  const std::vector<std::uint32_t>& members = *members_;
+  const std::vector<double>& cdf = *cdf_;
+  if (cdf.empty()) {
     const std::size_t k =
-        std::min(members_.size() - 1, static_cast<std::size_t>(u * static_cast<double>(members_.size())));
-    return members_[k];
+        std::min(members.size() - 1, static_cast<std::size_t>(u * static_cast<double>(members.size())));
+    return members[k];
   }
-  const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-  return members_[std::min<std::size_t>(static_cast<std::size_t>(it - cdf_.begin()), members_.size() - 1)];
+  const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
+  return members[std::min<std::size_t>(static_cast<std::size_t>(it - cdf.begin()), members.size() - 1)];
 }
 
 bool SurfelDistribution::allows(std::uint32_t i) const {

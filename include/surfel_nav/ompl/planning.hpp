@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -169,6 +170,8 @@ private:
   /// The distribution of unrestricted queries (PlannerOptions' weighting over every traversable surfel),
   /// built once with the planner; a query restricted to a region builds its own.
   std::shared_ptr<const SurfelDistribution> unrestricted_;
+  /// The region-restricted distributions built so far, one a region (a query set-up builds its region's once).
+  std::map<std::int32_t, std::shared_ptr<const SurfelDistribution>> region_distributions_;
 };
 
 /// @brief PlannerOptions described as the map's and the robot's parameters are (surfel_nav/map/parameters.hpp),

@@ -17,7 +17,8 @@ namespace surfel_nav {
 
 /// @brief The index distribution over traversable surfels shared by both samplers: uniform, or weighted
 /// by M / max(J_i, 1) (paper eq. 8; J is clamped at 1 so that zero-cost surfels get a finite weight),
-/// optionally restricted to one connected region. Immutable; shared by all sampler instances.
+/// optionally restricted to one connected region. Immutable; shared by all sampler instances, and a guided copy
+/// (withGuide) shares its members and weights.
 class SURFEL_NAV_OMPL_EXPORT SurfelDistribution {
 public:
   SurfelDistribution(const Traversability& trav, bool cost_weighted, std::int32_t region);
@@ -27,12 +28,12 @@ public:
   std::shared_ptr<const SurfelDistribution> withGuide(std::shared_ptr<const RouteGuide> guide, double fraction) const;
   /// The guide drawing a fraction of the samples (null when unguided).
   const std::shared_ptr<const RouteGuide>& guide() const { return guide_; }
-  bool empty() const { return members_.empty(); }
-  std::size_t size() const { return members_.size(); }
+  bool empty() const { return members_->empty(); }
+  std::size_t size() const { return members_->size(); }
   /// Draws a surfel index from u in [0, 1); `heading` (optional) is set to the route's heading of a guide draw,
   /// NaN otherwise.
   std::uint32_t draw(double u, double* heading = nullptr) const;
-  const std::vector<std::uint32_t>& members() const { return members_; }
+  const std::vector<std::uint32_t>& members() const { return *members_; }
   /// Whether surfel i may be sampled (traversable, and in the region when restricted).
   bool allows(std::uint32_t i) const;
   const Traversability& traversability() const { return *trav_; }
@@ -40,8 +41,8 @@ public:
 private:
   const Traversability* trav_;
   std::int32_t region_;
-  std::vector<std::uint32_t> members_;
-  std::vector<double> cdf_;  // empty for the uniform distribution
+  std::shared_ptr<const std::vector<std::uint32_t>> members_;
+  std::shared_ptr<const std::vector<double>> cdf_;  // empty for the uniform distribution
   std::shared_ptr<const RouteGuide> guide_;
   double guide_fraction_ = 0.0;
 };
