@@ -168,7 +168,7 @@ private:
   std::shared_ptr<ompl::geometric::SimpleSetup> ss_;
   std::shared_ptr<SurfelValidityChecker> checker_;
   /// The distribution of unrestricted queries (PlannerOptions' weighting over every traversable surfel),
-  /// built once with the planner; a query restricted to a region builds its own.
+  /// built once with the planner; a query restricted to a region uses its region's (region_distributions_).
   std::shared_ptr<const SurfelDistribution> unrestricted_;
   /// The region-restricted distributions built so far, one a region (a query set-up builds its region's once).
   std::map<std::int32_t, std::shared_ptr<const SurfelDistribution>> region_distributions_;
