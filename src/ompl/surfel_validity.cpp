@@ -59,8 +59,11 @@ unsigned int SurfelMotionValidator::steps(const ob::State* s1, const ob::State* 
 }
 
 bool SurfelMotionValidator::stepAllowed(const ob::State* a, const ob::State* b) const {
-  return std::abs(a->as<ElevationStateSpace::StateType>()->getZ() - b->as<ElevationStateSpace::StateType>()->getZ()) <=
-         trav_->maxStepBetweenChecks();
+  return stepAllowed(a->as<ElevationStateSpace::StateType>()->getZ(), b->as<ElevationStateSpace::StateType>()->getZ());
+}
+
+bool SurfelMotionValidator::stepAllowed(double za, double zb) const {
+  return std::abs(za - zb) <= trav_->maxStepBetweenChecks();
 }
 
 bool SurfelMotionValidator::ownStateChecks() const {
@@ -155,7 +158,6 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
     // validStep's states inside the motion as values (the same doubles: detail::interpolateSE2 is
     // interpolatePlanar's): `prev` and `cur` are written only where crossSeam or the caller reads them.
     const detail::StateValues a = detail::valuesOf(s1), b = detail::valuesOf(s2);
-    const double max_step = trav_->maxStepBetweenChecks();
     detail::StateValues p = a, c;
     bool prev_written = true;
     for (unsigned int k = 1; k <= n; ++k) {
@@ -166,12 +168,12 @@ bool SurfelMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2
         detail::interpolateSE2(a, b, t, c);
         const double z_line = a.z + t * (b.z - a.z);
         const Validity v = trav_->followedStateValidity(c.x, c.y, z_line, c.yaw, c.z);
-        valid = std::abs(p.z - c.z) <= max_step && space_->withinBounds(c.x, c.y, c.yaw, c.z) && v;
+        valid = stepAllowed(p.z, c.z) && space_->withinBounds(c.x, c.y, c.yaw, c.z) && v;
         if (!valid) detail::setValues(cur, c);
       } else {  // the end: s2 itself (interpolate() at t = 1)
         c = b;
         si_->copyState(cur, s2);
-        valid = std::abs(p.z - c.z) <= max_step && si_->isValid(cur);
+        valid = stepAllowed(p.z, c.z) && si_->isValid(cur);
       }
       if (valid) {
         t_prev = t;

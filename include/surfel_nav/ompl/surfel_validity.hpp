@@ -59,6 +59,8 @@ public:
 
 private:
   bool stepAllowed(const ompl::base::State* a, const ompl::base::State* b) const;
+  /// The same for the heights of two consecutive checked states.
+  bool stepAllowed(double za, double zb) const;
   /// Whether the state checks are this library's own (a SurfelValidityChecker on this space, whose
   /// interpolate() is ElevationStateSpace's): then a state's surface and validity come from one walk.
   bool ownStateChecks() const;
