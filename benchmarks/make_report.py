@@ -314,10 +314,10 @@ class Report:
 
     # ------------------------------------------------------------------------------------------------------
     # Rerun tags of scripts/bench-planners, oldest first: a later one's rows replace an earlier one's.
-    RERUN_TAGS = ("rerun", "rerun2")
+    RERUN_TAGS = ("rerun", "rerun2", "rerun3")
 
     def planner_configs(self, name, runs):
-        """The configurations of a map's runs, a rerun tag's (scripts/bench-planners: "rerun", then "rerun2") in
+        """The configurations of a map's runs, a rerun tag's (scripts/bench-planners: "rerun", "rerun2", "rerun3") in
         place of the same planner, sampler, model and budget of the tags before it; and sentences saying which rows
         were rerun, or ''."""
         key = lambda c: (c["planner"], c["sampler"], c["model"], c["time_budget_s"])
