@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "map/plane_fit.hpp"
@@ -140,23 +142,54 @@ TEST(PlaneFit, RefusesIdenticalAndCollinearPointsAndSolvesIllPosedOnes) {
   EXPECT_LT(std::abs(ring_plane.normal.x()), 1e-3f);  // the ring's normal is across its axis
 }
 
-/// fitPlaneRansac as written before its hypotheses were computed in batches: one hypothesis at a time with
-/// Eigen's cross(), norm() and dot(), every inlier counted; the same generator and refinement.
+/// MSAC's cost of a plane over points as fitPlaneRansac defines it, every point costed: the distance scaled by
+/// sqrt(1024) / thr, its square truncated at 1024 and rounded down; and the inliers, the points costing < 1024.
+std::pair<std::uint64_t, std::size_t> msacCost(const float* x, const float* y, const float* z, std::size_t n,
+                                               const Eigen::Vector3f& nrm, float d, float thr) {
+  const float k = std::sqrt(1024.f) / thr;
+  const float ax = nrm.x() * k, ay = nrm.y() * k, az = nrm.z() * k, ad = d * k;
+  std::uint64_t cost = 0;
+  std::size_t inliers = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float r = ax * x[i] + ay * y[i] + az * z[i] + ad, c = r * r;
+    cost += c < 1024.f ? static_cast<std::uint64_t>(c) : 1024u;
+    inliers += c < 1024.f;
+  }
+  return {cost, inliers};
+}
+
+/// fitPlaneRansac written plainly: one hypothesis at a time with Eigen's cross(), norm() and dot(), every point
+/// costed (no bail-out); on more than 128 points the hypotheses are costed on the points floor(j n / 128),
+/// the 4 lowest (ties: the earlier) then on all points, the lowest (ties: the first of the 4) winning; the
+/// adaptive stop from the inliers of the best so far on the costed points. The same generator and refinement.
 Plane ransacOneAtATime(const Neighborhood& nb, const surfel_nav::SurfelMapParams& params, std::uint64_t seed) {
   const std::size_t n = nb.size();
   const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
+  std::vector<float> sx, sy, sz;
+  const std::size_t m = std::min<std::size_t>(n, 128);
+  for (std::size_t j = 0; j < m; ++j) {
+    const std::size_t i = n > 128 ? j * n / 128 : j;
+    sx.push_back(x[i]);
+    sy.push_back(y[i]);
+    sz.push_back(z[i]);
+  }
   std::uint64_t s = seed * 0x2545F4914F6CDD1Dull + 1;
-  const auto below = [&s](std::size_t m) {  // splitmix64
+  const auto below = [&s](std::size_t k) {  // splitmix64
     std::uint64_t v = (s += 0x9E3779B97F4A7C15ull);
     v = (v ^ (v >> 30)) * 0xBF58476D1CE4E5B9ull;
     v = (v ^ (v >> 27)) * 0x94D049BB133111EBull;
-    return static_cast<std::size_t>((v ^ (v >> 31)) % m);
+    return static_cast<std::size_t>((v ^ (v >> 31)) % k);
   };
   const float thr = static_cast<float>(params.ransac_threshold_m);
   const double log_fail = std::log(1.0 - params.ransac_confidence);
-  std::size_t best_inliers = 0, needed = static_cast<std::size_t>(params.ransac_max_iterations);
-  Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
-  float best_d = 0.f;
+  std::size_t needed = static_cast<std::size_t>(params.ransac_max_iterations);
+  struct Hypothesis {
+    std::uint64_t cost;
+    std::size_t order;
+    Eigen::Vector3f n;
+    float d;
+  };
+  std::vector<Hypothesis> all;
   for (std::size_t it = 0; it < needed; ++it) {
     const std::size_t a = below(n), b = below(n), c = below(n);
     if (a == b || b == c || a == c) continue;
@@ -166,13 +199,11 @@ Plane ransacOneAtATime(const Neighborhood& nb, const surfel_nav::SurfelMapParams
     if (!(len > 1e-9f)) continue;
     nrm /= len;
     const float d = -nrm.dot(pa);
-    std::size_t inl = 0;
-    for (std::size_t i = 0; i < n; ++i) inl += std::abs(nrm.x() * x[i] + nrm.y() * y[i] + nrm.z() * z[i] + d) <= thr;
-    if (inl <= best_inliers) continue;
-    best_inliers = inl;
-    best_n = nrm;
-    best_d = d;
-    const double w = static_cast<double>(inl) / static_cast<double>(n), p_good = w * w * w;
+    const auto [cost, inl] = msacCost(sx.data(), sy.data(), sz.data(), m, nrm, d, thr);
+    const bool best_so_far = std::all_of(all.begin(), all.end(), [&](const Hypothesis& h) { return cost < h.cost; });
+    all.push_back({cost, it, nrm, d});
+    if (!best_so_far) continue;
+    const double w = static_cast<double>(inl) / static_cast<double>(m), p_good = w * w * w;
     if (p_good >= 1.0 - 1e-12) {
       needed = it + 1;
     } else {
@@ -180,15 +211,29 @@ Plane ransacOneAtATime(const Neighborhood& nb, const surfel_nav::SurfelMapParams
       if (std::isfinite(k)) needed = std::min<std::size_t>(needed, static_cast<std::size_t>(std::ceil(k)));
     }
   }
-  if (best_inliers < 3) return fitPlanePca(nb);
+  if (all.empty()) return fitPlanePca(nb);
+  std::sort(all.begin(), all.end(), [](const Hypothesis& a, const Hypothesis& b) {
+    return a.cost != b.cost ? a.cost < b.cost : a.order < b.order;
+  });
+  Hypothesis best = all.front();
+  if (n > 128) {
+    std::uint64_t best_cost = std::numeric_limits<std::uint64_t>::max();
+    for (std::size_t k = 0; k < std::min<std::size_t>(4, all.size()); ++k) {
+      const std::uint64_t cost = msacCost(x, y, z, n, all[k].n, all[k].d, thr).first;
+      if (cost < best_cost) {
+        best_cost = cost;
+        best = all[k];
+      }
+    }
+  }
   std::vector<float> use(n);
   for (std::size_t i = 0; i < n; ++i)
-    use[i] = std::abs(best_n.x() * x[i] + best_n.y() * y[i] + best_n.z() * z[i] + best_d) <= thr ? 1.f : 0.f;
+    use[i] = std::abs(best.n.x() * x[i] + best.n.y() * y[i] + best.n.z() * z[i] + best.d) <= thr ? 1.f : 0.f;
   Plane refined = fitPlanePca(nb, use.data());
   if (!refined.ok) {
     refined.ok = true;
-    refined.normal = best_n;
-    refined.d = best_d;
+    refined.normal = best.n;
+    refined.d = best.d;
     surfel_nav::detail::orientUp(refined);
   }
   return refined;
@@ -197,15 +242,15 @@ Plane ransacOneAtATime(const Neighborhood& nb, const surfel_nav::SurfelMapParams
 TEST(PlaneFit, RansacInBatchesFindsTheSamePlaneBitForBitAsOneHypothesisAtATime) {
   // Neighbourhoods that take RANSAC from one iteration to its cap: a clean plane at tilts up to 60 deg, ground
   // on a 0.1 m grid, either with a thin slab's other face, a wall or clutter added, and few points (repeated
-  // draws).
+  // draws) or many (costed on a subset).
   surfel_nav::SurfelMapParams params;
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   std::vector<float> scratch;
-  int mostly_outliers = 0;
+  int mostly_outliers = 0, on_a_subset = 0;
   for (int k = 0; k < 5000; ++k) {
     const Eigen::Vector3d n = tilted(60.0 * (k % 7) / 6.0, 37.0 * k);
-    const int count = 4 + static_cast<int>(rng() % 90);
+    const int count = 4 + static_cast<int>(rng() % (k % 3 == 0 ? 400 : 90));
     std::vector<Eigen::Vector3f> pts = patch(n, 0.6, 0.6, 0.02 * (k % 3), count, rng);
     if (k % 2 == 0) {  // ground on a 0.1 m grid (a gridded or voxelised cloud), seen from a surfel 0.6 m round
       pts.clear();
@@ -228,15 +273,17 @@ TEST(PlaneFit, RansacInBatchesFindsTheSamePlaneBitForBitAsOneHypothesisAtATime) 
       else
         pts.push_back(Eigen::Vector3d(0.6 * unit(rng), 0.6 * unit(rng), 0.6 * unit(rng)).cast<float>());
     }
-    const Neighborhood nb = neighborhood(pts);
+    Neighborhood nb = neighborhood(pts);
     const Plane got = fitPlaneRansac(nb, params, static_cast<std::uint64_t>(k), scratch);
     const Plane want = ransacOneAtATime(nb, params, static_cast<std::uint64_t>(k));
     ASSERT_EQ(got.ok, want.ok) << k;
     ASSERT_EQ(got.normal, want.normal) << k << ": " << got.normal.transpose() << " vs " << want.normal.transpose();
     ASSERT_EQ(got.d, want.d) << k;
     mostly_outliers += outliers > count / 2;
+    on_a_subset += nb.size() > 128;
   }
   EXPECT_GT(mostly_outliers, 100);
+  EXPECT_GT(on_a_subset, 500);
 }
 
 TEST(PlaneFit, RansacHypothesesAreEigensCrossNormAndDotBitForBit) {

@@ -135,14 +135,14 @@ INSTANTIATE_TEST_SUITE_P(Scenes, EveryScene, ::testing::ValuesIn(sceneNames()),
 /// Flat ground 24 m x 16 m with a raised island (x in [2, 8], |y| <= 3) behind a 14 cm kerb on every side;
 /// `ramp`: a dropped kerb, a 1.5 m wide 1:8 ramp up the island's west side.
 constexpr double kKerb = 0.14;
-std::shared_ptr<const SurfelMap> kerbIsland(bool ramp) {
+std::shared_ptr<const SurfelMap> kerbIsland(bool ramp, std::uint64_t noise_seed = 7) {
   const auto height = [&](double x, double y) {
     if (x >= 2.0 && x <= 8.0 && std::abs(y) <= 3.0) return kKerb;
     if (ramp && std::abs(y) <= 0.75 && x < 2.0 && x >= 2.0 - 8.0 * kKerb) return kKerb - (2.0 - x) / 8.0;
     return 0.0;
   };
   return std::make_shared<const SurfelMap>(
-      SurfelMap::build(test::heightField(-12.0, 12.0, -8.0, 8.0, 0.05, height, 0.005)));
+      SurfelMap::build(test::heightField(-12.0, 12.0, -8.0, 8.0, 0.05, height, 0.005, noise_seed)));
 }
 
 /// A small-wheeled robot (a delivery robot, a wheelchair): 4 cm steps.
@@ -188,6 +188,20 @@ TEST(Regions, AKerbTheMotionsCannotClimbSplitsTheRegion) {
   EXPECT_FALSE(s.exact) << "no motion climbs the kerb";
   EXPECT_NE(r.message.find("unreachable"), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("nearest to the goal"), std::string::npos) << r.message;
+}
+
+TEST(Regions, TheKerbSplitsTheRegionWhateverTheScanNoise) {
+  // The surfels astride the kerb must not chain into a ramp the regions join while the motion validator
+  // refuses it (then plan() would search its whole budget instead of answering "unreachable"). Inlier-counting
+  // RANSAC tilted ~75 of them across the step and joined the two sides in 5 of these 12 noise draws.
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const auto map = kerbIsland(false, seed);
+    const Traversability trav(map, smallWheels());
+    const SurfacePoint below = trav.snap({1.85, 0.0, 0.2}, 0.3), above = trav.snap({2.15, 0.0, 0.2 + kKerb}, 0.3);
+    ASSERT_TRUE(below) << seed;
+    ASSERT_TRUE(above) << seed;
+    EXPECT_FALSE(shareRegion(trav, below.position, above.position)) << "noise seed " << seed;
+  }
 }
 
 TEST(Regions, ADroppedKerbJoinsTheIslandAndThePlannerUsesIt) {

@@ -359,11 +359,22 @@ TEST(HeightDiff, AStepIsAStepAtAnyRadius) {
     SurfelMapParams p;
     p.neighbor_radius_m = rs;
     const SurfelMap map = SurfelMap::build(pts, p);
-    // 0.3 m from the step: the surfels beside it (0.1 m) get RANSAC planes tilted across the step, which
-    // catch more inliers than the upper level alone.
-    const Surfel& s = surfelOn(map, 0.3, -0.1, h);
-    EXPECT_NEAR(s.height_diff_m, h, 0.02)
-        << "r_s " << rs << " surfel at " << s.center.transpose() << " normal " << s.normal.transpose();
+    // Every surfel 0.3 m and 0.5 m from the step, on either level. A plane tilted across the step catches more
+    // inliers than the level the surfel stands on (at r_s 1.2 m, ~88 % of the disc against ~66 %), which
+    // RANSAC by inlier count preferred for 37 of these 104 surfels; MSAC's cost prefers the level (the tilted
+    // plane's inliers sit all across its band).
+    for (const double band : {-0.5, -0.3, 0.3, 0.5}) {
+      int total = 0, measured = 0;
+      for (const Surfel& s : map.surfels()) {
+        if (std::abs(s.center.y()) > 2.5 || std::abs(s.center.x() - band) > 0.06) continue;
+        if ((band > 0) != (s.center.z() > 0.5 * h)) continue;  // on the level of its side
+        ++total;
+        measured += std::abs(s.height_diff_m - h) <= 0.02;
+      }
+      EXPECT_GE(total, 20) << "r_s " << rs << " band " << band;
+      EXPECT_GE(measured, total - 1) << "r_s " << rs << ", " << measured << " of the " << total
+                                     << " surfels at x = " << band << " measure the step within 2 cm";
+    }
   }
 }
 

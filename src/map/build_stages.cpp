@@ -244,7 +244,7 @@ void fitSurfels(const ColumnGrid& grid, const std::vector<Eigen::Vector3f>& cent
   const float deck_gap = kThinnestDeckM - kSteepestDeckGradient * std::sqrt(2.f) * detail::pointColumnSize(params);
   const detail::GappedColumns gapped(grid, std::max(kGappedColumnFraction * gap, deck_gap), headroom_radius);
   const float lattice_radius = !ransac && z_quantum > 0.f ? std::max(rs, kLatticeFitSteps * z_quantum) : 0.f;
-  const auto fit = [&](const detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
+  const auto fit = [&](detail::Neighborhood& nb, std::int64_t i, std::vector<float>& scratch) {
     return ransac ? detail::fitPlaneRansac(nb, params, static_cast<std::uint64_t>(i), scratch)
                   : detail::fitPlanePca(nb);
   };

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 
 namespace surfel_nav::detail {
 namespace {
@@ -20,29 +21,51 @@ struct SplitMix64 {
   std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
 };
 
-/// Points per block of countInliers: after each, a plane that can no longer beat the best stops counting.
-constexpr std::size_t kInlierBlock = 64;
+/// Points per block of planeCost: after each, a plane that can no longer beat the best stops counting.
+constexpr std::size_t kCostBlock = 64;
+/// Points a hypothesis is costed on in a neighbourhood larger than this (RANSAC on a subset)...
+constexpr std::size_t kScoredPoints = 128;
+/// ... and the hypotheses best on them that are then costed on all the points.
+constexpr std::size_t kVerified = 4;
+/// Points a vector of planeCost holds (AVX2: 8 floats).
+constexpr std::size_t kCostLanes = 8;
+/// A point's cost in planeCost is min(r^2 / thr^2, 1) in units of 1 / kCostScale, rounded down.
+constexpr float kCostScale = 1024.f;
 
-/// The points i with |n.p_i + d| <= thr, counted block by block; once the points left cannot lift the count
-/// above `best`, it returns what it has (<= best: the caller keeps its best plane either way). Integer counts
-/// of the same per-point test: the same plane wins in any order and at any vector width, so the AVX2 copy
-/// (chosen at run time where the CPU has it; no FMA, the same rounding) changes no map.
+/// MSAC's truncated quadratic cost of the plane n.p + d = 0 over the points (Torr and Zisserman 2000): each
+/// point costs (r / thr)^2 of its distance r, at most 1 (an outlier; so does a NaN point). Summed block by
+/// block; once it reaches `best`, it returns what it has (>= best: the caller keeps its best plane either way);
+/// otherwise it also sets `inliers`, the points costing less than 1. The costs are integers (1/1024 steps), so
+/// the same plane wins in any order and at any vector width, and the AVX2 copy (chosen at run time where the
+/// CPU has it; no FMA, the same rounding) changes no map. Inlier counting would prefer a plane tilted across a
+/// step, whose band holds both levels' points, to the level the surfel stands on.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 __attribute__((target_clones("avx2", "default")))
 #endif
-std::uint32_t
-countInliers(const float* x, const float* y, const float* z, std::size_t n, float nx, float ny, float nz, float d,
-             float thr, std::uint32_t best) {
+std::uint64_t
+planeCost(const float* x, const float* y, const float* z, std::size_t n, float nx, float ny, float nz, float d,
+          float thr, std::uint64_t best, std::uint32_t& inliers) {
+  // The plane scaled so that its distance is r * sqrt(kCostScale) / thr: the cost is its square.
+  const float k = std::sqrt(kCostScale) / thr;
+  const float ax = nx * k, ay = ny * k, az = nz * k, ad = d * k;
+  std::uint64_t cost = 0;
   std::uint32_t inl = 0;
-  for (std::size_t b = 0; b < n; b += kInlierBlock) {
-    const std::size_t e = std::min(n, b + kInlierBlock);
-    std::uint32_t block = 0;
-#pragma omp simd reduction(+ : block)
-    for (std::size_t i = b; i < e; ++i) block += std::abs(nx * x[i] + ny * y[i] + nz * z[i] + d) <= thr;
-    inl += block;
-    if (inl + (n - e) <= best) return inl;
+  for (std::size_t b = 0; b < n; b += kCostBlock) {
+    const std::size_t e = std::min(n, b + kCostBlock);
+    std::int32_t block = 0, block_inl = 0;  // int32: AVX2 converts floats only to signed integers
+#pragma omp simd reduction(+ : block, block_inl)
+    for (std::size_t i = b; i < e; ++i) {
+      const float r = ax * x[i] + ay * y[i] + az * z[i] + ad;
+      const float c = r * r;
+      block += static_cast<std::int32_t>(c < kCostScale ? c : kCostScale);
+      block_inl += c < kCostScale;
+    }
+    cost += static_cast<std::uint32_t>(block);
+    inl += static_cast<std::uint32_t>(block_inl);
+    if (cost >= best) return cost;
   }
-  return inl;
+  inliers = inl;
+  return cost;
 }
 
 /// The eigenvalues (ascending) of the symmetric 3x3 `cov` and the unit eigenvector of the smallest, as
@@ -155,22 +178,46 @@ Plane fitPlanePca(const Neighborhood& nb, const float* use) {
   return plane;
 }
 
-Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std::uint64_t seed,
-                     std::vector<float>& scratch) {
+Plane fitPlaneRansac(Neighborhood& nb, const SurfelMapParams& params, std::uint64_t seed, std::vector<float>& scratch) {
   const std::size_t n = nb.size();
   if (n < 3) return {};
+  // Costed in whole vectors: the NaN points after the last cost every plane the same (an outlier each).
+  const std::size_t padded = nb.padWithNaN(kCostLanes);
   const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
   SplitMix64 rng{seed * 0x2545F4914F6CDD1Dull + 1};
   const float thr = static_cast<float>(params.ransac_threshold_m);
   const double log_fail = std::log(1.0 - params.ransac_confidence);
+  // A large neighbourhood (walls, trees, a dense scan's near field) scores its hypotheses on kScoredPoints of
+  // its points, spread evenly over it; the kVerified best are then costed on all points, the lowest winning.
+  // A small one scores on all its points and keeps its best: nothing to verify.
+  const bool subset = n > kScoredPoints;
+  const std::size_t m = subset ? kScoredPoints : padded, keep = subset ? kVerified : 1;
+  float px[kScoredPoints], py[kScoredPoints], pz[kScoredPoints];
+  const float *sx = x, *sy = y, *sz = z;
+  if (subset) {
+    for (std::size_t j = 0; j < m; ++j) {
+      const std::size_t i = j * n / m;
+      px[j] = x[i];
+      py[j] = y[i];
+      pz[j] = z[i];
+    }
+    sx = px;
+    sy = py;
+    sz = pz;
+  }
+  // The hypotheses kept, by their cost on the scored points (ascending; a tie keeps the earlier first).
+  struct Kept {
+    std::uint64_t cost;
+    float nx, ny, nz, d;
+  };
+  Kept kept[kVerified];
+  std::size_t num_kept = 0;
   std::size_t best_inliers = 0;
-  Eigen::Vector3f best_n = Eigen::Vector3f::UnitZ();
-  float best_d = 0.f;
   const std::size_t max_it = static_cast<std::size_t>(params.ransac_max_iterations);
   std::size_t needed = max_it;
   // Hypotheses up to kBatch at a time: their triples drawn in the same order, their planes computed side by
-  // side (each with the same arithmetic as alone: the same planes), then counted one after the other. A plane's
-  // chain (cross product, square root, division) is long and the counting short, so one at a time the core
+  // side (each with the same arithmetic as alone: the same planes), then costed one after the other. A plane's
+  // chain (cross product, square root, division) is long and the costing short, so one at a time the core
   // mostly waits on it. The draws past the last iteration are not used. The first hypothesis goes alone: on a
   // clean surface it is all inliers and needs one or two more, which a batch of four would draw (each draw a
   // 64-bit division) and compute in vain.
@@ -186,24 +233,43 @@ Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std:
     }
     for (std::size_t k = 0; k < batch && it + k < needed; ++k) {
       if (!usable[k]) continue;
-      const std::uint32_t inl =
-          countInliers(x, y, z, n, hx[k], hy[k], hz[k], hd[k], thr, static_cast<std::uint32_t>(best_inliers));
-      if (inl > best_inliers) {
-        best_inliers = inl;
-        best_n = Eigen::Vector3f(hx[k], hy[k], hz[k]);
-        best_d = hd[k];
-        // Adaptive stop: iterations that find an all-inlier triple with the requested confidence.
-        const double w = static_cast<double>(inl) / static_cast<double>(n);
-        const double p_good = w * w * w;
-        if (p_good >= 1.0 - 1e-12) {
-          needed = it + k + 1;
-        } else {
-          const double q = log_fail / std::log(1.0 - p_good);
-          if (std::isfinite(q)) needed = std::min<std::size_t>(needed, static_cast<std::size_t>(std::ceil(q)));
-        }
+      const std::uint64_t bar = num_kept == keep ? kept[keep - 1].cost : std::numeric_limits<std::uint64_t>::max();
+      std::uint32_t inl = 0;
+      const std::uint64_t cost = planeCost(sx, sy, sz, m, hx[k], hy[k], hz[k], hd[k], thr, bar, inl);
+      if (cost >= bar) continue;
+      std::size_t at = std::min(num_kept, keep - 1);
+      for (; at > 0 && kept[at - 1].cost > cost; --at) kept[at] = kept[at - 1];
+      kept[at] = {cost, hx[k], hy[k], hz[k], hd[k]};
+      num_kept = std::min(num_kept + 1, keep);
+      if (at > 0) continue;
+      best_inliers = inl;
+      // Adaptive stop: iterations that find an all-inlier triple with the requested confidence.
+      const double w = static_cast<double>(inl) / static_cast<double>(subset ? m : n);
+      const double p_good = w * w * w;
+      if (p_good >= 1.0 - 1e-12) {
+        needed = it + k + 1;
+      } else {
+        const double q = log_fail / std::log(1.0 - p_good);
+        if (std::isfinite(q)) needed = std::min<std::size_t>(needed, static_cast<std::size_t>(std::ceil(q)));
       }
     }
   }
+  if (num_kept == 0) return fitPlanePca(nb);
+  std::size_t best = 0;
+  if (subset) {
+    std::uint64_t best_cost = std::numeric_limits<std::uint64_t>::max();
+    for (std::size_t k = 0; k < num_kept; ++k) {
+      std::uint32_t inl = 0;
+      const std::uint64_t cost =
+          planeCost(x, y, z, padded, kept[k].nx, kept[k].ny, kept[k].nz, kept[k].d, thr, best_cost, inl);
+      if (cost >= best_cost) continue;
+      best_cost = cost;
+      best = k;
+      best_inliers = inl;
+    }
+  }
+  const Eigen::Vector3f best_n(kept[best].nx, kept[best].ny, kept[best].nz);
+  const float best_d = kept[best].d;
   if (best_inliers < 3) return fitPlanePca(nb);
   scratch.resize(n);
   const float nx = best_n.x(), ny = best_n.y(), nz = best_n.z();

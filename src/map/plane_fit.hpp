@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #if defined(__SSE2__)
@@ -41,6 +42,14 @@ struct Neighborhood {
       y.resize(cap);
       z.resize(cap);
     }
+  }
+  /// Fills the room after the points with NaN up to a multiple of `multiple` points and returns that count:
+  /// whole vectors for a loop that a NaN point cannot pass (every comparison with NaN is false).
+  std::size_t padWithNaN(std::size_t multiple) {
+    const std::size_t padded = (n + multiple - 1) / multiple * multiple;
+    reserve(padded);
+    for (std::size_t i = n; i < padded; ++i) x[i] = y[i] = z[i] = std::numeric_limits<float>::quiet_NaN();
+    return padded;
   }
   /// Room for `points` more points and `cols` more columns (beginColumn, appendWithin).
   void ensure(std::size_t points, std::size_t cols) {
@@ -114,10 +123,10 @@ inline float planeThrough(const Eigen::Vector3f& a, const Eigen::Vector3f& b, co
 /// Least squares (PCA) plane of the points i for which use[i] != 0 (all when `use` is null).
 Plane fitPlanePca(const Neighborhood& nb, const float* use = nullptr);
 
-/// RANSAC plane (3-point hypotheses, adaptive iteration count) refined by least squares on its inliers.
-/// `seed` makes it deterministic per surfel whatever thread runs it; `scratch` avoids allocations.
-Plane fitPlaneRansac(const Neighborhood& nb, const SurfelMapParams& params, std::uint64_t seed,
-                     std::vector<float>& scratch);
+/// RANSAC plane (3-point hypotheses scored by MSAC's truncated quadratic cost, adaptive iteration count)
+/// refined by least squares on its inliers. `seed` makes it deterministic per surfel whatever thread runs it;
+/// `scratch` avoids allocations. It writes NaN into nb's room after its points (nb.padWithNaN), nothing else.
+Plane fitPlaneRansac(Neighborhood& nb, const SurfelMapParams& params, std::uint64_t seed, std::vector<float>& scratch);
 
 /// Orients n so that n_z >= 0 (ties: n_x >= 0, then n_y >= 0) and flips d with it.
 void orientUp(Plane& plane);

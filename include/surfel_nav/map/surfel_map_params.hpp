@@ -16,7 +16,7 @@ struct CriticRange {
 
 /// @brief How each surfel's plane is fitted to its neighbourhood.
 enum class PlaneFit : std::uint8_t {
-  Ransac,  ///< RANSAC (the paper's choice), then least-squares refinement on the inliers.
+  Ransac,  ///< RANSAC (the paper's choice) scored by MSAC's truncated quadratic cost, then least squares on inliers.
   Pca,     ///< Least squares (PCA) on all neighbours.
 };
 
