@@ -156,7 +156,8 @@ const std::vector<ParameterInfo>& mapParameterTable() {
     t.push_back(anyReal("map.disc_radius_m", "m", "surfel disc radius; ≤ 0 means d_s / 2 (the paper's choice)"));
     t.push_back(integer("map.min_neighbors", "points", 3,
                         "fewer points within r_s and the surfel is non-traversable (\"too few points\")"));
-    t.push_back(choice("map.plane_fit", "ransac, pca", "`ransac` (the paper's, scored by MSAC's cost, refined by least squares) or `pca`"));
+    t.push_back(choice("map.plane_fit", "ransac, pca",
+                       "`ransac` (the paper's, scored by MSAC's cost, refined by least squares) or `pca`"));
     t.push_back(positive("map.layer_gap_m", "", "m",
                          "empty vertical gap that separates two surfaces over the same x, y (a slab's faces, a deck "
                          "and the road below); material above a surface across it is a ceiling"));
