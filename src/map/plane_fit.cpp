@@ -199,7 +199,7 @@ Plane fitPlaneRansac(Neighborhood& nb, const SurfelMapParams& params, std::uint6
   const float *sx = x, *sy = y, *sz = z;
   if (subset) {
     for (std::size_t j = 0; j < m; ++j) {
-      const std::size_t i = j * n / m;
+      const std::size_t i = j * n / kScoredPoints;  // a shift, not a division
       px[j] = x[i];
       py[j] = y[i];
       pz[j] = z[i];
