@@ -178,7 +178,7 @@ Plane ransacOneAtATime(const Neighborhood& nb, const surfel_nav::SurfelMapParams
     std::uint64_t v = (s += 0x9E3779B97F4A7C15ull);
     v = (v ^ (v >> 30)) * 0xBF58476D1CE4E5B9ull;
     v = (v ^ (v >> 27)) * 0x94D049BB133111EBull;
-    return static_cast<std::size_t>((static_cast<unsigned __int128>(v ^ (v >> 31)) * k) >> 64);
+    return static_cast<std::size_t>((v ^ (v >> 31)) % k);
   };
   const float thr = static_cast<float>(params.ransac_threshold_m);
   const double log_fail = std::log(1.0 - params.ransac_confidence);

@@ -18,10 +18,7 @@ struct SplitMix64 {
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     return z ^ (z >> 31);
   }
-  /// In [0, n): the high half of next() * n (Lemire 2019), a multiplication where next() % n is a division.
-  std::size_t below(std::size_t n) {
-    return static_cast<std::size_t>((static_cast<unsigned __int128>(next()) * n) >> 64);
-  }
+  std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
 };
 
 /// Points per block of planeCost: after each, a plane that can no longer beat the best stops counting.
@@ -222,8 +219,8 @@ Plane fitPlaneRansac(Neighborhood& nb, const SurfelMapParams& params, std::uint6
   // side (each with the same arithmetic as alone: the same planes), then costed one after the other. A plane's
   // chain (cross product, square root, division) is long and the costing short, so one at a time the core
   // mostly waits on it. The draws past the last iteration are not used. The first hypothesis goes alone: on a
-  // clean surface it is all inliers and needs one or two more, which a batch of four would draw and
-  // compute in vain.
+  // clean surface it is all inliers and needs one or two more, which a batch of four would draw (each draw a
+  // 64-bit division) and compute in vain.
   constexpr std::size_t kBatch = 4;
   for (std::size_t it = 0, batch = 1; it < needed; it += batch, batch = std::min(kBatch, needed - it)) {
     float hx[kBatch], hy[kBatch], hz[kBatch], hd[kBatch];
