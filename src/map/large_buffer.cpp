@@ -11,7 +11,7 @@
 namespace surfel_nav::detail {
 
 void prepareLargeBuffer(void* p, std::size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
+#if defined(__linux__) && defined(MADV_POPULATE_WRITE)
   constexpr std::size_t kMinBytes = std::size_t{1} << 20;  // below this, faults cost little
   constexpr std::uintptr_t kPage = 4096;
   if (p == nullptr || bytes < kMinBytes) return;
@@ -19,11 +19,11 @@ void prepareLargeBuffer(void* p, std::size_t bytes) {
   const std::uintptr_t b = (reinterpret_cast<std::uintptr_t>(p) + kPage - 1) & ~(kPage - 1);
   const std::uintptr_t e = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(kPage - 1);
   if (e <= b) return;
-  void* const start = reinterpret_cast<void*>(b);
-  (void)madvise(start, e - b, MADV_HUGEPAGE);  // EINVAL where THP is off: ordinary pages, still correct
-#if defined(MADV_POPULATE_WRITE)
-  (void)madvise(start, e - b, MADV_POPULATE_WRITE);  // Linux >= 5.14; older kernels refuse, which is fine
-#endif
+  // Ordinary pages, not MADV_HUGEPAGE: a huge page needs a free 2 MiB block, and under a balloon driver's
+  // free page reporting those are the blocks the host has taken back. Here a fresh process populated 400 MB
+  // in 1.1-1.4 s as huge pages and 0.17-0.22 s as 4 KiB pages; a 10 M-point build went from 3.1-3.7 s to
+  // 2.0-2.4 s, and the queries on the map did not measurably change.
+  (void)madvise(reinterpret_cast<void*>(b), e - b, MADV_POPULATE_WRITE);  // Linux >= 5.14; else refused: fine
 #else
   (void)p;
   (void)bytes;

@@ -7,15 +7,14 @@
 
 namespace surfel_nav::detail {
 
-/// Asks the kernel to back [p, p + bytes) with transparent huge pages and to map it now, in one system call,
-/// instead of taking a page fault on the first write of every 4 KiB page (Linux: madvise MADV_HUGEPAGE and
-/// MADV_POPULATE_WRITE; elsewhere, and for buffers under 1 MiB, nothing). Only an optimisation: the
-/// memory's contents and the program's results do not change, and a refusal by the kernel is ignored.
+/// Asks the kernel to map [p, p + bytes) now, in one system call, instead of taking a page fault on the first
+/// write of every 4 KiB page (Linux >= 5.14: madvise MADV_POPULATE_WRITE; elsewhere, and for buffers under
+/// 1 MiB, nothing). Only an optimisation: the memory's contents and the program's results do not change, and
+/// a refusal by the kernel is ignored.
 void prepareLargeBuffer(void* p, std::size_t bytes);
 
 /// Reserves room for n elements in v and prepares it with prepareLargeBuffer(), for the big arrays a build
-/// writes once in full (points, surfels, grids). On virtual machines a page fault can cost microseconds:
-/// here, writing a fresh 20 MB array of surfels took 55-73 ms with 4 KiB faults and 3-7 ms prepared.
+/// writes once in full (points, surfels, grids). On virtual machines a page fault can cost microseconds.
 template <class T>
 void reserveLarge(std::vector<T>& v, std::size_t n) {
   v.reserve(n);
