@@ -164,10 +164,13 @@ void Image::savePng(const std::string& path) const {
                palette.empty() ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_PALETTE, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   if (!palette.empty()) png_set_PLTE(png, info, palette.data(), static_cast<int>(palette.size()));
-  // Flat colours: no row filter, and a middle zlib level. Measured on the bridge demo's plan.png (1106 x 1222
-  // RGB): 0.04 s and 222 kB, against 0.13 s and 204 kB with libpng's adaptive filters at level 6.
+  // Flat colours: no row filter, and zlib's fastest level. Measured on the bridge demo's plan.png (1106 x 1222
+  // RGB): 0.04 s and 222 kB at level 4, against 0.13 s and 204 kB with libpng's adaptive filters at level 6;
+  // then, on a map picture of the bridge scene (best of 15), 0.025-0.029 s and 195 kB at level 4 against
+  // 0.017 s and 266 kB at level 1 (isprs_samp11_slope_als: 0.018-0.023 s against 0.012-0.013 s), where the
+  // picture of a sparse cloud took longer to write than its map to build.
   png_set_filter(png, 0, PNG_FILTER_NONE);
-  png_set_compression_level(png, 4);
+  png_set_compression_level(png, 1);
   png_write_info(png, info);
   for (int y = 0; y < h_; ++y) {
     if (palette.empty())
