@@ -232,29 +232,42 @@ void SurfelMap::layersAt(double x, double y, std::vector<SurfacePoint>& layers) 
   if (m.surfels.empty() || !std::isfinite(x) || !std::isfinite(y)) return;
   const Eigen::Vector3f p = m.toLocal(Eigen::Vector3d(x, y, m.origin.z()));
   struct Cand {
+    std::uint64_t key;  // (z, i) as one integer: z's bits made to order as its values, then the surfel index
     float z, lat2;
-    std::uint32_t i;
+    std::uint32_t i() const { return static_cast<std::uint32_t>(key); }
   };
-  // On the stack up to kOnStack candidates (no allocation per query), on the heap beyond.
+  // On the stack up to kOnStack candidates (no allocation per query), on the heap beyond. Without branches on
+  // the data: each record is written (the last entry takes the ones beyond), and counted if within r_s.
   constexpr std::size_t kOnStack = 64;
-  Cand stack[kOnStack];
+  Cand stack[kOnStack + 1];
   std::vector<Cand> heap;
   std::size_t count = 0;
   const float r2 = m.reach * m.reach, inf = std::numeric_limits<float>::infinity();
-  m.forEachSurfelNear(p.x(), p.y(), m.reach, -inf, inf, [&](const detail::MapImpl::SlotSurfel& rec) {
-    const Eigen::Vector3f e = rec.centre;
-    const float lat2 = (e.head<2>() - p.head<2>()).squaredNorm();
-    if (lat2 > r2) return;
-    const Cand c{detail::MapImpl::layerZ(e, rec.normal, p.x(), p.y()), lat2, rec.id};
-    if (count == kOnStack) heap.assign(stack, stack + kOnStack);
-    if (count < kOnStack)
-      stack[count] = c;
-    else
-      heap.push_back(c);
-    ++count;
+  using Slot = detail::MapImpl::SlotSurfel;
+  const auto lateral2 = [&](const Slot& rec) { return (rec.centre.head<2>() - p.head<2>()).squaredNorm(); };
+  const auto candidate = [&](const Slot& rec, float lat2) {
+    const float z = detail::MapImpl::layerZ(rec.centre, rec.normal, p.x(), p.y()) + 0.f;  // + 0: no -0
+    std::uint32_t bits;
+    std::memcpy(&bits, &z, sizeof bits);
+    bits ^= (bits >> 31) ? 0xffffffffu : 0x80000000u;  // negative: all bits flipped; else the sign bit
+    return Cand{(static_cast<std::uint64_t>(bits) << 32) | rec.id, z, lat2};
+  };
+  m.forEachRecordRun(p.x(), p.y(), m.reach, -inf, inf, [&](const Slot* b, const Slot* e) {
+    for (const Slot* rec = b; rec != e; ++rec) {
+      const float lat2 = lateral2(*rec);
+      stack[std::min(count, kOnStack)] = candidate(*rec, lat2);
+      count += !(lat2 > r2);
+    }
   });
+  if (count > kOnStack) {  // a tall stack of layers: the candidates again, onto the heap
+    heap.reserve(count);
+    m.forEachSurfelNear(p.x(), p.y(), m.reach, -inf, inf, [&](const Slot& rec) {
+      const float lat2 = lateral2(rec);
+      if (!(lat2 > r2)) heap.push_back(candidate(rec, lat2));
+    });
+  }
   Cand* const c = count <= kOnStack ? stack : heap.data();
-  std::sort(c, c + count, [](const Cand& a, const Cand& b) { return a.z < b.z || (a.z == b.z && a.i < b.i); });
+  std::sort(c, c + count, [](const Cand& a, const Cand& b) { return a.key < b.key; });  // by z, then index
   for (std::size_t k = 0; k < count;) {
     std::size_t best = k, j = k + 1;
     while (j < count && c[j].z - c[j - 1].z <= m.layer_gap) {
@@ -262,7 +275,7 @@ void SurfelMap::layersAt(double x, double y, std::vector<SurfacePoint>& layers) 
       ++j;
     }
     SurfacePoint sp;
-    sp.surfel = c[best].i;
+    sp.surfel = c[best].i();
     sp.position = Eigen::Vector3d(x, y, m.toWorld(Eigen::Vector3f(p.x(), p.y(), c[best].z)).z());
     sp.lateral_m = std::sqrt(c[best].lat2);
     sp.offset_m = 0.0;
