@@ -377,7 +377,12 @@ int main(int argc, char** argv) {
     nlohmann::json r;
     r["median_ns"] = b.at("real_time").get<double>() * scale;
     r["median_cpu_ns"] = b.at("cpu_time").get<double>() * scale;
-    if (b.contains("per_metre")) r["median_ns_per_metre"] = b.at("per_metre").get<double>() * 1e9;
+    // Google Benchmark divides a rate counter by the CPU time: per_metre is CPU time per metre. The real time
+    // per metre is the real time per motion over the motions' mean length.
+    if (b.contains("per_metre") && b.contains("mean_motion_m")) {
+      r["median_cpu_ns_per_metre"] = b.at("per_metre").get<double>() * 1e9;
+      r["median_ns_per_metre"] = r["median_ns"].get<double>() / b.at("mean_motion_m").get<double>();
+    }
     for (const char* k : {"valid_fraction", "hit_fraction", "mean_motion_m"})
       if (b.contains(k)) r[k] = b.at(k);
     medians[name] = r;
@@ -431,8 +436,10 @@ int main(int argc, char** argv) {
     t["benchmark"] = name;
     t["target_ns_per_metre"] = limit_ns;
     const bool have = medians.count(name) && medians[name].contains("median_ns_per_metre");
-    t["median_ns_per_metre"] = have ? medians[name]["median_ns_per_metre"] : nlohmann::json(nullptr);
+    for (const char* k : {"median_ns_per_metre", "median_cpu_ns_per_metre"})
+      t[k] = have ? medians[name][k] : nlohmann::json(nullptr);
     t["met"] = have && medians[name]["median_ns_per_metre"].get<double>() <= limit_ns;
+    t["met_cpu"] = have && medians[name]["median_cpu_ns_per_metre"].get<double>() <= limit_ns;
     return t;
   };
   const auto atLeast = [&](const char* key, double limit) {

@@ -728,7 +728,10 @@ class Report:
         for name, r in sorted(d["results"].items()):
             extra = []
             if "median_ns_per_metre" in r:
-                extra.append(f"{fmt(r['median_ns_per_metre'] / 1000.0, 2)} µs per metre of motion (real)")
+                per_metre = f"{fmt(r['median_ns_per_metre'] / 1000.0, 2)} µs per metre of motion (real)"
+                if "median_cpu_ns_per_metre" in r:  # results before the CPU figure was kept: real only
+                    per_metre += f", {fmt(r['median_cpu_ns_per_metre'] / 1000.0, 2)} (CPU)"
+                extra.append(per_metre)
             if "valid_fraction" in r:
                 extra.append(f"valid {fmt(100 * r['valid_fraction'], 1)} %")
             if "hit_fraction" in r:
@@ -774,9 +777,11 @@ class Report:
                 rows.append([key.replace("_", " "), "ratio", f"≥ {fmt(t['target'], 0)}×", fmt(t["ratio"], 1, "×"), "–",
                              "met" if t["met"] else "**not met**", "–"])
             elif "target_ns_per_metre" in t:
+                cpu = t.get("median_cpu_ns_per_metre")
                 rows.append([key.replace("_", " "), t["benchmark"], fmt(t["target_ns_per_metre"] / 1000.0, 1, " µs/m"),
                              fmt((t["median_ns_per_metre"] or 0) / 1000.0, 2, " µs/m") if t["median_ns_per_metre"] else "–",
-                             "–", "met" if t["met"] else "**not met**", "–"])
+                             fmt(cpu / 1000.0, 2, " µs/m") if cpu else "–", "met" if t["met"] else "**not met**",
+                             ("met" if t.get("met_cpu") else "**not met**") if "met_cpu" in t else "–"])
             else:
                 rows.append([key.replace("_", " "), t["benchmark"], fmt(t["target_ns"], 0, " ns"), fmt(t["median_ns"], 0, " ns"),
                              fmt(t.get("median_cpu_ns"), 0, " ns"), "met" if t["met"] else "**not met**",
