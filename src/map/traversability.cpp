@@ -151,96 +151,19 @@ bool Traversability::surelyJoined(std::uint32_t i, std::uint32_t j) const {
   return (m.elevated(j) - m.elevated(i)).head<2>().squaredNorm() <= on_plane * on_plane;
 }
 
-namespace {
-using Slot = detail::MapImpl::SlotSurfel;
-
-/// The surfels of a join window as arrays (the cell test runs over all of them for each candidate pair).
-struct JoinWindow {
-  static constexpr std::size_t kMax = 256;  ///< more than this: the heap
-  float x[kMax], y[kMax], z[kMax], nx[kMax], ny[kMax], nz[kMax];
-  std::uint32_t id[kMax];
-};
-
-/// Whether the cells of surfels i and j (the states each is the occupant of) meet: no third surfel of the
-/// window's first `count` takes all of the stretch of their bisector within R of both centres. `res`: the
-/// motion resolution.
-bool cellsMeet(const detail::MapImpl& m, std::uint32_t i, const Slot& j, float R, float res, const JoinWindow& w,
-               std::size_t count) {
-  // A state belongs to the surfel of nearest axis among those whose volume holds it (SurfelMap::occupant): on
-  // one layer, nearly the cell of its centre in the centres' Voronoi diagram. The cells of i and j meet on their
-  // bisector p(s) = mid + s u (|s| <= S: within R of both centres) where no third surfel is nearer. Each third
-  // surfel k whose volume holds the layers there takes a half-line of s, where |p - c_k|^2 + mu < |p - c_i|^2
-  // (linear in s). mu = R res: k takes p only where it is nearer than i by more than half a check (as
-  // |p - c_i| + |p - c_k| < 2 R), for a check may pass over a sliver of its cell. The cells meet if an interval
-  // is left. Non-traversable surfels take their cells too: a log or a kerb one surfel wide parts two traversable
-  // ones, as it stops the validator's motions.
-  const Eigen::Vector3f ei = m.elevated(i);
-  const float cx = ei.x(), cy = ei.y(), dx = j.centre.x() - cx, dy = j.centre.y() - cy, len2 = dx * dx + dy * dy;
-  if (!(len2 > 1e-12f)) return true;
-  const float len = std::sqrt(len2), ux = -dy / len, uy = dx / len;
-  const float S = std::sqrt(std::max(0.f, R * R - 0.25f * len2)), mu = R * res;  // mu = 2 R (res / 2)
-  const float mx = cx + 0.5f * dx, my = cy + 0.5f * dy;
-  // The layers' height between the two centres: a third surfel competes where its volume holds it.
-  const float mz = 0.5f * (m.layerZ(i, mx, my) + m.layerZ(j.id, mx, my));
-  const float mid_i2 = 0.25f * len2, far2 = 4.f * R * R, half = m.half_thickness;
-  const float inf = std::numeric_limits<float>::infinity();
-  const std::uint32_t jd = j.id;
-  // Over the whole window at once: the largest start and smallest end of the half-lines, whatever the order.
-  float lo = -S, hi = S;
-  int whole = 0;  // a k nearer along the whole bisector (b = 0, a < 0)
-#pragma omp simd reduction(max : lo) reduction(min : hi) reduction(| : whole)
-  for (std::size_t k = 0; k < count; ++k) {
-    const float qx = mx - w.x[k], qy = my - w.y[k];
-    const float mid_k2 = qx * qx + qy * qy, h = w.nx[k] * qx + w.ny[k] * qy + w.nz[k] * (mz - w.z[k]);
-    const bool eligible = (w.id[k] != i) & (w.id[k] != jd) & (mid_k2 <= far2) & (std::abs(h) <= half);
-    // |p(s) - c_k|^2 - |p(s) - c_i|^2 + mu = a + b s: k takes p(s) where it is negative.
-    const float a = mid_k2 - mid_i2 + mu, b = 2.f * (ux * (cx - w.x[k]) + uy * (cy - w.y[k]));
-    const float t = -a / b;
-    const float from = eligible & (b > 0.f) ? t : -inf, to = eligible & (b < 0.f) ? t : inf;
-    lo = lo > from ? lo : from;
-    hi = hi < to ? hi : to;
-    whole |= eligible & (b == 0.f) & (a < 0.f);
-  }
-  return !whole && lo <= hi;
-}
-}  // namespace
-
 template <class Skip, class F>
 void Traversability::forEachJoined(std::uint32_t i, Skip&& skip, F&& f) const {
   const detail::MapImpl& m = detail::MapAccess::data(*map_);
   const Eigen::Vector3f e = m.elevated(i);
   const float ri = footprint_[i], res = static_cast<float>(robot_.motion_resolution_m);
-  // The window's surfels once: the candidates, and the third surfels whose cells may part i from one. A window
-  // of more than JoinWindow::kMax surfels (a tall stack of layers) tests its candidates against its first kMax
-  // only, which joins more, never less.
-  JoinWindow w;
-  const Slot* rec[JoinWindow::kMax];
-  std::vector<const Slot*> more;
-  std::size_t count = 0;
-  m.forEachSurfelNear(e.x(), e.y(), join_window_, e.z() - join_dz_, e.z() + join_dz_, [&](const Slot& r) {
-    if (count < JoinWindow::kMax) {
-      w.x[count] = r.centre.x();
-      w.y[count] = r.centre.y();
-      w.z[count] = r.centre.z();
-      w.nx[count] = r.normal.x();
-      w.ny[count] = r.normal.y();
-      w.nz[count] = r.normal.z();
-      w.id[count] = r.id;
-      rec[count++] = &r;
-    } else {
-      more.push_back(&r);
-    }
-  });
-  const std::size_t window = count;
-  for (std::size_t c = 0; c < window + more.size(); ++c) {
-    const Slot& r = c < window ? *rec[c] : *more[c - window];
-    const std::uint32_t j = r.id;
-    if (j == i || failed_[j]) continue;
-    const float reach = ri + footprint_[j] + res;
-    if ((r.centre - e).head<2>().squaredNorm() > reach * reach || skip(j)) continue;
-    if (!transitionAllowed(i, j, 0.5f * (e + r.centre))) continue;
-    if (cellsMeet(m, i, r, std::max(ri, footprint_[j]) + 0.5f * res, res, w, window)) f(j);
-  }
+  m.forEachSurfelNear(e.x(), e.y(), join_window_, e.z() - join_dz_, e.z() + join_dz_,
+                      [&](const detail::MapImpl::SlotSurfel& rec) {
+                        const std::uint32_t j = rec.id;
+                        if (j == i || failed_[j]) return;
+                        const float reach = ri + footprint_[j] + res;
+                        if ((rec.centre - e).head<2>().squaredNorm() > reach * reach || skip(j)) return;
+                        if (transitionAllowed(i, j, 0.5f * (e + rec.centre))) f(j);
+                      });
 }
 
 const std::vector<std::int32_t>& Traversability::regions() const {
