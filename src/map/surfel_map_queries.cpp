@@ -243,26 +243,24 @@ void SurfelMap::layersAt(double x, double y, std::vector<SurfacePoint>& layers) 
   std::vector<Cand> heap;
   std::size_t count = 0;
   const float r2 = m.reach * m.reach, inf = std::numeric_limits<float>::infinity();
-  using Slot = detail::MapImpl::SlotSurfel;
-  const auto lateral2 = [&](const Slot& rec) { return (rec.centre.head<2>() - p.head<2>()).squaredNorm(); };
-  const auto candidate = [&](const Slot& rec, float lat2) {
+  const auto candidate = [&](const Record& rec, float lat2) {
     const float z = detail::MapImpl::layerZ(rec.centre, rec.normal, p.x(), p.y()) + 0.f;  // + 0: no -0
     std::uint32_t bits;
     std::memcpy(&bits, &z, sizeof bits);
     bits ^= (bits >> 31) ? 0xffffffffu : 0x80000000u;  // negative: all bits flipped; else the sign bit
     return Cand{(static_cast<std::uint64_t>(bits) << 32) | rec.id, z, lat2};
   };
-  m.forEachRecordRun(p.x(), p.y(), m.reach, -inf, inf, [&](const Slot* b, const Slot* e) {
-    for (const Slot* rec = b; rec != e; ++rec) {
-      const float lat2 = lateral2(*rec);
+  m.forEachRecordRun(p.x(), p.y(), m.reach, -inf, inf, [&](const Record* b, const Record* e) {
+    for (const Record* rec = b; rec != e; ++rec) {
+      const float lat2 = lateral2(*rec, p);
       stack[std::min(count, kOnStack)] = candidate(*rec, lat2);
       count += !(lat2 > r2);
     }
   });
   if (count > kOnStack) {  // a tall stack of layers: the candidates again, onto the heap
     heap.reserve(count);
-    m.forEachSurfelNear(p.x(), p.y(), m.reach, -inf, inf, [&](const Slot& rec) {
-      const float lat2 = lateral2(rec);
+    m.forEachSurfelNear(p.x(), p.y(), m.reach, -inf, inf, [&](const Record& rec) {
+      const float lat2 = lateral2(rec, p);
       if (!(lat2 > r2)) heap.push_back(candidate(rec, lat2));
     });
   }
