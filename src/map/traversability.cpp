@@ -41,6 +41,7 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
   const CostCritics critics(robot_.critics);
   const std::size_t n = map_->size();
   failed_.resize(n);
+  traversable_bits_.assign((n + 63) / 64, 0);
   cost_.resize(n);
   footprint_.resize(n);
   const detail::MapImpl& m = detail::MapAccess::data(*map_);
@@ -52,7 +53,10 @@ Traversability::Traversability(std::shared_ptr<const SurfelMap> map, const Robot
     const detail::Judgement j = detail::judgeSurfel(map_->surfel(i), critics, robot_.height_m);
     failed_[i] = j.failed;
     cost_[i] = j.cost;
-    if (!failed_[i]) traversable_.push_back(static_cast<std::uint32_t>(i));
+    if (!failed_[i]) {
+      traversable_.push_back(static_cast<std::uint32_t>(i));
+      traversable_bits_[i >> 6] |= std::uint64_t{1} << (i & 63);
+    }
   }
   max_step_between_checks_ =
       robot_.max_step_m + robot_.motion_resolution_m * std::tan(robot_.maxTiltDeg() * M_PI / 180.0);

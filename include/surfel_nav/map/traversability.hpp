@@ -47,7 +47,7 @@ public:
   const std::shared_ptr<const SurfelMap>& mapPtr() const { return map_; }
   const RobotModel& robot() const { return robot_; }
 
-  bool traversable(std::uint32_t i) const { return failed_[i] == 0; }
+  bool traversable(std::uint32_t i) const { return (traversable_bits_[i >> 6] >> (i & 63)) & 1u; }
   /// CriticFlag bits that make surfel i non-traversable for this robot (0: traversable).
   std::uint8_t failed(std::uint32_t i) const { return failed_[i]; }
   /// J_i for this robot (eq. 6), M when non-traversable.
@@ -140,6 +140,10 @@ private:
   std::shared_ptr<const SurfelMap> map_;
   RobotModel robot_;
   std::vector<std::uint8_t> failed_;
+  /// Bit i: surfel i is traversable (failed_[i] == 0), read by every state check. Surfel indices do not follow
+  /// space, so the states of one motion read entries far apart: a bit a surfel (38 KB for 305 k surfels) stays
+  /// in the caches where a byte a surfel missed them.
+  std::vector<std::uint64_t> traversable_bits_;
   std::vector<float> cost_;
   std::vector<float> footprint_;  ///< per surfel: its occupancy volume's horizontal reach (regions())
   std::vector<std::uint32_t> traversable_;
