@@ -76,6 +76,7 @@ surfel_nav_library(surfel_nav_core core map
   src/map/column_grid.cpp
   src/map/cost_critics.cpp
   src/map/large_buffer.cpp
+  src/map/occupant_lanes.cpp
   src/map/parameters.cpp
   src/map/plane_fit.cpp
   src/map/preprocess.cpp
@@ -87,6 +88,7 @@ surfel_nav_library(surfel_nav_core core map
   src/map/surfel_map_queries.cpp
   src/map/traversability.cpp
   src/io/atomic_file.cpp
+  src/io/checksum.cpp
   src/io/cloud_io.cpp
   src/io/map_io.cpp
   src/io/pcd_reader.cpp

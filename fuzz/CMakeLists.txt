@@ -36,6 +36,7 @@ surfel_nav_fuzzer(fuzz_pcd 20000 fuzz_cloud_file.cpp)
 surfel_nav_fuzzer(fuzz_ply 20000 fuzz_cloud_file.cpp)
 target_compile_definitions(fuzz_ply PRIVATE SURFEL_NAV_FUZZ_PLY)
 surfel_nav_fuzzer(fuzz_map_load 12000 fuzz_map_load.cpp)
+target_include_directories(fuzz_map_load PRIVATE ${PROJECT_SOURCE_DIR}/src)  # io/checksum.hpp: the forged checksum
 
 # The tools' YAML configuration loader lives in examples/common (surfel_nav_tools_common): fuzzed when the
 # examples are part of this build.

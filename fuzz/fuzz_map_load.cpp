@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// Arbitrary bytes as a saved map (SurfelMap::load from a file). The format ends in an FNV-1a 64 checksum;
-// to get past it, an input whose first byte is odd has its last 8 bytes replaced by the checksum of the
-// rest, so the fuzzer reaches the parser behind it (a hostile file with a valid checksum). Checks: only
+// Arbitrary bytes as a saved map (SurfelMap::load from a file). The format ends in a checksum (XXH64; FNV-1a
+// 64 in a file of version 2); to get past it, an input whose first byte is odd has its last 8 bytes replaced
+// by the checksum of the rest its version field asks for, so the fuzzer reaches the parser behind it (a
+// hostile file with a valid checksum). Checks: only
 // surfel_nav::IoError; a map that loads answers queries, and saving and loading it again reproduces the
 // same file bytes.
 #include <cmath>
@@ -12,16 +13,11 @@
 #include <vector>
 
 #include "fuzz_common.hpp"
+#include "io/checksum.hpp"
 #include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/map/surfel_map.hpp"
 
 namespace {
-
-std::uint64_t fnv1a(const std::uint8_t* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 1099511628211ull;
-  return h;
-}
 
 void exercise(const surfel_nav::SurfelMap& map) {
   using surfel_nav::fuzz::fail;
@@ -48,7 +44,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace surfel_nav;
   std::vector<std::uint8_t> bytes(data, data + size);
   if (size > 8 && (data[0] & 1u)) {
-    const std::uint64_t h = fnv1a(bytes.data(), size - 8);
+    std::uint32_t version = 0;
+    if (size >= 12) std::memcpy(&version, bytes.data() + 8, 4);
+    const std::uint64_t h =
+        version == 2 ? detail::fnv1a64(bytes.data(), size - 8) : detail::xxh64(bytes.data(), size - 8);
     std::memcpy(bytes.data() + size - 8, &h, 8);
   }
   static const std::string path = fuzz::scratchPath(".surfels");

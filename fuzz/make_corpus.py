@@ -104,3 +104,5 @@ if __name__ == "__main__":
 # fuzz_map_load seeds (built against the library; regenerate after a format change):
 #   auto pts = ...a 1 m x 1 m plane at 0.1 m, and the same with a 0.5 m deck above part of it...;
 #   surfel_nav::saveMap(surfel_nav::SurfelMap::build(pts), "fuzz/corpus/fuzz_map_load/plane.surfels");
+# deck, plane and utm are format version 2 (FNV-1a checksum, still loaded); *_v3.surfels are the same maps
+# saved again by version 3 (XXH64): surfel_nav::saveMap(surfel_nav::loadMap("deck.surfels"), "deck_v3.surfels").

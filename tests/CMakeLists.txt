@@ -27,6 +27,9 @@ surfel_nav_test(test_cost_critics test_cost_critics.cpp)
 # The parameter table and the validators that use it.
 surfel_nav_test(test_parameters test_parameters.cpp)
 surfel_nav_test(test_surfel_map test_surfel_map.cpp)
+# Also white-box: occupantOnSurface's AVX2 lanes against its portable code (a private header).
+target_include_directories(test_surfel_map PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(test_surfel_map PRIVATE OpenMP::OpenMP_CXX)
 # White-box: the column grid's walks (a private header), its build compiled in.
 surfel_nav_test(test_column_grid test_column_grid.cpp ${PROJECT_SOURCE_DIR}/src/map/column_grid.cpp
   ${PROJECT_SOURCE_DIR}/src/map/large_buffer.cpp)
@@ -88,7 +91,7 @@ endif()
 
 # ---- Reliability: bad-input matrix, numerical robustness, thread safety, determinism -------------
 surfel_nav_test(test_bad_input_matrix test_bad_input_matrix.cpp)
-target_include_directories(test_bad_input_matrix PRIVATE ${PCL_INCLUDE_DIRS})
+target_include_directories(test_bad_input_matrix PRIVATE ${PCL_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR}/src)  # io/checksum.hpp
 target_link_libraries(test_bad_input_matrix PRIVATE ${PCL_LIBRARIES})
 surfel_nav_test(test_numerical_robustness test_numerical_robustness.cpp)
 surfel_nav_test(test_thread_safety test_thread_safety.cpp)

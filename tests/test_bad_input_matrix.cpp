@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "io/checksum.hpp"
 #include "surfel_nav/surfel_nav.hpp"
 #include "test_util.hpp"
 
@@ -304,16 +305,10 @@ TEST(BadInputMatrix, SaveCloudRefusesBadTargets) {
 
 // ---- saved maps: load, save, exportCostCloud ----------------------------------------------------------------
 
-std::uint64_t fnv1a(const std::string& bytes, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 1099511628211ull;
-  return h;
-}
-
 /// A saved map edited at `offset` with a valid checksum again: a hostile or foreign file, not a damaged one.
 std::string forged(std::string bytes, std::size_t offset, const void* value, std::size_t n) {
   std::memcpy(&bytes[offset], value, n);
-  const std::uint64_t h = fnv1a(bytes, bytes.size() - 8);
+  const std::uint64_t h = detail::xxh64(bytes.data(), bytes.size() - 8);  // format version 3's checksum
   std::memcpy(&bytes[bytes.size() - 8], &h, 8);
   return bytes;
 }

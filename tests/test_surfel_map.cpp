@@ -9,12 +9,15 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <random>
 #include <string>
 #include <thread>
 #include <unistd.h>
 
+#include "io/checksum.hpp"
+#include "map/occupant_lanes.hpp"
 #include "surfel_nav/io/map_io.hpp"
 #include "surfel_nav/errors.hpp"
 #include "surfel_nav/io/cloud_io.hpp"
@@ -112,7 +115,10 @@ TEST(SurfelMap, LayersAtFindsEveryFloorOfATallStackIntoAReusedBuffer) {
 TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   // The one-walk query against its two-query definition: over a bridge, a voxelised and a z-quantised car park
   // (ramps, slabs scanned on both faces), and 80 storeys over one spot (more candidates than one walk keeps:
-  // its fallback), at random points in, over, under and beside each map.
+  // its fallback), at random points in, over, under and beside each map. Where the CPU has AVX2,
+  // occupantOnSurface takes eight records at a time (occupant_lanes.cpp): the portable code must give the same.
+  std::cout << "occupantOnSurface by " << (detail::haveOccupantLanes() ? "AVX2 lanes" : "the portable code")
+            << " on this CPU\n";
   const std::vector<Eigen::Vector3d> car_park = makeScene("car_park").points;
   const std::vector<SurfelMap> maps = {
       SurfelMap::build(roadUnderDeck()), SurfelMap::build(voxelDownsample(car_park, 0.2)),
@@ -140,6 +146,13 @@ TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
       ASSERT_EQ(got.position, expected.position) << line.transpose();
       ASSERT_EQ(got.lateral_m, expected.lateral_m);
       ASSERT_EQ(got.offset_m, expected.offset_m);
+      Eigen::Vector3d portable_on;
+      const SurfacePoint portable = detail::occupantOnSurfacePortable(map, line, portable_on);
+      ASSERT_EQ(portable_on, expected_on) << line.transpose();
+      ASSERT_EQ(portable.surfel, expected.surfel) << line.transpose();
+      ASSERT_EQ(portable.position, expected.position) << line.transpose();
+      ASSERT_EQ(portable.lateral_m, expected.lateral_m);
+      ASSERT_EQ(portable.offset_m, expected.offset_m);
       on_surface += s ? 1 : 0;
       occupied += got ? 1 : 0;
     }
@@ -563,6 +576,70 @@ TEST(SurfelMap, SaveLoadRoundTripsAndFailedSaveKeepsTheOldFile) {
   EXPECT_NE(fs::file_size(path), size_before);
   expectSameSurfels(loadMap(path), small);
   EXPECT_NO_THROW(loadMap(path));
+}
+
+TEST(SurfelMap, MapChecksumIsXxh64AndMayBeFedPieceByPiece) {
+  // The xxHash specification's reference values (seed 0); the last is long enough for the 32-byte stripes.
+  const std::string text = "Nobody inspects the spammish repetition";
+  EXPECT_EQ(detail::xxh64("", 0), 0xEF46DB3751D8E999ull);
+  EXPECT_EQ(detail::xxh64("a", 1), 0xD24EC4F1A98C6E5Bull);
+  EXPECT_EQ(detail::xxh64("abc", 3), 0x44BC2CF5AD770999ull);
+  EXPECT_EQ(detail::xxh64(text.data(), text.size()), 0xFBCEA83C8A378BF1ull);
+  // Any split of the bytes gives the digest of the whole (saveMap feeds it buffer by buffer).
+  std::mt19937_64 rng(5);
+  std::string bytes(3000, '\0');
+  for (char& c : bytes) c = static_cast<char>(rng());
+  for (int trial = 0; trial < 100; ++trial) {
+    const std::size_t n = rng() % bytes.size();
+    detail::Xxh64 h;
+    for (std::size_t k = 0; k < n;) {
+      const std::size_t piece = std::min<std::size_t>(n - k, rng() % 70);
+      h.update(bytes.data() + k, piece);
+      k += piece;
+    }
+    ASSERT_EQ(h.digest(), detail::xxh64(bytes.data(), n)) << n;
+  }
+}
+
+TEST(SurfelMap, VersionTwoMapFilesWithTheirFnvChecksumStillLoad) {
+  // Format version 3 changed only the checksum (FNV-1a 64 -> XXH64): a version-2 file loads as the same map;
+  // a version-2 file with a version-3 checksum, or one byte changed, is refused.
+  const SurfelMap map = SurfelMap::build(roadUnderDeck());
+  const std::string path = tmpPath("v3.surfels");
+  saveMap(map, path);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::uint32_t version;
+  std::memcpy(&version, &bytes[8], 4);
+  ASSERT_EQ(version, 3u);
+  std::uint64_t stored;
+  std::memcpy(&stored, &bytes[bytes.size() - 8], 8);
+  EXPECT_EQ(stored, detail::xxh64(bytes.data(), bytes.size() - 8));
+  const auto write = [](const std::string& file, const std::string& b) {
+    std::ofstream(file, std::ios::binary) << b;
+    return file;
+  };
+  std::string v2 = bytes;
+  version = 2;
+  std::memcpy(&v2[8], &version, 4);
+  const std::string v2_xxh = write(tmpPath("v2_xxh.surfels"), v2);  // the checksum of version 3's kind
+  const std::uint64_t h = detail::fnv1a64(v2.data(), v2.size() - 8);
+  std::memcpy(&v2[v2.size() - 8], &h, 8);
+  const SurfelMap back = loadMap(write(tmpPath("v2.surfels"), v2));
+  expectSameSurfels(map, back);
+  EXPECT_EQ(back.pointCount(), map.pointCount());
+  EXPECT_EQ(back.origin(), map.origin());
+  try {
+    loadMap(v2_xxh);
+    ADD_FAILURE() << "a version-2 file with an XXH64 checksum loaded";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+  }
+  v2[v2.size() / 2] ^= 1;
+  EXPECT_THROW(loadMap(write(tmpPath("v2_bad.surfels"), v2)), IoError);
 }
 
 TEST(SurfelMap, ExportsCostCloudAsPcdAndPly) {

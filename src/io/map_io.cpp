@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// Saved-map format (little endian): "SNAVMAP1", u32 version, params, origin, stats, surfels, points, and an
-// FNV-1a 64 checksum of everything before it, so that truncated or corrupted files are refused.
+// Saved-map format (little endian): "SNAVMAP1", u32 version, params, origin, stats, surfels, points, and a
+// checksum of everything before it, so that truncated or corrupted files are refused: XXH64 since version 3,
+// FNV-1a 64 in version 2 (still read; the two versions differ in nothing else).
 #include "surfel_nav/io/map_io.hpp"
 
 #include <algorithm>
@@ -12,9 +13,11 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <vector>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "io/checksum.hpp"
 #include "io/path_util.hpp"
 #include "map/surfel_map_impl.hpp"
 #include "surfel_nav/errors.hpp"
@@ -26,40 +29,57 @@ namespace surfel_nav {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'N', 'A', 'V', 'M', 'A', 'P', '1'};
-constexpr std::uint32_t kVersion = 2;  // 2: layer gap, headroom, height-difference mode, z quantum
+constexpr std::uint32_t kVersion = 3;  // 2: layer gap, headroom, height-difference mode, z quantum; 3: XXH64
+constexpr std::uint32_t kOldestVersion = 2;
 
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
-  return h;
-}
-
-/// Appends raw little-endian values to a buffer allocated once at the file's expected size (it grows if that
-/// was short): a copy per value, no per-value string operation.
+/// Appends raw little-endian values to a fixed buffer (a copy per value, no per-value string operation) and
+/// passes each full buffer to the stream, so that a file of any size costs one buffer's memory: a buffer the
+/// size of a big map (22 MB for the bridge demo's) would be fresh memory, dearer to touch than writing it.
+/// Keeps the checksum (XXH64) of what it has written.
 class Writer {
 public:
-  explicit Writer(std::size_t bytes) : buf_(bytes, '\0') {}
+  explicit Writer(std::ostream& out) : out_(out), buf_(kBytes) {}
   void append(const void* p, std::size_t k) {
-    if (n_ + k > buf_.size()) buf_.resize(std::max(2 * buf_.size(), n_ + k));
-    std::memcpy(&buf_[n_], p, k);
+    const char* c = static_cast<const char*>(p);
+    while (k > kBytes - n_) {  // fill the buffer, pass it on
+      const std::size_t part = kBytes - n_;
+      std::memcpy(buf_.data() + n_, c, part);
+      n_ = kBytes;
+      flush();
+      c += part;
+      k -= part;
+    }
+    std::memcpy(buf_.data() + n_, c, k);
     n_ += k;
   }
   template <class T>
   void put(const T& v) {
     append(&v, sizeof(T));
   }
-  const char* data() const { return buf_.data(); }
-  std::size_t size() const { return n_; }
-  void writeTo(std::ostream& out) const { out.write(buf_.data(), static_cast<std::streamsize>(n_)); }
+  /// The checksum of every byte appended so far.
+  std::uint64_t checksum() const {
+    detail::Xxh64 h = sum_;
+    h.update(buf_.data(), n_);
+    return h.digest();
+  }
+  /// Writes what the buffer holds.
+  void flush() {
+    sum_.update(buf_.data(), n_);
+    out_.write(buf_.data(), static_cast<std::streamsize>(n_));
+    n_ = 0;
+  }
 
 private:
-  std::string buf_;
+  static constexpr std::size_t kBytes = std::size_t{1} << 18;  // 256 KiB: in L2, a few page faults
+  std::ostream& out_;
+  std::vector<char> buf_;
   std::size_t n_ = 0;
+  detail::Xxh64 sum_;  // of the bytes flushed
 };
 
 class Reader {
 public:
-  Reader(const std::string& b, const std::string& path) : buf_(b), path_(path) {}
+  Reader(const std::string& b, const std::string& path) : buf_(b), path_(path), end_(b.size()) {}
   template <class T>
   T get() {
     if (pos_ + sizeof(T) > end_) fail("truncated");
@@ -75,7 +95,7 @@ public:
 private:
   const std::string& buf_;
   std::string path_;
-  std::size_t pos_ = 0, end_ = 0;
+  std::size_t pos_ = 0, end_;
 };
 
 void putRange(Writer& w, const CriticRange& r) {
@@ -165,34 +185,35 @@ SurfelMap buildMapFromFile(const std::string& cloud_path, const SurfelMapParams&
 
 void saveMap(const SurfelMap& map, const std::string& path) {
   const detail::MapImpl& m = detail::MapAccess::data(map);
-  constexpr std::size_t kSurfelBytes = 3 * 8 + 8 * 4 + 4 + 1 + 4, kHeaderBytes = 4096;  // as written below
-  Writer w(kHeaderBytes + m.surfels.size() * kSurfelBytes + m.points.size() * 3 * sizeof(float));
-  w.append(kMagic, sizeof(kMagic));
-  w.put(kVersion);
-  putParams(w, m.params);
-  for (int k = 0; k < 3; ++k) w.put(m.origin[k]);
-  w.put(static_cast<std::uint64_t>(m.stats.points_in));
-  w.put(static_cast<std::uint64_t>(m.stats.points_used));
-  w.put(0.0);  // build_seconds is a property of a build, not of the map: identical maps give identical files
-  w.put(m.stats.z_quantum_m);
-  w.put(static_cast<std::uint64_t>(m.surfels.size()));
-  for (const Surfel& s : m.surfels) {
-    for (int k = 0; k < 3; ++k) w.put(s.center[k]);
-    for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
-    w.put(s.tilt_deg);
-    w.put(s.roughness_m);
-    w.put(s.height_diff_m);
-    w.put(s.clearance_m);
-    w.put(s.cost);
-    w.put(s.num_neighbors);
-    w.put(s.failed);
-    w.put(s.headroom_m);
-  }
-  w.put(static_cast<std::uint64_t>(m.points.size()));
-  for (std::uint32_t s = 0; s < m.points.size(); ++s)
-    for (int k = 0; k < 3; ++k) w.put(m.points.point(s)[k]);
-  w.put(fnv1a(w.data(), w.size()));
-  writeFileAtomically(path, [&](std::ostream& out) { w.writeTo(out); });
+  writeFileAtomically(path, [&](std::ostream& out) {
+    Writer w(out);
+    w.append(kMagic, sizeof(kMagic));
+    w.put(kVersion);
+    putParams(w, m.params);
+    for (int k = 0; k < 3; ++k) w.put(m.origin[k]);
+    w.put(static_cast<std::uint64_t>(m.stats.points_in));
+    w.put(static_cast<std::uint64_t>(m.stats.points_used));
+    w.put(0.0);  // build_seconds is a property of a build, not of the map: identical maps give identical files
+    w.put(m.stats.z_quantum_m);
+    w.put(static_cast<std::uint64_t>(m.surfels.size()));
+    for (const Surfel& s : m.surfels) {
+      for (int k = 0; k < 3; ++k) w.put(s.center[k]);
+      for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
+      w.put(s.tilt_deg);
+      w.put(s.roughness_m);
+      w.put(s.height_diff_m);
+      w.put(s.clearance_m);
+      w.put(s.cost);
+      w.put(s.num_neighbors);
+      w.put(s.failed);
+      w.put(s.headroom_m);
+    }
+    w.put(static_cast<std::uint64_t>(m.points.size()));
+    for (std::uint32_t s = 0; s < m.points.size(); ++s)
+      for (int k = 0; k < 3; ++k) w.put(m.points.point(s)[k]);
+    w.put(w.checksum());
+    w.flush();
+  });
 }
 
 SurfelMap loadMap(const std::string& path) {
@@ -203,7 +224,11 @@ SurfelMap loadMap(const std::string& path) {
   try {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw IoError("cannot load map '" + path + "': " + std::strerror(errno));
-    buf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    // One read of the size stat() gave, then whatever follows (a file that grew meanwhile): no byte-wise copy.
+    buf.resize(static_cast<std::size_t>(st.st_size));
+    in.read(&buf[0], static_cast<std::streamsize>(buf.size()));
+    buf.resize(static_cast<std::size_t>(in.gcount()));
+    if (!in.eof()) buf.append(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     if (in.bad()) throw IoError("cannot load map '" + path + "': read error");
   } catch (const std::ios_base::failure& e) {
     throw IoError("cannot load map '" + path + "': " + e.what());
@@ -211,13 +236,15 @@ SurfelMap loadMap(const std::string& path) {
   Reader r(buf, path);
   if (buf.size() < sizeof(kMagic) + 12 || std::memcmp(buf.data(), kMagic, sizeof(kMagic)) != 0)
     r.fail("not a surfel_nav map file (bad magic)");
-  std::uint64_t stored;
-  std::memcpy(&stored, buf.data() + buf.size() - 8, 8);
-  if (stored != fnv1a(buf.data(), buf.size() - 8)) r.fail("checksum mismatch (truncated or corrupted file)");
-  r.setEnd(buf.size() - 8);
   for (std::size_t k = 0; k < sizeof(kMagic); ++k) r.get<char>();
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion) r.fail("unsupported format version " + std::to_string(version));
+  if (version < kOldestVersion || version > kVersion) r.fail("unsupported format version " + std::to_string(version));
+  std::uint64_t stored;
+  std::memcpy(&stored, buf.data() + buf.size() - 8, 8);
+  const std::size_t summed = buf.size() - 8;
+  if (stored != (version == 2 ? detail::fnv1a64(buf.data(), summed) : detail::xxh64(buf.data(), summed)))
+    r.fail("checksum mismatch (truncated or corrupted file)");
+  r.setEnd(summed);
   auto impl = std::make_shared<detail::MapImpl>();
   impl->params = getParams(r);
   try {
@@ -301,7 +328,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
           << "FIELDS x y z rgb normal_x normal_y normal_z cost\nSIZE 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F\n"
           << "COUNT 1 1 1 1 1 1 1 1\nWIDTH " << surfels.size() << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS "
           << surfels.size() << "\nDATA binary\n";
-      Writer w(surfels.size() * 8 * 4);  // eight 4-byte fields
+      Writer w(out);
       for (const Surfel& s : surfels) {
         for (int k = 0; k < 3; ++k) w.put(static_cast<float>(s.center[k]));
         const auto c = costColor(s, max_cost);
@@ -309,7 +336,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
         for (int k = 0; k < 3; ++k) w.put(s.normal[k]);
         w.put(s.cost);
       }
-      w.writeTo(out);
+      w.flush();
     });
     return;
   }
@@ -327,7 +354,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
         << "property float height_diff_m\nproperty float clearance_m\nproperty uchar traversable\n"
         << "property float headroom_m\nproperty uchar failed\n"
         << "end_header\n";
-    Writer w(surfels.size() * (3 * 8 + 3 + 9 * 4 + 2));  // as written below
+    Writer w(out);
     for (const Surfel& s : surfels) {
       for (int k = 0; k < 3; ++k) w.put(s.center[k]);
       const auto rgb = costColor(s, max_cost);
@@ -342,7 +369,7 @@ void exportCostCloud(const SurfelMap& map, const std::string& path) {
       w.put(s.headroom_m);
       w.put(s.failed);
     }
-    w.writeTo(out);
+    w.flush();
   });
 }
 

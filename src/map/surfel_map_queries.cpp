@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "map/occupant_lanes.hpp"
 #include "map/surfel_map_impl.hpp"
 
 namespace surfel_nav {
@@ -173,6 +174,16 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
   const Impl& m = *impl_;
   on = line;
   if (m.surfels.empty() || !line.allFinite()) return {};
+  SurfacePoint occupant;
+  if (detail::occupantOnSurfaceLanes(m, line, on, occupant)) return occupant;
+  return detail::occupantOnSurfacePortable(*this, line, on);
+}
+
+namespace detail {
+SurfacePoint occupantOnSurfacePortable(const SurfelMap& map, const Eigen::Vector3d& line, Eigen::Vector3d& on) {
+  const MapImpl& m = MapAccess::data(map);
+  on = line;
+  if (m.surfels.empty() || !line.allFinite()) return {};
   const Eigen::Vector3f p = m.toLocal(line);
   const float r2 = m.reach * m.reach;
   // One walk over every record of the columns the r_s disc touches (surfaceNear's window is unbounded): both
@@ -200,9 +211,9 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
     }
   });
   if (nheld > kCandidates) {  // a tall stack of layers: the two queries
-    const SurfacePoint s = surfaceNear(line, std::numeric_limits<double>::infinity());
+    const SurfacePoint s = map.surfaceNear(line, std::numeric_limits<double>::infinity());
     if (s) on.z() = s.position.z();
-    return occupant(on);
+    return map.occupant(on);
   }
   for (std::size_t k = 0; k < nheld; ++k) {  // surfaceNear's candidates: within r_s
     const bool within = !(held_lat[k] > r2);
@@ -219,6 +230,7 @@ SurfacePoint SurfelMap::occupantOnSurface(const Eigen::Vector3d& line, Eigen::Ve
   for (std::size_t k = 0; k < nheld; ++k) axis.consider(*held[k]);
   return axis.result(m, on);
 }
+}  // namespace detail
 
 std::vector<SurfacePoint> SurfelMap::layersAt(double x, double y) const {
   std::vector<SurfacePoint> layers;
