@@ -7,6 +7,8 @@
 #include <limits>
 #include <functional>
 
+#include "map/large_buffer.hpp"
+
 namespace surfel_nav::detail {
 
 namespace {
@@ -158,7 +160,11 @@ LayerDrop dropLowerLayers(Neighborhood& nb, const Plane& plane, float gap, float
 GappedColumns::GappedColumns(const ColumnGrid& grid, float min_gap, float radius) : grid_(grid) {
   const int nx = grid.nx(), ny = grid.ny();
   const std::size_t columns = grid.columns();
-  std::vector<std::uint8_t> gapped(columns, 0);
+  // Three bytes a column (7.5 MB for a 10 M-point cloud), prepared on the team (reserveLarge) before the
+  // serial fills.
+  std::vector<std::uint8_t> gapped;
+  reserveLarge(gapped, columns);
+  gapped.assign(columns, 0);
   const float* z = grid.zs();
 #pragma omp parallel for schedule(static)
   for (std::int64_t col = 0; col < static_cast<std::int64_t>(columns); ++col)
@@ -175,7 +181,9 @@ GappedColumns::GappedColumns(const ColumnGrid& grid, float min_gap, float radius
     return std::pair<int, int>(static_cast<int>(std::floor(0.5 * half - reach)),
                                static_cast<int>(std::ceil(0.5 * (half + 1) + reach)) - 1);
   };
-  std::vector<std::uint8_t> along_x(columns, 0);  // bit h: a gapped column in row iy within range(h) of ix
+  std::vector<std::uint8_t> along_x;  // bit h: a gapped column in row iy within range(h) of ix
+  reserveLarge(along_x, columns);
+  along_x.assign(columns, 0);
 #pragma omp parallel for schedule(static)
   for (int iy = 0; iy < ny; ++iy) {
     const std::uint8_t* row = gapped.data() + static_cast<std::size_t>(iy) * nx;
@@ -189,6 +197,7 @@ GappedColumns::GappedColumns(const ColumnGrid& grid, float min_gap, float radius
       }
     }
   }
+  reserveLarge(near_, columns);
   near_.assign(columns, 0);
 #pragma omp parallel for schedule(static)
   for (int iy = 0; iy < ny; ++iy) {
