@@ -30,7 +30,7 @@ surfel_nav_test(test_surfel_map test_surfel_map.cpp)
 # Also white-box: occupantOnSurface's AVX2 lanes against its portable code (a private header).
 target_include_directories(test_surfel_map PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(test_surfel_map PRIVATE OpenMP::OpenMP_CXX)
-# White-box: the column grid's walks (a private header), its build compiled in.
+# White-box: the column grid's walks and its large buffers (private headers), their sources compiled in.
 surfel_nav_test(test_column_grid test_column_grid.cpp ${PROJECT_SOURCE_DIR}/src/map/column_grid.cpp
   ${PROJECT_SOURCE_DIR}/src/map/large_buffer.cpp)
 target_include_directories(test_column_grid PRIVATE ${PROJECT_SOURCE_DIR}/src)

@@ -1,15 +1,20 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// White-box test of the column grid every map query walks (src/map/column_grid.hpp, compiled in).
+// White-box test of the column grid every map query walks (src/map/column_grid.hpp, compiled in) and of the
+// preparation of its large buffers (src/map/large_buffer.hpp).
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <set>
 #include <vector>
 
 #include "map/column_grid.hpp"
+#include "map/large_buffer.hpp"
 
 using surfel_nav::detail::ColumnGrid;
 
@@ -88,4 +93,28 @@ TEST(ColumnGrid, EveryWalkVisitsTheColumnsTheDiscMeets) {
   EXPECT_GT(culled, 100);  // corner columns inside the disc's square but off the disc were left out
   EXPECT_TRUE(walked(g, std::nanf(""), 0.f, 0.2f, Walk::Range).empty());
   EXPECT_TRUE(walked(g, 0.f, 0.f, std::nanf(""), Walk::Run).empty());
+}
+
+// prepareLargeBuffer maps a buffer's pages ahead on the OpenMP team; it must write nothing: a buffer already
+// holding data (reserveLarge on a filled vector moves its elements first) keeps every byte, whatever the
+// buffer's alignment and length and however many threads prepare it.
+TEST(LargeBuffer, PreparingKeepsEveryByte) {
+  std::vector<std::uint8_t> bytes((std::size_t{5} << 20) + 123);
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<std::uint8_t>(i * 131u + (i >> 12));
+  const std::vector<std::uint8_t> expected = bytes;
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    surfel_nav::detail::prepareLargeBuffer(bytes.data() + 1, bytes.size() - 1);  // not page-aligned
+    surfel_nav::detail::prepareLargeBuffer(bytes.data(), bytes.size());
+    ASSERT_EQ(bytes, expected) << threads << " threads";
+  }
+  omp_set_num_threads(saved);
+
+  std::vector<std::uint32_t> held(1000);
+  for (std::size_t i = 0; i < held.size(); ++i) held[i] = static_cast<std::uint32_t>(3 * i + 1);
+  const std::vector<std::uint32_t> before = held;
+  surfel_nav::detail::reserveLarge(held, std::size_t{1} << 20);  // 4 MB: prepared
+  EXPECT_GE(held.capacity(), std::size_t{1} << 20);
+  EXPECT_EQ(held, before);
 }
