@@ -46,8 +46,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > 8 && (data[0] & 1u)) {
     std::uint32_t version = 0;
     if (size >= 12) std::memcpy(&version, bytes.data() + 8, 4);
-    const std::uint64_t h =
-        version == 2 ? detail::fnv1a64(bytes.data(), size - 8) : detail::xxh64(bytes.data(), size - 8);
+    const std::uint64_t h = detail::mapFileChecksum(version, bytes.data(), size - 8);
     std::memcpy(bytes.data() + size - 8, &h, 8);
   }
   static const std::string path = fuzz::scratchPath(".surfels");

@@ -101,5 +101,9 @@ std::uint64_t fnv1a64(const void* data, std::size_t n) {
   return h;
 }
 
+std::uint64_t mapFileChecksum(std::uint32_t version, const void* data, std::size_t n) {
+  return version == 2 ? fnv1a64(data, n) : xxh64(data, n);
+}
+
 }  // namespace detail
 }  // namespace surfel_nav

@@ -34,5 +34,9 @@ SURFEL_NAV_CORE_EXPORT std::uint64_t xxh64(const void* data, std::size_t n);
 /// FNV-1a 64 of data[0, n): the checksum of format version 2 (still read).
 SURFEL_NAV_CORE_EXPORT std::uint64_t fnv1a64(const void* data, std::size_t n);
 
+/// The checksum a saved map of format `version` ends in, of data[0, n): FNV-1a 64 in version 2, XXH64 from
+/// version 3 on. What loadMap checks, and what the fuzzer forges.
+SURFEL_NAV_CORE_EXPORT std::uint64_t mapFileChecksum(std::uint32_t version, const void* data, std::size_t n);
+
 }  // namespace detail
 }  // namespace surfel_nav

@@ -242,7 +242,7 @@ SurfelMap loadMap(const std::string& path) {
   std::uint64_t stored;
   std::memcpy(&stored, buf.data() + buf.size() - 8, 8);
   const std::size_t summed = buf.size() - 8;
-  if (stored != (version == 2 ? detail::fnv1a64(buf.data(), summed) : detail::xxh64(buf.data(), summed)))
+  if (stored != detail::mapFileChecksum(version, buf.data(), summed))
     r.fail("checksum mismatch (truncated or corrupted file)");
   r.setEnd(summed);
   auto impl = std::make_shared<detail::MapImpl>();
