@@ -5,7 +5,7 @@
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(surfel_nav_tools_common STATIC
@@ -21,7 +21,7 @@ add_library(surfel_nav_tools_common STATIC
 target_include_directories(surfel_nav_tools_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(surfel_nav_tools_common
   PUBLIC surfel_nav::surfel_nav CLI11::CLI11 nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp PNG::PNG Threads::Threads)
+  PRIVATE yaml-cpp ZLIB::ZLIB Threads::Threads)
 surfel_nav_warnings(surfel_nav_tools_common)
 
 foreach(tool surfel_nav_scene surfel_nav_map surfel_nav_plan)

@@ -9,6 +9,7 @@
 #include <surfel_nav/ompl/planning.hpp>
 #include <surfel_nav/version.hpp>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -45,29 +46,39 @@ Json poseJson(const Eigen::Vector4d& p) {
           {"yaw", st::rounded(p[3], 4)}};
 }
 
-void writePathCsv(const std::string& path, const std::vector<Eigen::Vector4d>& states) {
-  std::string text = "x,y,z,yaw\n";
-  char buf[160];
+/// Each state as "x<sep>y<sep>z<sep>yaw\n", six decimals (as printf's %.6f: std::to_chars rounds the same
+/// exact binary value, at a fifth of the cost), for both path files.
+std::vector<std::string> pathLines(const std::vector<Eigen::Vector4d>& states, char sep) {
+  std::vector<std::string> lines;
+  lines.reserve(states.size());
+  char buf[4 * 330];  // a double in fixed notation has at most 309 digits before the point
   for (const auto& s : states) {
-    std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f,%.6f\n", s[0], s[1], s[2], s[3]);
-    text += buf;
+    char* at = buf;
+    for (int k = 0; k < 4; ++k) {
+      at = std::to_chars(at, buf + sizeof buf - 1, s[k], std::chars_format::fixed, 6).ptr;
+      *at++ = k < 3 ? sep : '\n';
+    }
+    lines.emplace_back(buf, at);
   }
+  return lines;
+}
+
+void writePathCsv(const std::string& path, const std::vector<std::string>& lines) {
+  std::string text = "x,y,z,yaw\n";
+  for (const std::string& l : lines) text += l;
   st::writeTextFile(path, text);
 }
 
-void writePathPly(const std::string& path, const std::vector<Eigen::Vector4d>& states) {
-  std::ostringstream o;
-  o << "ply\nformat ascii 1.0\ncomment surfel_nav path: x y z [m] (the robot's reference point), yaw [rad]\n"
-    << "element vertex " << states.size() << "\nproperty double x\nproperty double y\nproperty double z\n"
-    << "property float yaw\nelement edge " << (states.empty() ? 0 : states.size() - 1)
-    << "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
-  char buf[160];
-  for (const auto& s : states) {
-    std::snprintf(buf, sizeof buf, "%.6f %.6f %.6f %.6f\n", s[0], s[1], s[2], s[3]);
-    o << buf;
-  }
-  for (std::size_t k = 1; k < states.size(); ++k) o << (k - 1) << " " << k << "\n";
-  st::writeTextFile(path, o.str());
+void writePathPly(const std::string& path, const std::vector<std::string>& lines) {
+  std::string text = "ply\nformat ascii 1.0\ncomment surfel_nav path: x y z [m] (the robot's reference point), yaw [rad]\n"
+                     "element vertex " +
+                     std::to_string(lines.size()) +
+                     "\nproperty double x\nproperty double y\nproperty double z\nproperty float yaw\nelement edge " +
+                     std::to_string(lines.empty() ? 0 : lines.size() - 1) +
+                     "\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  for (const std::string& l : lines) text += l;
+  for (std::size_t k = 1; k < lines.size(); ++k) text += std::to_string(k - 1) + " " + std::to_string(k) + "\n";
+  st::writeTextFile(path, text);
 }
 
 std::string formatPose(const Eigen::Vector4d& p) {
@@ -226,8 +237,8 @@ int run(int argc, char** argv) {
   // Outputs.
   const std::string csv = st::joinPath(out, "path.csv"), ply = st::joinPath(out, "path.ply");
   if (r.solved) {
-    writePathCsv(csv, r.states);
-    writePathPly(ply, r.states);
+    writePathCsv(csv, pathLines(r.states, ','));
+    writePathPly(ply, pathLines(r.states, ' '));
   } else {
     st::removeIfExists(csv);  // no stale path from an earlier run
     st::removeIfExists(ply);

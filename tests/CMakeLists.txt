@@ -116,6 +116,10 @@ if(TARGET surfel_nav_tools_common)
   surfel_nav_test(test_readme_tables test_readme_tables.cpp)
   target_link_libraries(test_readme_tables PRIVATE surfel_nav_tools_common)
   target_compile_definitions(test_readme_tables PRIVATE SURFEL_NAV_README="${PROJECT_SOURCE_DIR}/README.md")
+  # The pictures' PNG files, read back by libpng (an independent decoder; the tools write PNG with zlib alone).
+  find_package(PNG REQUIRED)
+  surfel_nav_test(test_image test_image.cpp)
+  target_link_libraries(test_image PRIVATE surfel_nav_tools_common PNG::PNG)
 endif()
 # TSan builds: a canary proving that a race in an OpenMP loop is still reported with the stage's OpenMP
 # set-up and suppressions (it passes when TSan reports exactly that race, after the race-free parts ran).

@@ -2,9 +2,10 @@
 // Copyright (c) 2026, the surfel_nav developers
 #pragma once
 /// @file A small RGB raster with the drawing the pictures need (lines, discs, rectangles, text in a built-in
-/// 5x7 bitmap font) and PNG output through libpng.
+/// 5x7 bitmap font) and PNG output (deflated by zlib on every core).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -34,12 +35,13 @@ public:
   static int textWidth(const std::string& text, int scale = 1);
   static int textHeight(int scale = 1) { return 7 * scale; }
 
-  /// Writes an 8-bit RGB PNG (through a temporary file, renamed). @throws surfel_nav::IoError.
+  /// Writes an 8-bit PNG, indexed when the picture has at most 256 colours, else RGB (through a temporary file,
+  /// renamed). The file depends on the pixels alone, not on the number of cores. @throws surfel_nav::IoError.
   void savePng(const std::string& path) const;
 
 private:
   int w_, h_;
-  std::vector<std::uint8_t> px_;
+  std::unique_ptr<std::uint8_t[]> px_;  // r, g, b of each pixel, row by row
 };
 
 /// The 5x7 glyph of `c` (rows top to bottom, bit 4 = leftmost column); '?' for characters it lacks.

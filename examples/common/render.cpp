@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -71,8 +72,12 @@ Rgb mix(Rgb a, Rgb b, double t) {
 struct Raster {
   double x0 = 0, y1 = 0, m_per_px = 1;  // world x of the left edge, y of the top edge, metres per pixel
   int w = 1, h = 1;
-  std::vector<std::uint32_t> ground, upper;  // SurfacePoint::kNone where none
+  // SurfacePoint::kNone where none. Not vectors: each row is first written by the core that queries it, so that
+  // the fresh pages are faulted in on every core (a page's first touch costs microseconds on a virtual machine).
+  std::unique_ptr<std::uint32_t[]> ground, upper;
   bool has_upper = false;
+
+  std::size_t cells() const { return static_cast<std::size_t>(w) * h; }
 
   double worldX(double px) const { return x0 + px * m_per_px; }
   double worldY(double py) const { return y1 - py * m_per_px; }
@@ -84,8 +89,8 @@ struct Raster {
 /// surface at least 1 m across, not just the thin tops of walls and cliff edges over the ground.
 bool hasWideUpperSurface(const Raster& r, const std::function<bool(std::uint32_t)>& traversable) {
   const int k = std::max(1, static_cast<int>(std::lround(0.5 / r.m_per_px)));
-  std::vector<std::uint8_t> mask(r.upper.size(), 0), rows(r.upper.size(), 0);
-  for (std::size_t i = 0; i < r.upper.size(); ++i)
+  std::vector<std::uint8_t> mask(r.cells(), 0), rows(r.cells(), 0);
+  for (std::size_t i = 0; i < r.cells(); ++i)
     mask[i] = r.upper[i] != SurfacePoint::kNone && (!traversable || traversable(r.upper[i]));
   // Erosion by a (2k+1)^2 square, separably: a pixel survives if its whole row window, then column window, is set.
   for (int y = 0; y < r.h; ++y) {
@@ -119,8 +124,8 @@ Raster rasterise(const SurfelMap& map, int max_panel_px) {
   r.h = std::max(1, static_cast<int>(std::ceil((ymax - ymin) / r.m_per_px)));
   r.x0 = 0.5 * (xmin + xmax) - 0.5 * r.w * r.m_per_px;
   r.y1 = 0.5 * (ymin + ymax) + 0.5 * r.h * r.m_per_px;
-  r.ground.assign(static_cast<std::size_t>(r.w) * r.h, SurfacePoint::kNone);
-  r.upper = r.ground;
+  r.ground.reset(new std::uint32_t[r.cells()]);  // uninitialised: every cell is written below
+  r.upper.reset(new std::uint32_t[r.cells()]);
   // One surface query per pixel, the rows handed out one at a time to the cores (the map's const queries are
   // thread-safe; every pixel is its own, so the picture does not depend on the thread count).
   std::atomic<int> next_row{0};
@@ -129,10 +134,9 @@ Raster rasterise(const SurfelMap& map, int max_panel_px) {
     for (int j; (j = next_row.fetch_add(1, std::memory_order_relaxed)) < r.h;)
       for (int i = 0; i < r.w; ++i) {
         map.layersAt(r.worldX(i + 0.5), r.worldY(j + 0.5), layers);
-        if (layers.empty()) continue;
         const std::size_t k = static_cast<std::size_t>(j) * r.w + i;
-        r.ground[k] = layers.front().surfel;
-        if (layers.size() >= 2) r.upper[k] = layers.back().surfel;
+        r.ground[k] = layers.empty() ? SurfacePoint::kNone : layers.front().surfel;
+        r.upper[k] = layers.size() >= 2 ? layers.back().surfel : SurfacePoint::kNone;
       }
   };
   const int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 64u));
@@ -153,7 +157,8 @@ Raster rasterise(const SurfelMap& map, int max_panel_px) {
   for (std::thread& w : workers) w.join();
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
-  r.has_upper = std::any_of(r.upper.begin(), r.upper.end(), [](std::uint32_t u) { return u != SurfacePoint::kNone; });
+  r.has_upper = std::any_of(r.upper.get(), r.upper.get() + r.cells(),
+                            [](std::uint32_t u) { return u != SurfacePoint::kNone; });
   return r;
 }
 
@@ -360,15 +365,20 @@ Image renderMap(const SurfelMap& map, const MapLook& look, const PathOverlay* ov
     if (look.failed && (look.failed(i) & kNoHeadroom)) return kNoHeadroomRgb;
     return costRgb(std::round(look.cost(i) / step) * step, look.max_cost, !look.traversable || look.traversable(i));
   };
-  // Each surfel's colour once (it covers several pixels of each panel).
-  std::vector<Rgb> colors(map.size());
+  // Each surfel's colour and its faded one once (a surfel covers several pixels of each panel).
+  std::vector<Rgb> colors(map.size()), faded(map.size());
   std::vector<char> colored(map.size(), 0);
   const auto color = [&](std::uint32_t i) {
     if (!colored[i]) {
       colors[i] = surfelColor(i);
+      faded[i] = mix(colors[i], kWhite, 0.78);  // single-layer ground on the upper panel
       colored[i] = 1;
     }
     return colors[i];
+  };
+  const auto fadedColor = [&](std::uint32_t i) {
+    color(i);
+    return faded[i];
   };
   img.text(left, title_scale == 2 ? 10 : 14, look.title, kInk, title_scale);
 
@@ -383,7 +393,7 @@ Image renderMap(const SurfelMap& map, const MapLook& look, const PathOverlay* ov
         } else if (u != SurfacePoint::kNone) {
           c = color(u);
         } else if (g != SurfacePoint::kNone) {
-          c = mix(color(g), kWhite, 0.78);  // single-layer ground, faded
+          c = fadedColor(g);
         }
         // One panel only: hatch where another surface lies above (trees, thin overhangs, wall tops).
         if (!two && u != SurfacePoint::kNone && (i + j) % 5 == 0) c = mix(c, kInk, 0.45);
