@@ -53,6 +53,21 @@ TEST_P(TiltMatchesInclinedPlane, WithinHalfADegree) {
 INSTANTIATE_TEST_SUITE_P(Slopes, TiltMatchesInclinedPlane,
                          ::testing::Values(Slope{5, 0}, Slope{20, 90}, Slope{35, 0}, Slope{20, 45}, Slope{12, 210}));
 
+// Eq. 2 straight from a normal: the larger of roll and pitch. A wall is 90 degrees whichever sign its zero n_z
+// carries (atan2(-0, -0) is -180 degrees: a plane fit's -0 once made walls 180 degrees).
+TEST(CostCritics, TiltIsTheLargerOfRollAndPitch) {
+  const auto tilt = [](float x, float y, float z) { return CostCritics::tiltDeg(Eigen::Vector3f(x, y, z)); };
+  const auto atan2Deg = [](float a, float b) { return deg(std::atan2(static_cast<double>(a), static_cast<double>(b))); };
+  EXPECT_DOUBLE_EQ(tilt(0.f, 0.f, 1.f), 0.0);
+  EXPECT_NEAR(tilt(-0.5f, 0.2f, 0.8f), atan2Deg(0.5f, 0.8f), 1e-9);  // roll the larger
+  EXPECT_NEAR(tilt(0.1f, -0.6f, 0.7f), atan2Deg(0.6f, 0.7f), 1e-9);  // pitch the larger
+  EXPECT_NEAR(tilt(0.3f, 0.3f, 0.5f), atan2Deg(0.3f, 0.5f), 1e-9);   // both the same
+  for (const float zero : {0.f, -0.f})
+    for (const Eigen::Vector3f& wall : {Eigen::Vector3f(1.f, 0.f, zero), Eigen::Vector3f(-0.f, 1.f, zero),
+                                        Eigen::Vector3f(0.f, -1.f, zero), Eigen::Vector3f(0.6f, -0.8f, zero)})
+      EXPECT_DOUBLE_EQ(CostCritics::tiltDeg(wall), 90.0) << wall.transpose() << " n_z " << zero;
+}
+
 TEST(CostCritics, RoughnessMatchesGaussianNoise) {
   for (const double sigma : {0.01, 0.03}) {
     const SurfelMap map = SurfelMap::build(test::flatPlane(4.0, 0.03, sigma));

@@ -178,6 +178,18 @@ Plane fitPlanePca(const Neighborhood& nb, const float* use) {
   return plane;
 }
 
+namespace {
+/// log(1 - confidence) of the adaptive stop, once per confidence on each thread instead of once per fit.
+double logFailure(double confidence) {
+  thread_local double last_confidence = std::numeric_limits<double>::quiet_NaN(), last_log = 0.0;
+  if (!(confidence == last_confidence)) {
+    last_log = std::log(1.0 - confidence);
+    last_confidence = confidence;
+  }
+  return last_log;
+}
+}  // namespace
+
 Plane fitPlaneRansac(Neighborhood& nb, const SurfelMapParams& params, std::uint64_t seed, std::vector<float>& scratch) {
   const std::size_t n = nb.size();
   if (n < 3) return {};
@@ -186,7 +198,7 @@ Plane fitPlaneRansac(Neighborhood& nb, const SurfelMapParams& params, std::uint6
   const float *x = nb.x.data(), *y = nb.y.data(), *z = nb.z.data();
   SplitMix64 rng{seed * 0x2545F4914F6CDD1Dull + 1};
   const float thr = static_cast<float>(params.ransac_threshold_m);
-  const double log_fail = std::log(1.0 - params.ransac_confidence);
+  const double log_fail = logFailure(params.ransac_confidence);
   // A large neighbourhood (walls, trees, a dense scan's near field) scores its hypotheses on kScoredPoints of
   // its points, spread evenly over it; the kVerified best are then costed on all points, the lowest winning.
   // A small one scores on all its points and keeps its best: nothing to verify.
