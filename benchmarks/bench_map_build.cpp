@@ -10,7 +10,9 @@
 // errors are only reported against the synthetic terrain's analytic normals).
 //
 // Each pipeline runs in its own fork()ed child, so the peak RSS of one does not leak into the other; the
-// parent generates the cloud once before forking and reads each child's ru_maxrss with wait4().
+// parent generates the cloud once before forking and reads each child's ru_maxrss with wait4(). Before its
+// clock starts each child has read the cloud once (the library's child every page of it, the reference's while
+// converting it to a PCL cloud), as a process that loaded the cloud itself has.
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -126,10 +128,24 @@ double normalErrorDeg(const Eigen::Vector3d& fitted, const Eigen::Vector3d& cent
 // (a) The library
 // ----------------------------------------------------------------------------------------------------------
 
+/// Reads one value of every page of the cloud. A fork()ed child's first access to each page it inherited costs
+/// a fault here (a hypervisor exit on these VMs, even for a read: 0.25 s for the 240 MB of 10 M points, measured
+/// by building in a forked child and in the process that made the cloud). The process that loads or records a
+/// cloud has its pages mapped, and the reference's timed part reads the PCL cloud its child has just made.
+void touchPages(const std::vector<Eigen::Vector3d>& points) {
+  const double* d = points.empty() ? nullptr : points.front().data();
+  const std::size_t n = 3 * points.size(), per_page = 4096 / sizeof(double);
+  double sum = 0.0;
+  for (std::size_t i = 0; i < n; i += per_page) sum += d[i];
+  volatile double sink = sum;
+  (void)sink;
+}
+
 /// `hand_over` (null: none) is the same cloud as `points`, handed over to the build (in a child: the child's copy).
 PipelineResult runLibrary(const std::vector<Eigen::Vector3d>& points, int threads,
                           std::vector<Eigen::Vector3d>* hand_over = nullptr) {
   PipelineResult r;
+  touchPages(points);  // not timed: as the process that made the cloud has it (see touchPages)
   const auto t0 = Clock::now();
   const SurfelMap map = hand_over ? SurfelMap::build(std::move(*hand_over), benchParams(threads))
                                   : SurfelMap::build(points, benchParams(threads));
