@@ -118,3 +118,40 @@ TEST(LargeBuffer, PreparingKeepsEveryByte) {
   EXPECT_GE(held.capacity(), std::size_t{1} << 20);
   EXPECT_EQ(held, before);
 }
+
+// build() sorts by column in one chunk a thread (up to four): a stable counting sort, so the slots (ids and z in
+// slot order, and each column's range) are the same for any thread count, dense grids and sparse ones (more
+// columns than points), with ties in z (kept in input order) and points in one column only.
+TEST(ColumnGrid, SlotsDoNotDependOnTheThreadCount) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  for (const float cell : {0.05f, 0.5f, 5.f}) {  // 40,000 columns for 200,000 points; 400; 1
+    std::vector<Eigen::Vector3f> pts(200000);
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      pts[i] = {10.f * u(rng), 10.f * u(rng), i % 5 == 0 ? 1.f : std::round(20.f * u(rng)) / 4.f};
+    const int saved = omp_get_max_threads();
+    std::vector<std::uint32_t> first_ids, first_begin;
+    std::vector<float> first_z;
+    for (int threads : {1, 2, 3, 4, 7}) {
+      omp_set_num_threads(threads);
+      ColumnGrid g;
+      g.build(pts, cell, std::size_t{1} << 22);
+      std::vector<std::uint32_t> ids(pts.size()), begin(g.columns() + 1);
+      for (std::uint32_t s = 0; s < pts.size(); ++s) ids[s] = g.id(s);
+      for (std::size_t c = 0; c <= g.columns(); ++c) begin[c] = c < g.columns() ? g.columnBegin(c) : g.columnEnd(c - 1);
+      const std::vector<float> z(g.zs(), g.zs() + pts.size());
+      if (threads == 1) {
+        first_ids = ids, first_begin = begin, first_z = z;
+        // Sorted by (column, z, input index): within a column z ascends and equal z keeps the input order.
+        for (std::size_t c = 0; c < g.columns(); ++c)
+          for (std::uint32_t s = g.columnBegin(c) + 1; s < g.columnEnd(c); ++s)
+            ASSERT_TRUE(z[s - 1] < z[s] || (z[s - 1] == z[s] && ids[s - 1] < ids[s])) << "cell " << cell;
+        continue;
+      }
+      EXPECT_EQ(ids, first_ids) << threads << " threads, cell " << cell;
+      EXPECT_EQ(begin, first_begin) << threads << " threads, cell " << cell;
+      EXPECT_EQ(z, first_z) << threads << " threads, cell " << cell;
+    }
+    omp_set_num_threads(saved);
+  }
+}

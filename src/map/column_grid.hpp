@@ -12,6 +12,10 @@
 
 #include "map/large_buffer.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace surfel_nav::detail {
 
 /// @brief Points binned into a dense 2-D grid of square columns (local frame, x and y >= 0), each column
@@ -34,10 +38,12 @@ public:
   void build(std::size_t n, Get&& get, float cell, std::size_t max_columns, bool keep_ids, bool keep_xy = true) {
     setExtent(n, get, cell, max_columns);
     const std::size_t ncols = columns();
-    // Counting sort by column over a fixed number of chunks of the input (the same slots for any thread
-    // count): each chunk's histogram, then per column the chunks' first slots in chunk order, then each chunk
-    // scatters its points in input order: a stable sort, input order within a column.
-    const std::int64_t chunks = n >= kChunkedFrom ? kChunks : 1;
+    // Counting sort by column over chunks of the input: each chunk's histogram, then per column the chunks'
+    // first slots in chunk order, then each chunk scatters its points in input order: a stable sort, input
+    // order within a column, so the same slots for any number of chunks. A chunk a thread (at most kChunks):
+    // each costs a counter per column, and a sparse grid (a surfel grid of 3 M surfels over 2.5 M columns) has
+    // more counters than items; fresh memory costs microseconds a page here.
+    const std::int64_t chunks = n >= kChunkedFrom ? std::clamp<std::int64_t>(teamSize(), 1, kChunks) : 1;
     const auto chunkBegin = [n, chunks](std::int64_t k) { return n * static_cast<std::size_t>(k) / chunks; };
     std::vector<std::uint32_t> next;  // [chunk * ncols + column]
     reserveLarge(next, static_cast<std::size_t>(chunks) * ncols);
@@ -215,8 +221,16 @@ public:
   void releaseIds() { std::vector<std::uint32_t>().swap(ids_); }
 
 private:
-  /// build() sorts clouds of this many points and more in kChunks chunks, in parallel (the same slots).
+  /// build() sorts clouds of this many points and more in up to kChunks chunks, in parallel (the same slots).
   static constexpr std::size_t kChunkedFrom = 65536;
+  /// The threads a parallel region started here would have (1 without OpenMP).
+  static int teamSize() {
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+  }
   static constexpr std::int64_t kChunks = 4;
   /// Columns longer than this are cut to a query's z-window by binary search; shorter ones are passed whole.
   static constexpr std::uint32_t kTall = 32;
