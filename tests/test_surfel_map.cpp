@@ -164,6 +164,45 @@ TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   EXPECT_TRUE(std::isnan(on.x()));
 }
 
+TEST(SurfelMap, OccupantByLanesIsThePortableCodeBitForBit) {
+  // Where the CPU has AVX2, occupant() (every state a validity check tests) takes eight records at a time
+  // (occupant_lanes.cpp): over a bridge, a voxelised and a z-quantised car park and 80 storeys over one spot (more
+  // records than the lanes hold: the portable fallback), at random points in, over, under and beside each map,
+  // with both volume models, it must give the portable answer bit for bit.
+  std::cout << "occupant by " << (detail::haveOccupantLanes() ? "AVX2 lanes" : "the portable code")
+            << " on this CPU\n";
+  const std::vector<Eigen::Vector3d> car_park = makeScene("car_park").points;
+  const std::vector<SurfelMap> maps = {
+      SurfelMap::build(roadUnderDeck()), SurfelMap::build(voxelDownsample(car_park, 0.2)),
+      SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(eightyStoreys())};
+  std::mt19937_64 rng(5);
+  int occupied = 0, empty = 0;
+  for (const SurfelMap& map : maps) {
+    const Eigen::Vector3d lo = map.bounds().min() - Eigen::Vector3d::Constant(1.0);
+    const Eigen::Vector3d hi = map.bounds().max() + Eigen::Vector3d::Constant(1.0);
+    for (int k = 0; k < 20000; ++k) {
+      Eigen::Vector3d p;
+      for (int d = 0; d < 3; ++d) p[d] = std::uniform_real_distribution<double>(lo[d], hi[d])(rng);
+      if (k % 2 == 0) {  // in or near a volume, as a sampled state is
+        const Eigen::Vector3d& e = map.elevatedPosition(static_cast<std::size_t>(rng() % map.size()));
+        p = e + Eigen::Vector3d(0.1 * ((rng() % 21) - 10.0) / 10.0, 0.1 * ((rng() % 21) - 10.0) / 10.0,
+                                0.3 * ((rng() % 21) - 10.0) / 10.0);
+      }
+      for (const VolumeModel model : {VolumeModel::Waffle, VolumeModel::Cylinder}) {
+        const SurfacePoint got = map.occupant(p, model), portable = detail::occupantPortable(map, p, model);
+        ASSERT_EQ(got.surfel, portable.surfel) << p.transpose();
+        ASSERT_EQ(got.position, portable.position) << p.transpose();
+        ASSERT_EQ(got.lateral_m, portable.lateral_m) << p.transpose();
+        ASSERT_EQ(got.offset_m, portable.offset_m) << p.transpose();
+        (got ? occupied : empty) += 1;
+      }
+    }
+  }
+  EXPECT_GT(occupied, 30000);  // most of the near-volume half, twice
+  EXPECT_GT(empty, 60000);     // most of the random half, twice
+  EXPECT_FALSE(maps[0].occupant({std::nan(""), 0.0, 0.0}));
+}
+
 TEST(SurfelMap, OccupantIsTheNearestAxisAmongEveryVolumeThatHoldsThePoint) {
   // occupant() against its definition over every surfel (inCylinder), on a bridge and a voxelised car park
   // (ramps, slabs scanned on both faces): the result holds p, and no other volume that holds p has its axis

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Copyright (c) 2026, the surfel_nav developers
-// The motion check asks occupantOnSurface of every checked state: about ten records a state, each read for
+// The motion check asks occupantOnSurface of every checked state, the validity check occupant of every state: about ten records a state, each read for
 // its lateral distance, its layer's height (surfaceNear's two passes) and its occupancy volume (occupant's
 // nearest axis). Here eight records go through each step at once: the records are transposed into lanes
 // (centre x, y, z, normal x, y, z, index), and each choice is a minimum over the lanes. Every lane does
@@ -23,6 +23,7 @@ namespace detail {
 
 bool haveOccupantLanes() { return false; }
 bool occupantOnSurfaceLanes(const MapImpl&, const Eigen::Vector3d&, Eigen::Vector3d&, SurfacePoint&) { return false; }
+bool occupantLanes(const MapImpl&, const Eigen::Vector3d&, float, float, SurfacePoint&) { return false; }
 
 #else
 
@@ -255,6 +256,38 @@ __attribute__((target("avx2"), flatten)) bool gather(const MapImpl& m, const Eig
   return true;
 }
 
+/// The records occupant() reads: those of the columns the r_s disc around p touches whose tiles meet the
+/// z-window [zlo, zhi] (MapImpl::forEachRecordRun: a state far above or below every surface reads none), as
+/// slot indices, then a batch of padding; false where they are more than kLaneRecords.
+__attribute__((target("avx2"), flatten)) bool gatherWindow(const MapImpl& m, const Eigen::Vector3f& p, float zlo,
+                                                           float zhi, Gathered& g) {
+  std::uint32_t* const slot = g.slot;
+  std::size_t n = 0;
+  bool fits = true;
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const Record* const first = m.slots.data();
+  m.forEachRecordRun(p.x(), p.y(), m.reach, zlo, zhi, [&](const Record* b, const Record* e)
+                                                          __attribute__((target("avx2"))) {
+    const std::size_t count = static_cast<std::size_t>(e - b);
+    if (!fits || count > kLaneRecords - n) {
+      fits = false;
+      return;
+    }
+    const std::uint32_t at = static_cast<std::uint32_t>(b - first);
+    if (count <= static_cast<std::size_t>(kLanes)) {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + n),
+                          _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(at)), lane));
+    } else {
+      for (std::size_t k = 0; k < count; ++k) slot[n + k] = at + static_cast<std::uint32_t>(k);
+    }
+    n += count;
+  });
+  if (!fits) return false;
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + n), _mm256_setzero_si256());
+  g.n = n;
+  return true;
+}
+
 template <int B>
 __attribute__((target("avx2"))) bool one(const MapImpl& m, const Eigen::Vector3d& line, const Eigen::Vector3f& p,
                                          const Gathered& g, Eigen::Vector3d& on, SurfacePoint& occupant) {
@@ -283,11 +316,76 @@ __attribute__((target("avx2"))) bool lanes(const MapImpl& m, const Eigen::Vector
   }
 }
 
+/// occupant()'s choice over B batches of gathered records (NearestAxis): q = p - centre, h = q . n,
+/// rho^2 = max(0, |q|^2 - h^2), each sum in Eigen's order for three terms, q0 + (q1 + q2); a record is eligible
+/// unless rho^2 > r_s^2 or |h| > half (NaN: eligible, as the portable test); the lowest rank (rho^2, index) wins.
+/// The result as NearestAxis::result() gives it, the chosen lane's h and rho^2 being the portable ones.
+template <int B>
+__attribute__((target("avx2"))) SurfacePoint nearestAxis(const MapImpl& m, const Eigen::Vector3d& pw,
+                                                         const Eigen::Vector3f& p, float half_depth,
+                                                         const Gathered& g) {
+  Lanes<B> r;
+  const __m256 px = _mm256_set1_ps(p.x()), py = _mm256_set1_ps(p.y()), pz = _mm256_set1_ps(p.z());
+  const __m256 r2 = _mm256_set1_ps(m.reach * m.reach), half = _mm256_set1_ps(half_depth);
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m256 h[B], rho2[B], eligible[B];
+  for (int j = 0; j < B; ++j) {
+    r.load(j, m.slots.data(), g.slot + j * kLanes);
+    const __m256 real = _mm256_castsi256_ps(
+        _mm256_cmpgt_epi32(_mm256_set1_epi32(static_cast<int>(g.n) - j * kLanes), lane));  // not padding
+    const __m256 qx = _mm256_sub_ps(px, r.cx[j]), qy = _mm256_sub_ps(py, r.cy[j]), qz = _mm256_sub_ps(pz, r.cz[j]);
+    h[j] = _mm256_add_ps(_mm256_mul_ps(qx, r.nx[j]),
+                         _mm256_add_ps(_mm256_mul_ps(qy, r.ny[j]), _mm256_mul_ps(qz, r.nz[j])));
+    const __m256 q2 =
+        _mm256_add_ps(_mm256_mul_ps(qx, qx), _mm256_add_ps(_mm256_mul_ps(qy, qy), _mm256_mul_ps(qz, qz)));
+    rho2[j] = _mm256_max_ps(_mm256_sub_ps(q2, _mm256_mul_ps(h[j], h[j])), zero);  // std::max(0, x): 0 for NaN, +0
+    eligible[j] = _mm256_and_ps(real, _mm256_and_ps(_mm256_cmp_ps(rho2[j], r2, _CMP_NGT_UQ),
+                                                    _mm256_cmp_ps(_mm256_and_ps(h[j], abs_mask), half, _CMP_NGT_UQ)));
+  }
+  SurfacePoint out;
+  const int k = lowestRank<B>(r.id, rho2, eligible);
+  if (k < 0) return out;
+  alignas(32) float lane_h[kLanes], lane_rho2[kLanes];
+  _mm256_store_ps(lane_h, h[k / kLanes]);
+  _mm256_store_ps(lane_rho2, rho2[k / kLanes]);
+  const Record& best = m.slots[g.slot[k]];
+  out.surfel = best.id;
+  out.position = m.toWorld(Eigen::Vector3f(p.x(), p.y(), MapImpl::layerZ(best.centre, best.normal, p.x(), p.y())));
+  out.position.head<2>() = pw.head<2>();
+  out.lateral_m = std::sqrt(lane_rho2[k % kLanes]);
+  out.offset_m = lane_h[k % kLanes];
+  return out;
+}
+
+__attribute__((target("avx2"))) bool occupantByLanes(const MapImpl& m, const Eigen::Vector3d& pw, float half,
+                                                     float win, SurfacePoint& occupant) {
+  const Eigen::Vector3f p = m.toLocal(pw);
+  Gathered g;
+  if (!gatherWindow(m, p, p.z() - win, p.z() + win, g)) return false;
+  switch ((g.n + kLanes - 1) / kLanes) {
+    case 0:
+    case 1: occupant = nearestAxis<1>(m, pw, p, half, g); return true;
+    case 2: occupant = nearestAxis<2>(m, pw, p, half, g); return true;
+    case 3: occupant = nearestAxis<3>(m, pw, p, half, g); return true;
+    case 4: occupant = nearestAxis<4>(m, pw, p, half, g); return true;
+    default:
+      for (std::size_t k = g.n + kLanes; k < kLaneRecords; ++k) g.slot[k] = 0;
+      occupant = nearestAxis<kBatches>(m, pw, p, half, g);
+      return true;
+  }
+}
+
 }  // namespace
 
 bool occupantOnSurfaceLanes(const MapImpl& m, const Eigen::Vector3d& line, Eigen::Vector3d& on,
                             SurfacePoint& occupant) {
   return haveOccupantLanes() && lanes(m, line, on, occupant);
+}
+
+bool occupantLanes(const MapImpl& m, const Eigen::Vector3d& p, float half, float win, SurfacePoint& occupant) {
+  return haveOccupantLanes() && occupantByLanes(m, p, half, win, occupant);
 }
 
 #endif

@@ -22,6 +22,16 @@ constexpr std::size_t kLaneRecords = 64;
 /// AVX2: then the portable code answers.
 bool occupantOnSurfaceLanes(const MapImpl& m, const Eigen::Vector3d& line, Eigen::Vector3d& on, SurfacePoint& occupant);
 
+/// SurfelMap::occupant eight records at a time (every state a validity check tests): among the records whose
+/// volume, `half` deep along the normal, holds p, the nearest axis, as the portable code gives it, bit for bit;
+/// the records of the tiles that meet p.z +- `win` (the portable code's window). Returns false, writing
+/// nothing, where those records are more than kLaneRecords or the CPU lacks AVX2.
+bool occupantLanes(const MapImpl& m, const Eigen::Vector3d& p, float half, float win, SurfacePoint& occupant);
+
+/// SurfelMap::occupant by the portable code on any CPU (the tests compare it with the lanes).
+SURFEL_NAV_CORE_EXPORT SurfacePoint occupantPortable(const SurfelMap& map, const Eigen::Vector3d& p,
+                                                     VolumeModel model);
+
 /// SurfelMap::occupantOnSurface by the portable code on any CPU: what the lanes must match (the tests compare
 /// the two).
 SURFEL_NAV_CORE_EXPORT SurfacePoint occupantOnSurfacePortable(const SurfelMap& map, const Eigen::Vector3d& line,

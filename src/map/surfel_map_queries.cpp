@@ -375,6 +375,15 @@ bool SurfelMap::inWaffle(std::size_t i, const Eigen::Vector3d& pw) const {
 SurfacePoint SurfelMap::occupant(const Eigen::Vector3d& pw, VolumeModel model) const {
   const Impl& m = *impl_;
   if (m.surfels.empty() || !pw.allFinite()) return {};
+  SurfacePoint occupant;
+  const float half = model == VolumeModel::Cylinder ? m.half_thickness : m.waffle_half;
+  if (detail::occupantLanes(m, pw, half, half + slopeMargin(m.reach), occupant)) return occupant;
+  return detail::occupantPortable(*this, pw, model);
+}
+
+SurfacePoint detail::occupantPortable(const SurfelMap& map, const Eigen::Vector3d& pw, VolumeModel model) {
+  const MapImpl& m = MapAccess::data(map);
+  if (m.surfels.empty() || !pw.allFinite()) return {};
   const float half = model == VolumeModel::Cylinder ? m.half_thickness : m.waffle_half;
   NearestAxis axis{m.toLocal(pw), m.reach * m.reach, half};
   const float win = half + slopeMargin(m.reach);
