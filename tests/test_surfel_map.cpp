@@ -112,6 +112,40 @@ TEST(SurfelMap, LayersAtFindsEveryFloorOfATallStackIntoAReusedBuffer) {
   EXPECT_TRUE(buffer.empty());
 }
 
+/// The maps both lane tests use: a bridge, a voxelised and a z-quantised car park (ramps, slabs scanned on both
+/// faces) and 80 storeys over one spot (more records than the lanes hold: the portable fallback).
+std::vector<SurfelMap> laneTestMaps() {
+  const std::vector<Eigen::Vector3d> car_park = makeScene("car_park").points;
+  return {SurfelMap::build(roadUnderDeck()), SurfelMap::build(voxelDownsample(car_park, 0.2)),
+          SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(eightyStoreys())};
+}
+
+/// Query k of a lane test: odd k anywhere in the map's box grown by 1 m, even k within 0.1 m horizontally and
+/// 0.3 m vertically of a random surfel's elevated centre (as a motion's line or a sampled state is).
+Eigen::Vector3d laneTestPoint(const SurfelMap& map, std::mt19937_64& rng, int k) {
+  const Eigen::Vector3d lo = map.bounds().min() - Eigen::Vector3d::Constant(1.0);
+  const Eigen::Vector3d hi = map.bounds().max() + Eigen::Vector3d::Constant(1.0);
+  Eigen::Vector3d p;
+  for (int d = 0; d < 3; ++d) p[d] = std::uniform_real_distribution<double>(lo[d], hi[d])(rng);
+  if (k % 2 == 0) {
+    const Eigen::Vector3d& e = map.elevatedPosition(static_cast<std::size_t>(rng() % map.size()));
+    p = e + Eigen::Vector3d(0.1 * ((rng() % 21) - 10.0) / 10.0, 0.1 * ((rng() % 21) - 10.0) / 10.0,
+                            0.3 * ((rng() % 21) - 10.0) / 10.0);
+  }
+  return p;
+}
+
+/// Whether two answers are the same bit for bit: surfel, position, lateral and axial distances.
+::testing::AssertionResult samePoint(const SurfacePoint& got, const SurfacePoint& expected) {
+  if (got.surfel == expected.surfel && got.position == expected.position && got.lateral_m == expected.lateral_m &&
+      got.offset_m == expected.offset_m)
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "surfel " << got.surfel << " vs " << expected.surfel << ", position "
+                                       << got.position.transpose() << " vs " << expected.position.transpose()
+                                       << ", lateral " << got.lateral_m << " vs " << expected.lateral_m
+                                       << ", offset " << got.offset_m << " vs " << expected.offset_m;
+}
+
 TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   // The one-walk query against its two-query definition: over a bridge, a voxelised and a z-quantised car park
   // (ramps, slabs scanned on both faces), and 80 storeys over one spot (more candidates than one walk keeps:
@@ -119,40 +153,23 @@ TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   // occupantOnSurface takes eight records at a time (occupant_lanes.cpp): the portable code must give the same.
   std::cout << "occupantOnSurface by " << (detail::haveOccupantLanes() ? "AVX2 lanes" : "the portable code")
             << " on this CPU\n";
-  const std::vector<Eigen::Vector3d> car_park = makeScene("car_park").points;
-  const std::vector<SurfelMap> maps = {
-      SurfelMap::build(roadUnderDeck()), SurfelMap::build(voxelDownsample(car_park, 0.2)),
-      SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(eightyStoreys())};
+  const std::vector<SurfelMap> maps = laneTestMaps();
   std::mt19937_64 rng(3);
   int on_surface = 0, occupied = 0;
   for (const SurfelMap& map : maps) {
-    const Eigen::Vector3d lo = map.bounds().min() - Eigen::Vector3d::Constant(1.0);
-    const Eigen::Vector3d hi = map.bounds().max() + Eigen::Vector3d::Constant(1.0);
     for (int k = 0; k < 20000; ++k) {
-      Eigen::Vector3d line;
-      for (int d = 0; d < 3; ++d) line[d] = std::uniform_real_distribution<double>(lo[d], hi[d])(rng);
-      if (k % 2 == 0) {  // near a surface, as a motion's straight line is
-        const Eigen::Vector3d& e = map.elevatedPosition(static_cast<std::size_t>(rng() % map.size()));
-        line = e + Eigen::Vector3d(0.1 * ((rng() % 21) - 10.0) / 10.0, 0.1 * ((rng() % 21) - 10.0) / 10.0,
-                                   0.3 * ((rng() % 21) - 10.0) / 10.0);
-      }
+      const Eigen::Vector3d line = laneTestPoint(map, rng, k);
       const SurfacePoint s = map.surfaceNear(line, std::numeric_limits<double>::infinity());
       const Eigen::Vector3d expected_on(line.x(), line.y(), s ? s.position.z() : line.z());
       const SurfacePoint expected = map.occupant(expected_on);
       Eigen::Vector3d on;
       const SurfacePoint got = map.occupantOnSurface(line, on);
       ASSERT_EQ(on, expected_on) << line.transpose();
-      ASSERT_EQ(got.surfel, expected.surfel) << line.transpose();
-      ASSERT_EQ(got.position, expected.position) << line.transpose();
-      ASSERT_EQ(got.lateral_m, expected.lateral_m);
-      ASSERT_EQ(got.offset_m, expected.offset_m);
+      ASSERT_TRUE(samePoint(got, expected)) << line.transpose();
       Eigen::Vector3d portable_on;
       const SurfacePoint portable = detail::occupantOnSurfacePortable(map, line, portable_on);
       ASSERT_EQ(portable_on, expected_on) << line.transpose();
-      ASSERT_EQ(portable.surfel, expected.surfel) << line.transpose();
-      ASSERT_EQ(portable.position, expected.position) << line.transpose();
-      ASSERT_EQ(portable.lateral_m, expected.lateral_m);
-      ASSERT_EQ(portable.offset_m, expected.offset_m);
+      ASSERT_TRUE(samePoint(portable, expected)) << line.transpose();
       on_surface += s ? 1 : 0;
       occupied += got ? 1 : 0;
     }
@@ -171,29 +188,15 @@ TEST(SurfelMap, OccupantByLanesIsThePortableCodeBitForBit) {
   // with both volume models, it must give the portable answer bit for bit.
   std::cout << "occupant by " << (detail::haveOccupantLanes() ? "AVX2 lanes" : "the portable code")
             << " on this CPU\n";
-  const std::vector<Eigen::Vector3d> car_park = makeScene("car_park").points;
-  const std::vector<SurfelMap> maps = {
-      SurfelMap::build(roadUnderDeck()), SurfelMap::build(voxelDownsample(car_park, 0.2)),
-      SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(eightyStoreys())};
+  const std::vector<SurfelMap> maps = laneTestMaps();
   std::mt19937_64 rng(5);
   int occupied = 0, empty = 0;
   for (const SurfelMap& map : maps) {
-    const Eigen::Vector3d lo = map.bounds().min() - Eigen::Vector3d::Constant(1.0);
-    const Eigen::Vector3d hi = map.bounds().max() + Eigen::Vector3d::Constant(1.0);
     for (int k = 0; k < 20000; ++k) {
-      Eigen::Vector3d p;
-      for (int d = 0; d < 3; ++d) p[d] = std::uniform_real_distribution<double>(lo[d], hi[d])(rng);
-      if (k % 2 == 0) {  // in or near a volume, as a sampled state is
-        const Eigen::Vector3d& e = map.elevatedPosition(static_cast<std::size_t>(rng() % map.size()));
-        p = e + Eigen::Vector3d(0.1 * ((rng() % 21) - 10.0) / 10.0, 0.1 * ((rng() % 21) - 10.0) / 10.0,
-                                0.3 * ((rng() % 21) - 10.0) / 10.0);
-      }
+      const Eigen::Vector3d p = laneTestPoint(map, rng, k);
       for (const VolumeModel model : {VolumeModel::Waffle, VolumeModel::Cylinder}) {
         const SurfacePoint got = map.occupant(p, model), portable = detail::occupantPortable(map, p, model);
-        ASSERT_EQ(got.surfel, portable.surfel) << p.transpose();
-        ASSERT_EQ(got.position, portable.position) << p.transpose();
-        ASSERT_EQ(got.lateral_m, portable.lateral_m) << p.transpose();
-        ASSERT_EQ(got.offset_m, portable.offset_m) << p.transpose();
+        ASSERT_TRUE(samePoint(got, portable)) << p.transpose();
         (got ? occupied : empty) += 1;
       }
     }

@@ -226,66 +226,60 @@ struct Query {
   }
 };
 
-/// The records of the columns the r_s disc around p touches (every one: no z-window), as the portable code
-/// walks them, then a batch of padding; false where they are more than kLaneRecords. Without a branch per
-/// record: a run of up to eight records is written as one vector of slot indices.
-__attribute__((target("avx2"), flatten)) bool gather(const MapImpl& m, const Eigen::Vector3f& p, Gathered& g) {
-  std::uint32_t* const slot = g.slot;
+/// Slot indices appended run by run to a Gathered, then a batch of padding. Without a branch per record: a run
+/// of up to eight records is written as one vector of slot indices.
+struct SlotAppender {
+  Gathered& g;
   std::size_t n = 0;
   bool fits = true;
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const auto run = [&](const std::uint32_t* starts, int columns) __attribute__((target("avx2"))) {
-    const std::uint32_t b = starts[0], e = starts[columns];
-    const std::size_t count = e - b;
-    if (count > kLaneRecords - n) {
-      fits = false;
-      return;
-    }
-    if (count <= static_cast<std::size_t>(kLanes)) {
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + n),
-                          _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(b)), lane));
-    } else {
-      for (std::size_t k = 0; k < count; ++k) slot[n + k] = b + static_cast<std::uint32_t>(k);
-    }
-    n += count;
-  };
-  m.surfel_grid.forEachColumnRun(p.x(), p.y(), m.reach, run);
-  if (!fits) return false;
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + n), _mm256_setzero_si256());
-  g.n = n;
-  return true;
-}
 
-/// The records occupant() reads: those of the columns the r_s disc around p touches whose tiles meet the
-/// z-window [zlo, zhi] (MapImpl::forEachRecordRun: a state far above or below every surface reads none), as
-/// slot indices, then a batch of padding; false where they are more than kLaneRecords.
-__attribute__((target("avx2"), flatten)) bool gatherWindow(const MapImpl& m, const Eigen::Vector3f& p, float zlo,
-                                                           float zhi, Gathered& g) {
-  std::uint32_t* const slot = g.slot;
-  std::size_t n = 0;
-  bool fits = true;
-  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-  const Record* const first = m.slots.data();
-  m.forEachRecordRun(p.x(), p.y(), m.reach, zlo, zhi, [&](const Record* b, const Record* e)
-                                                          __attribute__((target("avx2"))) {
-    const std::size_t count = static_cast<std::size_t>(e - b);
+  /// The records [first, first + count); once they overflow kLaneRecords, nothing more.
+  __attribute__((target("avx2"))) void add(std::uint32_t first, std::size_t count) {
     if (!fits || count > kLaneRecords - n) {
       fits = false;
       return;
     }
-    const std::uint32_t at = static_cast<std::uint32_t>(b - first);
     if (count <= static_cast<std::size_t>(kLanes)) {
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + n),
-                          _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(at)), lane));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(g.slot + n),
+                          _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(first)),
+                                           _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
     } else {
-      for (std::size_t k = 0; k < count; ++k) slot[n + k] = at + static_cast<std::uint32_t>(k);
+      for (std::size_t k = 0; k < count; ++k) g.slot[n + k] = first + static_cast<std::uint32_t>(k);
     }
     n += count;
+  }
+  /// The padding after the records; false where they overflowed.
+  __attribute__((target("avx2"))) bool finish() {
+    if (!fits) return false;
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(g.slot + n), _mm256_setzero_si256());
+    g.n = n;
+    return true;
+  }
+};
+
+/// The records of the columns the r_s disc around p touches (every one: no z-window), as the portable code
+/// walks them; false where they are more than kLaneRecords.
+__attribute__((target("avx2"), flatten)) bool gather(const MapImpl& m, const Eigen::Vector3f& p, Gathered& g) {
+  SlotAppender out{g};
+  m.surfel_grid.forEachColumnRun(p.x(), p.y(), m.reach, [&](const std::uint32_t* starts, int columns)
+                                                            __attribute__((target("avx2"))) {
+    out.add(starts[0], starts[columns] - starts[0]);
   });
-  if (!fits) return false;
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(slot + n), _mm256_setzero_si256());
-  g.n = n;
-  return true;
+  return out.finish();
+}
+
+/// The records occupant() reads: those of the columns the r_s disc around p touches whose tiles meet the
+/// z-window [zlo, zhi] (MapImpl::forEachRecordRun: a state far above or below every surface reads none);
+/// false where they are more than kLaneRecords.
+__attribute__((target("avx2"), flatten)) bool gatherWindow(const MapImpl& m, const Eigen::Vector3f& p, float zlo,
+                                                           float zhi, Gathered& g) {
+  SlotAppender out{g};
+  const Record* const first = m.slots.data();
+  m.forEachRecordRun(p.x(), p.y(), m.reach, zlo, zhi, [&](const Record* b, const Record* e)
+                                                          __attribute__((target("avx2"))) {
+    out.add(static_cast<std::uint32_t>(b - first), static_cast<std::size_t>(e - b));
+  });
+  return out.finish();
 }
 
 template <int B>
