@@ -359,7 +359,7 @@ __attribute__((target("avx2"))) bool occupantByLanes(const MapImpl& m, const Eig
   Gathered g;
   if (!gatherWindow(m, p, p.z() - win, p.z() + win, g)) return false;
   switch ((g.n + kLanes - 1) / kLanes) {
-    case 0:
+    case 0: occupant = SurfacePoint(); return true;  // no record near: most states far from every surface
     case 1: occupant = nearestAxis<1>(m, pw, p, half, g); return true;
     case 2: occupant = nearestAxis<2>(m, pw, p, half, g); return true;
     case 3: occupant = nearestAxis<3>(m, pw, p, half, g); return true;
