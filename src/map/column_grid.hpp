@@ -280,7 +280,10 @@ private:
       }
     return g;
   }
-  RowColumns rowColumns(int iy, int ix0, int ix1, const ColumnGaps& g, float x, float y, float r2) const {
+  // Always inlined: a call per row of every query's disc, where GCC's unit-growth limit otherwise decides by the
+  // rest of the translation unit (surfaceNear lost 11 % when an unrelated function of its file was split in two).
+  [[gnu::always_inline]] RowColumns rowColumns(int iy, int ix0, int ix1, const ColumnGaps& g, float x, float y,
+                                               float r2) const {
     // Distance from (x, y) to the column's cell, per axis: columns wholly outside the disc are skipped (in a
     // border row, none).
     RowColumns w{ix0, ix1, false, false};
