@@ -120,11 +120,12 @@ std::vector<SurfelMap> laneTestMaps() {
           SurfelMap::build(quantizeZ(voxelDownsample(car_park, 0.2), 0.2)), SurfelMap::build(eightyStoreys())};
 }
 
-/// Query k of a lane test: odd k anywhere in the map's box grown by 1 m, even k within 0.1 m horizontally and
-/// 0.3 m vertically of a random surfel's elevated centre (as a motion's line or a sampled state is).
-Eigen::Vector3d laneTestPoint(const SurfelMap& map, std::mt19937_64& rng, int k) {
-  const Eigen::Vector3d lo = map.bounds().min() - Eigen::Vector3d::Constant(1.0);
-  const Eigen::Vector3d hi = map.bounds().max() + Eigen::Vector3d::Constant(1.0);
+/// Query k of a lane test: odd k anywhere in the map's box (`bounds`, computed once: a walk over every surfel)
+/// grown by 1 m, even k within 0.1 m horizontally and 0.3 m vertically of a random surfel's elevated centre (as a
+/// motion's line or a sampled state is).
+Eigen::Vector3d laneTestPoint(const SurfelMap& map, const Eigen::AlignedBox3d& bounds, std::mt19937_64& rng, int k) {
+  const Eigen::Vector3d lo = bounds.min() - Eigen::Vector3d::Constant(1.0);
+  const Eigen::Vector3d hi = bounds.max() + Eigen::Vector3d::Constant(1.0);
   Eigen::Vector3d p;
   for (int d = 0; d < 3; ++d) p[d] = std::uniform_real_distribution<double>(lo[d], hi[d])(rng);
   if (k % 2 == 0) {
@@ -157,8 +158,9 @@ TEST(SurfelMap, OccupantOnSurfaceIsSurfaceNearThenOccupantBitForBit) {
   std::mt19937_64 rng(3);
   int on_surface = 0, occupied = 0;
   for (const SurfelMap& map : maps) {
+    const Eigen::AlignedBox3d bounds = map.bounds();
     for (int k = 0; k < 20000; ++k) {
-      const Eigen::Vector3d line = laneTestPoint(map, rng, k);
+      const Eigen::Vector3d line = laneTestPoint(map, bounds, rng, k);
       const SurfacePoint s = map.surfaceNear(line, std::numeric_limits<double>::infinity());
       const Eigen::Vector3d expected_on(line.x(), line.y(), s ? s.position.z() : line.z());
       const SurfacePoint expected = map.occupant(expected_on);
@@ -192,8 +194,9 @@ TEST(SurfelMap, OccupantByLanesIsThePortableCodeBitForBit) {
   std::mt19937_64 rng(5);
   int occupied = 0, empty = 0;
   for (const SurfelMap& map : maps) {
+    const Eigen::AlignedBox3d bounds = map.bounds();
     for (int k = 0; k < 20000; ++k) {
-      const Eigen::Vector3d p = laneTestPoint(map, rng, k);
+      const Eigen::Vector3d p = laneTestPoint(map, bounds, rng, k);
       for (const VolumeModel model : {VolumeModel::Waffle, VolumeModel::Cylinder}) {
         const SurfacePoint got = map.occupant(p, model), portable = detail::occupantPortable(map, p, model);
         ASSERT_TRUE(samePoint(got, portable)) << p.transpose();
